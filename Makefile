@@ -16,6 +16,14 @@ BUILD_DIR := build/venv
 STRICT ?= OFF
 DEPS_STAMP := $(VENV)/.deps-stamp
 INSTALL_STAMP := $(VENV)/.install-stamp
+# ccache, when the developer has it, makes fresh build trees (git worktrees, clean clones) cheap;
+# the base directory is the checkout's parent so sibling worktrees share hits.
+CCACHE := $(shell command -v ccache 2>/dev/null)
+ifneq ($(CCACHE),)
+LAUNCHER := -Ccmake.define.CMAKE_CXX_COMPILER_LAUNCHER=$(CCACHE)
+export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
+export CCACHE_NOHASHDIR ?= 1
+endif
 SOURCES := $(shell find cpp cmake python tests/cpp -type f -not -name '*.pyc' 2>/dev/null) CMakeLists.txt pyproject.toml
 
 .PHONY: all deps venv install demo test test-cpp test-python stubs bench clean
@@ -41,7 +49,7 @@ $(DEPS_STAMP): $(PY) pyproject.toml constraints.txt
 $(INSTALL_STAMP): $(DEPS_STAMP) $(SOURCES)
 	@tools/install-apt-deps.sh
 	$(PY) -m pip install --quiet --no-build-isolation -c constraints.txt \
-	  -Cbuild-dir=$(BUILD_DIR) -Ccmake.define.PARTGRASP_BUILD_TESTS=ON -Ccmake.define.PARTGRASP_STRICT=$(STRICT) \
+	  -Cbuild-dir=$(BUILD_DIR) -Ccmake.define.PARTGRASP_BUILD_TESTS=ON -Ccmake.define.PARTGRASP_STRICT=$(STRICT) $(LAUNCHER) \
 	  ".[test]"
 	@touch $@
 
