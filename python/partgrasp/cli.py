@@ -222,7 +222,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
             print(f"[{time.perf_counter() - t0:6.2f} s] {msg}", file=sys.stderr, flush=True)
 
     out = Path(args.out or f"partgrasp-{cfg.name}")
-    report = run_experiment(cfg, out, progress, pictures=not args.no_pictures)
+    report = run_experiment(cfg, out, progress, pictures=not args.no_pictures,
+                            baseline=not args.no_baseline)
     for name, st in report.stages.items():
         secs = f"{st['seconds']:.2f} s" if "seconds" in st else ""
         print(f"{name:14s} {st['status']:8s} {secs} {st.get('reason', '')}".rstrip())
@@ -387,6 +388,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("config", help="a config file, or experiment1, experiment1_obstacles, experiment2")
     run.add_argument("--out", help="report folder (default partgrasp-<name>)")
     run.add_argument("--no-pictures", action="store_true", help="skip the pictures")
+    run.add_argument("--no-baseline", action="store_true",
+                     help="skip the OpenRAVE-style baseline columns (grasp maps and plans)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     run.set_defaults(func=_cmd_run)
 

@@ -100,6 +100,14 @@ position = [0.55, 0.0]
 """
 
 
+# Few grasps and a small baseline keep the pipeline tests short; the full sizes run in the
+# examples (tests/python/test_examples.py) and benchmarks.
+FEW_GRASPS = """[grasps]
+per_part = 4
+baseline = [12]
+"""
+
+
 def test_run_rejects_a_part_the_object_lacks(tmp_path: Path) -> None:
     from partgrasp.cli import main
 
@@ -120,26 +128,73 @@ def test_run_writes_the_report(tmp_path: Path) -> None:
 
     from partgrasp.experiments.runner import run_experiment
 
-    (tmp_path / "mini.toml").write_text(MINI.replace("PART", "leg"))
+    (tmp_path / "mini.toml").write_text(MINI.replace("PART", "leg") + FEW_GRASPS)
     report = run_experiment(load_config(tmp_path / "mini.toml"), tmp_path / "out", pictures=False)
     assert report.stages["perception"]["status"] == "done"
     data = json.loads((tmp_path / "out" / "report.json").read_text())
     assert [o["class"] for o in data["objects"]] == ["table", "table"]
-    assert "| robot | table | table |" in (tmp_path / "out" / "report.md").read_text()
+    md = (tmp_path / "out" / "report.md").read_text()
+    assert "| robot | table | table |" in md
     demo = report.stages["demonstration"]
     assert demo["status"] == "done"
     assert demo["demonstrations"][0]["actions"] == ["place table (by leg) on the ground"]
     assert demo["tpg_edges"] == [] and demo["linear_extensions"] == 1
     assert (tmp_path / "out" / "demo1_A.actions.json").is_file()
+    # The Table I layout: one column per approach, the baseline's beside the part-based one.
+    cols = data["phase_table"]["columns"]
+    assert list(cols) == ["part_based", "baseline_12"]
+    assert cols["part_based"]["grasps"] == "4 per part"
+    assert cols["baseline_12"]["grasps"] == "12 per object"
+    assert cols["baseline_12"]["segmentation_s"] is None
+    assert "| phase | part based | baseline 12 |" in md
+    gm = report.stages["grasp_maps"]["approaches"]
+    assert gm["part_based"]["objects"]["table"]["on_demonstrated_parts"]["leg"] >= 4
+    assert gm["baseline_12"]["objects"]["table"]["grasps"] == 12
+    for approach in ("part_based", "baseline_12"):
+        plan = report.stages["planning"]["approaches"][approach]
+        assert plan["plan_status"] in {"success", "no_ik", "no_path", "infeasible", "timeout"}
+        if plan["plan_status"] == "success":
+            assert plan["steps"]["A"]["part_tag"] == "leg" or approach != "part_based"
+        else:
+            assert "action A" in plan["message"]
+    assert (tmp_path / "out" / "plan.json").is_file()
+    assert (tmp_path / "out" / "plan_baseline_12.json").is_file()
+    assert data["phase_table"]["total_s"] > 0
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize(("name", "edges"), [("experiment1", [["A1", "B1"]]),
-                                             ("experiment2", [["A2", "B2"], ["C2", "D2"]])])
-def test_builtin_experiments_learn_the_papers_tpg(tmp_path: Path, name: str,
-                                                  edges: list[list[str]]) -> None:
+def test_same_config_and_seed_give_the_same_report(tmp_path: Path) -> None:
+    import json
+
+    from partgrasp.experiments.runner import run_experiment, without_timings
+
+    (tmp_path / "mini.toml").write_text(MINI.replace("PART", "leg") + FEW_GRASPS)
+    reports = []
+    for k in range(2):
+        run_experiment(load_config(tmp_path / "mini.toml"), tmp_path / f"out{k}", pictures=False)
+        reports.append({f: json.loads((tmp_path / f"out{k}" / f).read_text())
+                        for f in ("report.json", "plan.json", "plan_baseline_12.json",
+                                  "tpg.json", "demo1_A.actions.json")})
+    first, second = (without_timings(r) for r in reports)
+    assert first == second
+    # Timings were present and were what was removed.
+    assert reports[0]["report.json"]["stages"]["grasp_maps"]["seconds"] > 0
+
+
+def test_unreachable_object_and_goal_are_reported_failures(tmp_path: Path) -> None:
     from partgrasp.experiments.runner import run_experiment
 
-    report = run_experiment(builtin_config(name), tmp_path / name, pictures=False)
-    assert report.stages["demonstration"]["tpg_edges"] == edges
-    assert (tmp_path / name / "tpg.json").is_file()
+    # The robot's table 3 m away from the WAM (reach about 1 m): the action fails, named.
+    far = MINI.replace("PART", "leg").replace("position = [0.55, 0.0]", "position = [3.0, 0.0]")
+    (tmp_path / "far.toml").write_text(far + "[grasps]\nper_part = 4\nbaseline = []\n")
+    report = run_experiment(load_config(tmp_path / "far.toml"), tmp_path / "o1", pictures=False)
+    plan = report.stages["planning"]
+    assert plan["plan_status"] in {"no_ik", "infeasible"}
+    assert plan["status"].startswith("failed") and "action A" in plan["message"]
+    # A reachable table but a goal on the floor out of reach: the placement fails, named.
+    goal = (MINI.replace("PART", "leg") + "[robot.goals.A]\nposition = [0.0, 2.5]\n"
+            + "[grasps]\nper_part = 4\nbaseline = []\n")
+    (tmp_path / "goal.toml").write_text(goal)
+    report = run_experiment(load_config(tmp_path / "goal.toml"), tmp_path / "o2", pictures=False)
+    plan = report.stages["planning"]
+    assert plan["plan_status"] in {"no_ik", "infeasible"}
+    assert "action A" in plan["message"]

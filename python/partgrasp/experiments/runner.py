@@ -28,7 +28,8 @@ from typing import Any
 from partgrasp.errors import InvalidInputError
 from partgrasp.experiments.config import ExperimentConfig, ObjectSpec
 
-__all__ = ["ExperimentReport", "PerceivedObject", "build_mesh", "run_experiment"]
+__all__ = ["ExperimentReport", "PerceivedObject", "build_mesh", "phase_table", "run_experiment",
+           "without_timings"]
 
 Progress = Callable[[str], None]
 
@@ -67,7 +68,8 @@ class ExperimentReport:
 
     def to_dict(self) -> dict[str, Any]:
         return {"config": self.config.to_dict(), "stages": self.stages,
-                "objects": [o.summary() for o in self.objects.values()]}
+                "objects": [o.summary() for o in self.objects.values()],
+                "phase_table": phase_table(self)}
 
 
 def build_mesh(spec: ObjectSpec) -> Any:
@@ -213,7 +215,7 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
     edges = sorted(tpg.named_edges())
     progress(f"TPG: {edges}")
     report.stages["demonstration"] = {
-        "status": "done", "seconds": sum(seconds.values()), "phases": seconds,
+        "status": "done", "seconds": sum(seconds.values()), "phase_seconds": seconds,
         "demonstrations": per_demo, "tpg_edges": [list(e) for e in edges],
         "linear_extensions": tpg.count_linear_extensions(),
     }
@@ -236,66 +238,135 @@ def _robot_scene(cfg: ExperimentConfig, report: ExperimentReport) -> Any:
     return Scene(objects=objects, obstacles=obstacles, goals=goals, source=cfg.source)
 
 
-def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, progress: Progress) -> dict:
-    """Part-based grasp maps (Algorithm 1) of every demonstrated part, with its equivalents."""
-    from partgrasp.graspmap import PartBasedOptions, compute_grasp_map
-
+def _interest(cfg: ExperimentConfig) -> dict[str, set[str]]:
+    """The demonstrated part tags of every object the task moves."""
     interest: dict[str, set[str]] = {}
     for st in cfg.steps:
         interest.setdefault(st.object, set()).add(st.part)
-    maps, per_object = {}, {}
-    t0 = time.perf_counter()
-    for name, tags in interest.items():
-        po = report.objects["robot", name]
-        part_tags = [p.tag or "" for p in po.recognition.parts]
-        t = time.perf_counter()
-        # A tag stands for every part carrying it: the equivalent parts get blocks too (§IV-C).
-        gmap = compute_grasp_map(po.mesh, po.segmentation.face_labels, sorted(tags),
-                                 part_tags=part_tags,
-                                 options=PartBasedOptions(per_part=cfg.grasps_per_part),
-                                 seed=cfg.seed)
-        dt = time.perf_counter() - t
-        maps[name] = gmap
-        per_object[name] = {"parts": sorted(tags), "grasps": len(gmap), "seconds": dt,
-                            "blocks": {str(k): len(b) for k, b in gmap.blocks.items()}}
-        progress(f"grasp map: {name} ({', '.join(sorted(tags))}): {len(gmap)} grasps, {dt:.1f} s")
-    report.stages["grasp_maps"] = {"status": "done", "seconds": time.perf_counter() - t0,
-                                   "per_part": cfg.grasps_per_part, "objects": per_object,
-                                   "baseline": "not run by `partgrasp run` yet (see "
-                                               "benchmarks/bench_graspmap.py)"}
-    return maps
+    return interest
 
 
-def _plan(cfg: ExperimentConfig, report: ExperimentReport, maps: dict, progress: Progress,
-          pictures_on: bool) -> None:
-    """The part-based manipulation planner on the robot scene with the learned TPG (§IV-C)."""
+def _block_counts(gmap: Any, part_tags: list[str]) -> dict[str, int]:
+    """Grasps per part tag of a map (the baseline's grasps are grouped by the part they touch)."""
+    counts: dict[str, int] = {}
+    for pid, blk in gmap.blocks.items():
+        tag = part_tags[pid] if 0 <= pid < len(part_tags) and part_tags[pid] else f"part{pid}"
+        counts[tag] = counts.get(tag, 0) + len(blk)
+    return counts
+
+
+def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, progress: Progress,
+                baseline: bool, pictures_on: bool) -> dict[str, dict[str, Any]]:
+    """Grasp maps of every object the task moves, per approach (§IV-B).
+
+    ``part_based``: Algorithm 1 on every part carrying a demonstrated tag (a tag stands for
+    all its parts, so the equivalent parts get blocks too, §IV-C). ``baseline_N``: the
+    OpenRAVE-style generator capped at N grasps per object, its grasps grouped by the part they
+    touch, so the planner sees what it would have to work with.
+    """
+    from partgrasp.graspmap import (
+        BaselineOptions,
+        PartBasedOptions,
+        compute_baseline_grasp_map,
+        compute_grasp_map,
+        render_grasp_map,
+    )
+
+    interest = _interest(cfg)
+    approaches = ["part_based"]
+    if baseline:
+        approaches += [f"baseline_{n}" for n in cfg.baseline_sizes if n > 0]
+    all_maps: dict[str, dict[str, Any]] = {}
+    stage: dict[str, Any] = {"status": "done", "per_part": cfg.grasps_per_part,
+                             "baseline_sizes": [n for n in cfg.baseline_sizes if n > 0]
+                             if baseline else [], "approaches": {}}
+    pictures = []
+    for approach in approaches:
+        maps, per_object = {}, {}
+        t0 = time.perf_counter()
+        for name, tags in interest.items():
+            po = report.objects["robot", name]
+            part_tags = [p.tag or "" for p in po.recognition.parts]
+            t = time.perf_counter()
+            if approach == "part_based":
+                gmap = compute_grasp_map(po.mesh, po.segmentation.face_labels, sorted(tags),
+                                         part_tags=part_tags,
+                                         options=PartBasedOptions(per_part=cfg.grasps_per_part),
+                                         seed=cfg.seed)
+            else:
+                cap = int(approach.split("_")[1])
+                gmap = compute_baseline_grasp_map(po.mesh, po.segmentation.face_labels,
+                                                  part_tags=part_tags,
+                                                  options=BaselineOptions(max_grasps=cap),
+                                                  seed=cfg.seed)
+            dt = time.perf_counter() - t
+            maps[name] = gmap
+            counts = _block_counts(gmap, part_tags)
+            per_object[name] = {
+                "parts": sorted(tags), "grasps": len(gmap), "seconds": dt,
+                "on_demonstrated_parts": {tag: counts.get(tag, 0) for tag in sorted(tags)},
+                "per_tag": counts,
+                "per_part_id": {str(k): len(b) for k, b in sorted(gmap.blocks.items())},
+            }
+            on = ", ".join(f"{tag} {counts.get(tag, 0)}" for tag in sorted(tags))
+            progress(f"grasp map ({approach}): {name}: {len(gmap)} grasps ({on}), {dt:.1f} s")
+            if pictures_on and len(gmap):
+                png = report.out_dir / f"graspmap_{approach}_{name}.png"
+                render_grasp_map(po.mesh, po.segmentation.face_labels, gmap, png)
+                pictures.append(png.name)
+        all_maps[approach] = maps
+        stage["approaches"][approach] = {
+            "seconds": sum(o["seconds"] for o in per_object.values()),
+            "wall_seconds_with_pictures": time.perf_counter() - t0, "objects": per_object}
+    stage["seconds"] = stage["approaches"]["part_based"]["seconds"]
+    stage["objects"] = stage["approaches"]["part_based"]["objects"]
+    stage["pictures"] = pictures
+    report.stages["grasp_maps"] = stage
+    return all_maps
+
+
+def _plan(cfg: ExperimentConfig, report: ExperimentReport, all_maps: dict[str, dict[str, Any]],
+          progress: Progress, pictures_on: bool) -> None:
+    """The manipulation planner on the robot scene with the learned TPG (§IV-C), per approach."""
+    from partgrasp._io import atomic_write_json
     from partgrasp.planner import PlanRequest, plan_task
 
     scene = _robot_scene(cfg, report)
-    t = time.perf_counter()
-    result = plan_task(scene, report.tpg, maps,
-                       PlanRequest(seed=cfg.seed, time_limit=cfg.time_limit * len(cfg.steps)))
-    dt = time.perf_counter() - t
-    from partgrasp._io import atomic_write_json
+    stage: dict[str, Any] = {"approaches": {}}
+    for approach, maps in all_maps.items():
+        t = time.perf_counter()
+        result = plan_task(scene, report.tpg, maps,
+                           PlanRequest(seed=cfg.seed, time_limit=cfg.time_limit * len(cfg.steps)))
+        dt = time.perf_counter() - t
+        suffix = "" if approach == "part_based" else f"_{approach}"
+        atomic_write_json(report.out_dir / f"plan{suffix}.json", result.to_dict())
+        if pictures_on and result.steps and approach == "part_based":
+            from partgrasp.planner.render import render_strip
 
-    atomic_write_json(report.out_dir / "plan.json", result.to_dict())
-    if pictures_on and result.steps:
-        from partgrasp.planner.render import render_strip
-
-        render_strip(report.out_dir / "plan.png", scene, result)
-    progress(f"planning: {result.status} ({' '.join(result.sequence)}) in {dt:.2f} s"
-             + ("" if result.success else f": {result.message}"))
-    report.stages["planning"] = {
-        # A failed plan is an outcome of the experiment, reported, not an error.
-        "status": "done" if result.success else f"failed ({result.status})",
-        "seconds": dt, "plan_status": result.status, "sequence": list(result.sequence),
-        "message": result.message, "dense_check_ok": result.dense_check_ok,
-        "steps": {s.label: s.part_tag for s in result.steps},
-    }
+            render_strip(report.out_dir / "plan.png", scene, result)
+        progress(f"planning ({approach}): {result.status} ({' '.join(result.sequence)}) in "
+                 f"{dt:.2f} s" + ("" if result.success else f": {result.message}"))
+        stage["approaches"][approach] = {
+            # A failed plan is an outcome of the experiment, reported, not an error.
+            "status": "done" if result.success else f"failed ({result.status})",
+            "seconds": dt, "plan_status": result.status, "sequence": list(result.sequence),
+            "message": result.message, "dense_check_ok": result.dense_check_ok,
+            "steps": {s.label: {"part_tag": s.part_tag, "part": s.part,
+                                "grasp": s.grasp_index, "attempts": s.attempts}
+                      for s in result.steps},
+            "failures": len(result.failures),
+            "timings": dict(result.timings),
+        }
+    pb = stage["approaches"]["part_based"]
+    stage.update({k: pb[k] for k in ("status", "seconds", "plan_status", "sequence", "message",
+                                     "dense_check_ok")})
+    stage["steps"] = {k: v["part_tag"] for k, v in pb["steps"].items()}
+    report.stages["planning"] = stage
 
 
 def run_experiment(cfg: ExperimentConfig, out_dir: str | Path,
-                   progress: Progress | None = None, *, pictures: bool = True) -> ExperimentReport:
+                   progress: Progress | None = None, *, pictures: bool = True,
+                   baseline: bool = True) -> ExperimentReport:
     """Run every stage of ``cfg`` and write the report folder ``out_dir``.
 
     Parameters
@@ -308,6 +379,9 @@ def run_experiment(cfg: ExperimentConfig, out_dir: str | Path,
     pictures : bool
         Draw the pictures (they take longer than the computation they show; stage timings
         never include them).
+    baseline : bool
+        Also compute the OpenRAVE-style baseline's maps at the config's sizes and plan with
+        them (the comparison columns of the paper's Tables I and II).
 
     Returns
     -------
@@ -327,23 +401,129 @@ def run_experiment(cfg: ExperimentConfig, out_dir: str | Path,
     report = ExperimentReport(cfg, out)
     _perceive(cfg, report, say, pictures)
     _demonstrate(cfg, report, say, pictures)
-    maps = _grasp_maps(cfg, report, say)
+    maps = _grasp_maps(cfg, report, say, baseline, pictures)
     _plan(cfg, report, maps, say, pictures)
     atomic_write_json(out / "report.json", report.to_dict())
     atomic_write_text(out / "report.md", to_markdown(report))
     return report
 
 
+def phase_table(report: ExperimentReport) -> dict[str, Any]:
+    """The paper's Tables I/II: the time of each phase per approach ("dnf": no plan found).
+
+    Rows are seconds on this machine: segmentation and recognition are means per object (both
+    scenes), a demonstration run is the computer's share of one demonstration (synthesis,
+    physics replay and action recognition; the demonstration's own length is given beside it),
+    grasp maps are summed over the objects the task moves, planning is the whole task.
+    ``total_s`` is the part-based pipeline's computing time, everything but the human.
+    """
+    st = report.stages
+    objs = list(report.objects.values())
+    approaches = list(st.get("grasp_maps", {}).get("approaches", {"part_based": {}}))
+    mean = (lambda xs: sum(xs) / len(xs) if xs else None)
+    seg = mean([o.seconds["segmentation"] for o in objs])
+    rec = mean([o.seconds["recognition"] for o in objs])
+    demos = st.get("demonstration", {}).get("demonstrations", [])
+    # The synthetic demonstrator stands in for the human: its time is the human's share, kept
+    # apart; replay in the physics scene and action recognition are the computer's.
+    demo = mean([d["seconds"]["replay"] + d["seconds"]["recognition"] for d in demos])
+    synth = mean([d["seconds"]["synthesis"] for d in demos])
+    demo_len = mean([d["duration_s"] for d in demos])
+    columns = {}
+    for a in approaches:
+        gm = st.get("grasp_maps", {}).get("approaches", {}).get(a)
+        pl = st.get("planning", {}).get("approaches", {}).get(a)
+        planning: Any = None
+        if pl is not None:
+            planning = pl["seconds"] if pl["plan_status"] == "success" else "dnf"
+        columns[a] = {
+            "grasps": (f"{report.config.grasps_per_part} per part" if a == "part_based"
+                       else f"{a.split('_')[1]} per object"),
+            "segmentation_s": seg if a == "part_based" else None,
+            "recognition_s": rec if a == "part_based" else None,
+            "demonstration_run_s": demo,
+            "grasp_maps_s": None if gm is None else gm["seconds"],
+            "planning_s": planning,
+            "plan_status": None if pl is None else pl["plan_status"],
+            "plan_message": None if pl is None else pl["message"],
+        }
+    total = None
+    if {"perception", "demonstration", "grasp_maps", "planning"} <= set(st):
+        phases = st["demonstration"]["phase_seconds"]
+        total = (st["perception"]["seconds"]
+                 + st["demonstration"]["seconds"] - phases["synthesis"]
+                 + st["grasp_maps"]["seconds"] + st["planning"]["seconds"])
+    return {"columns": columns, "demonstration_length_s": demo_len,
+            "demonstration_synthesis_s": synth, "total_s": total}
+
+
+_KEEP = {"duration_s", "demonstration_length_s"}
+
+
+def without_timings(data: Any) -> Any:
+    """``data`` (a report's JSON form) without the measured times: what determinism compares."""
+    if isinstance(data, dict):
+        return {k: without_timings(v) for k, v in data.items()
+                if not ("seconds" in k or k == "timings" or (k.endswith("_s") and k not in _KEEP))}
+    if isinstance(data, list):
+        return [without_timings(v) for v in data]
+    return data
+
+
 def to_markdown(report: ExperimentReport) -> str:
     cfg = report.config
-    lines = [f"# {cfg.name}", "", cfg.description, "", "## Objects", "",
-             "| scene | object | class | parts | tags | segmentation s | recognition s |",
-             "|---|---|---|---|---|---|---|"]
+    table = phase_table(report)
+    cols = table["columns"]
+
+    def cell(v: Any) -> str:
+        if v is None:
+            return "-"
+        return v if isinstance(v, str) else f"{v:.2f}"
+
+    lines = [f"# {cfg.name}", "", cfg.description, "",
+             "## Average time (s) of each phase (the layout of the paper's Tables I and II)", "",
+             "| phase | " + " | ".join(a.replace("_", " ") for a in cols) + " |",
+             "|---|" + "---|" * len(cols),
+             "| grasps | " + " | ".join(c["grasps"] for c in cols.values()) + " |"]
+    dl = table["demonstration_length_s"]
+    rows = [("object segmentation (mean per object)", "segmentation_s"),
+            ("object recognition (mean per object)", "recognition_s"),
+            ("task demonstration, 1 run: physics replay + action recognition (the run lasts "
+             f"{cell(dl)} s; synthesising it, the human's share, took "
+             f"{cell(table['demonstration_synthesis_s'])} s)", "demonstration_run_s"),
+            ("grasp map computation (moved objects)", "grasp_maps_s"),
+            ("manipulation planning", "planning_s")]
+    for title, key in rows:
+        lines.append(f"| {title} | " + " | ".join(cell(c[key]) for c in cols.values()) + " |")
+    lines += ["", "| approach | plan | message |", "|---|---|---|"]
+    for a, c in cols.items():
+        lines.append(f"| {a.replace('_', ' ')} | {c['plan_status'] or '-'} | "
+                     f"{c['plan_message'] or ''} |")
+    if table["total_s"] is not None:
+        lines += ["", "Part-based pipeline, everything but the human's demonstrating (perception, "
+                  "replay and action recognition, TPG, grasp maps, planning): "
+                  f"{table['total_s']:.2f} s."]
+    lines += ["", "## Objects", "",
+              "| scene | object | class | parts | tags | segmentation s | recognition s |",
+              "|---|---|---|---|---|---|---|"]
     for o in report.objects.values():
         s = o.summary()
         lines.append(f"| {s['environment']} | {s['name']} | {s['class']} | {s['parts']} | "
                      f"{', '.join(t or '-' for t in s['tags'])} | "
                      f"{s['seconds']['segmentation']:.2f} | {s['seconds']['recognition']:.2f} |")
+    if report.tpg is not None:
+        edges = ", ".join(f"({a}, {b})" for a, b in sorted(report.tpg.named_edges()))
+        lines += ["", f"Learned task precedence graph: {{{edges}}}."]
+    gm = report.stages.get("grasp_maps", {}).get("approaches", {})
+    if gm:
+        lines += ["", "## Grasps on the demonstrated parts", "",
+                  "| approach | object | grasps | on demonstrated parts | seconds |",
+                  "|---|---|---|---|---|"]
+        for a, g in gm.items():
+            for name, o in g["objects"].items():
+                on = ", ".join(f"{t}: {n}" for t, n in o["on_demonstrated_parts"].items())
+                lines.append(f"| {a.replace('_', ' ')} | {name} | {o['grasps']} | {on} | "
+                             f"{o['seconds']:.2f} |")
     lines += ["", "## Stages", "", "| stage | status | seconds |", "|---|---|---|"]
     for name, st in report.stages.items():
         secs = f"{st['seconds']:.2f}" if "seconds" in st else "-"
