@@ -214,7 +214,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from partgrasp.experiments import BUILTIN_CONFIGS, builtin_config, load_config
     from partgrasp.experiments.runner import run_experiment
 
-    cfg = builtin_config(args.config) if args.config in BUILTIN_CONFIGS else load_config(args.config)
+    cfg = (builtin_config(args.config, args.data) if args.config in BUILTIN_CONFIGS
+           else load_config(args.config, args.data))
     t0 = time.perf_counter()
 
     def progress(msg: str) -> None:
@@ -385,8 +386,11 @@ def _parser() -> argparse.ArgumentParser:
     rec.set_defaults(func=_cmd_recognize)
 
     run = sub.add_parser("run", help="run an experiment config end to end (paper §V)")
-    run.add_argument("config", help="a config file, or experiment1, experiment1_obstacles, experiment2")
+    run.add_argument("config", help="a config file, or experiment1, experiment1_obstacles, "
+                                       "experiment2, experiment1_shrec (needs --data)")
     run.add_argument("--out", help="report folder (default partgrasp-<name>)")
+    run.add_argument("--data", help="the folder a config's {data} mesh paths name (a folder laid "
+                                    "out like SHREC'07's, for the *_shrec configs)")
     run.add_argument("--no-pictures", action="store_true", help="skip the pictures")
     run.add_argument("--no-baseline", action="store_true",
                      help="skip the OpenRAVE-style baseline columns (grasp maps and plans)")

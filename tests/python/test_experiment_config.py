@@ -14,16 +14,25 @@ CONFIGS = Path(_config_module).parent / "configs"
 
 @pytest.mark.parametrize("name", BUILTIN_CONFIGS)
 def test_builtin_configs_load(name: str) -> None:
-    cfg = builtin_config(name)
+    if name.endswith("_shrec"):
+        from conftest import SHREC_DIR, shrec_path
+
+        shrec_path(145)
+        cfg = builtin_config(name, SHREC_DIR)
+    else:
+        cfg = builtin_config(name)
     assert cfg.name == name
     assert {o.name for o in cfg.demo_objects} <= {o.name for o in cfg.robot_objects}
     assert len(cfg.demonstrations) == 2
     for d in cfg.demonstrations:
         assert sorted(d.order) == sorted(s.label for s in cfg.steps)
-    # Different but similar objects: same kinds, other seeds.
+    # Different but similar objects: same kinds, other seeds (or other shapes: SHREC models).
     demo = {o.name: o for o in cfg.demo_objects}
     for o in cfg.robot_objects:
-        assert o.kind == demo[o.name].kind and o.seed != demo[o.name].seed
+        if o.mesh is None:
+            assert o.kind == demo[o.name].kind and o.seed != demo[o.name].seed
+        else:
+            assert o.mesh.is_file() and demo[o.name].kind is not None
     assert cfg.grasps_per_part == 20 and cfg.baseline_sizes == (90, 270)
 
 
@@ -198,3 +207,49 @@ def test_unreachable_object_and_goal_are_reported_failures(tmp_path: Path) -> No
     plan = report.stages["planning"]
     assert plan["plan_status"] in {"no_ik", "infeasible"}
     assert "action A" in plan["message"]
+
+
+def test_shrec_variant_needs_its_data_folder(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match=r"robot.objects\[0\] \(table\).mesh: names the data "
+                                          r"folder \(\{data\}\); give it with --data DIR"):
+        builtin_config("experiment1_shrec")
+    with pytest.raises(ConfigError, match=r"robot.objects\[0\] \(table\).mesh: no such file"):
+        builtin_config("experiment1_shrec", tmp_path)
+
+
+def test_shrec_variant_puts_the_models_upright(tmp_path: Path) -> None:
+    import numpy as np
+
+    from conftest import shrec_path
+    from partgrasp.experiments.runner import build_mesh, upright_rotation
+
+    data = shrec_path(145).parents[1]
+    cfg = builtin_config("experiment1_shrec", data)
+    table = next(o for o in cfg.robot_objects if o.name == "table")
+    mesh = build_mesh(table)
+    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    assert lo[2] == pytest.approx(0.0, abs=1e-12) and hi[2] == pytest.approx(0.16)
+    assert abs(lo[0] + hi[0]) < 1e-9 and abs(lo[1] + hi[1]) < 1e-9
+    # The round top is up: the top 10 % of the height holds a disc wider than the legs' base.
+    V = mesh.vertices
+    top, foot = V[V[:, 2] > 0.9 * hi[2]], V[V[:, 2] < 0.1 * hi[2]]
+    assert np.ptp(top[:, 0]) > 0.9 * np.ptp(V[:, 0]) and len(foot) < len(top)
+    for up in ("+x", "-x", "+y", "-y", "+z", "-z"):
+        R = upright_rotation(up)
+        assert np.allclose(R @ R.T, np.eye(3)) and np.linalg.det(R) == pytest.approx(1.0)
+        axis = {"x": 0, "y": 1, "z": 2}[up[1]]
+        e = np.zeros(3)
+        e[axis] = 1.0 if up[0] == "+" else -1.0
+        assert np.allclose(R @ e, [0, 0, 1])
+
+
+def test_mesh_object_keys_are_validated(tmp_path: Path) -> None:
+    mesh = tmp_path / "t.off"
+    mesh.write_text("OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n")
+    text = MINI.replace("PART", "leg").replace('kind = "table"\nseed = 3',
+                                               f'mesh = "{mesh}"\nup = "UP"')
+    (tmp_path / "a.toml").write_text(text.replace("UP", "y"))
+    with pytest.raises(ConfigError, match=r"robot.objects\[0\] \(table\).up: must be one of"):
+        load_config(tmp_path / "a.toml")
+    (tmp_path / "b.toml").write_text(text.replace("UP", "+y") + "")
+    assert load_config(tmp_path / "b.toml").robot_objects[0].up == "+y"

@@ -14,7 +14,11 @@ side. TOML, one file::
     [[demonstration.objects]]                 # the demonstrator's scene, on the floor (z = 0)
     name = "table"                            # scene name, used by the steps
     kind = "table"                            # a built-in object (partgrasp objects) ...
-    # mesh = "meshes/table.off"               # ... or a mesh file (relative to the config)
+    # mesh = "meshes/table.off"               # ... or a mesh file (relative to the config;
+                                              # "{data}/off/143.off" names the --data folder)
+    # up = "+y"                               # mesh files: the mesh axis that points up
+    # height = 0.16                           # mesh files: scaled to this height (metres)
+    # class = "table"                         # optional recognition override (recorded)
     seed = 0                                  # built-in proportions (0 = canonical)
     scale = 1.0                               # uniform scale of the object
     params = { height = 0.16 }                # built-in size parameters (optional)
@@ -85,7 +89,8 @@ __all__ = [
     "load_config",
 ]
 
-BUILTIN_CONFIGS: tuple[str, ...] = ("experiment1", "experiment1_obstacles", "experiment2")
+BUILTIN_CONFIGS: tuple[str, ...] = ("experiment1", "experiment1_obstacles", "experiment2",
+                                     "experiment1_shrec")
 FORMAT = "partgrasp-experiment"
 
 
@@ -105,6 +110,9 @@ class ObjectSpec:
     params: Mapping[str, float] = field(default_factory=dict)
     position: tuple[float, float] = (0.0, 0.0)
     yaw: float = 0.0
+    up: str = "+z"
+    height: float | None = None
+    object_class: str | None = None
 
     @property
     def source(self) -> str:
@@ -172,7 +180,8 @@ class ExperimentConfig:
         """JSON-able form (for the report)."""
         def obj(o: ObjectSpec) -> dict[str, Any]:
             return {"name": o.name, "source": o.source, "scale": o.scale, "params": dict(o.params),
-                    "position": list(o.position), "yaw": o.yaw}
+                    "position": list(o.position), "yaw": o.yaw, "up": o.up, "height": o.height,
+                    "class": o.object_class}
 
         return {
             "name": self.name, "description": self.description, "seed": self.seed,
@@ -241,7 +250,11 @@ def _vec(v: Any, n: int, key: str, w: _Where) -> tuple[float, ...]:
     return tuple(_num(x, f"{key}[{i}]", w) for i, x in enumerate(v))
 
 
-def _objects(items: Any, key: str, w: _Where, base: Path | None) -> tuple[ObjectSpec, ...]:
+_UP_AXES = ("+x", "-x", "+y", "-y", "+z", "-z")
+
+
+def _objects(items: Any, key: str, w: _Where, base: Path | None,
+             data: Path | None = None) -> tuple[ObjectSpec, ...]:
     from partgrasp.objects import available_objects
 
     if not isinstance(items, list) or not items:
@@ -252,7 +265,8 @@ def _objects(items: Any, key: str, w: _Where, base: Path | None) -> tuple[Object
         d = _table(d, k, w)
         name = _str(d.get("name"), f"{k}.name", w)
         k = f"{k} ({name})"
-        _only(d, {"name", "kind", "mesh", "seed", "scale", "params", "position", "yaw"}, k, w)
+        _only(d, {"name", "kind", "mesh", "seed", "scale", "params", "position", "yaw", "up",
+                  "height", "class"}, k, w)
         if ("kind" in d) == ("mesh" in d):
             raise w.fail(k, "give exactly one of 'kind' (a built-in object) or 'mesh' (a file)")
         kind = mesh = None
@@ -262,7 +276,14 @@ def _objects(items: Any, key: str, w: _Where, base: Path | None) -> tuple[Object
                 raise w.fail(f"{k}.kind", f"unknown object {kind!r}; available: "
                                           f"{', '.join(available_objects())}")
         else:
-            mesh = Path(_str(d["mesh"], f"{k}.mesh", w))
+            text = _str(d["mesh"], f"{k}.mesh", w)
+            if "{data}" in text:
+                if data is None:
+                    raise w.fail(f"{k}.mesh", "names the data folder ({data}); give it with "
+                                              "--data DIR (a folder laid out like SHREC'07's: "
+                                              "off/<id>.off)")
+                text = text.replace("{data}", str(data))
+            mesh = Path(text)
             if not mesh.is_absolute() and base is not None:
                 mesh = base / mesh
             if not mesh.is_file():
@@ -272,11 +293,23 @@ def _objects(items: Any, key: str, w: _Where, base: Path | None) -> tuple[Object
             params[p] = _num(v, f"{k}.params.{p}", w, positive=True)
         if params and kind is None:
             raise w.fail(f"{k}.params", "only built-in objects take size parameters")
+        up = _str(d.get("up", "+z"), f"{k}.up", w)
+        if up not in _UP_AXES:
+            raise w.fail(f"{k}.up", f"must be one of {', '.join(_UP_AXES)} (the mesh axis that "
+                                    f"points up), got {up!r}")
+        height = None
+        if "height" in d:
+            height = _num(d["height"], f"{k}.height", w, positive=True)
+            if "scale" in d:
+                raise w.fail(k, "give at most one of 'scale' and 'height'")
+        forced = None
+        if "class" in d:
+            forced = _str(d["class"], f"{k}.class", w)
         out.append(ObjectSpec(
             name, kind, mesh, _int(d.get("seed", 0), f"{k}.seed", w),
             _num(d.get("scale", 1.0), f"{k}.scale", w, positive=True), params,
             _vec(d.get("position", [0.0, 0.0]), 2, f"{k}.position", w),  # type: ignore[arg-type]
-            _num(d.get("yaw", 0.0), f"{k}.yaw", w)))
+            _num(d.get("yaw", 0.0), f"{k}.yaw", w), up, height, forced))
     names = [o.name for o in out]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
@@ -284,7 +317,8 @@ def _objects(items: Any, key: str, w: _Where, base: Path | None) -> tuple[Object
     return tuple(out)
 
 
-def _parse(data: Mapping[str, Any], w: _Where, base: Path | None) -> ExperimentConfig:
+def _parse(data: Mapping[str, Any], w: _Where, base: Path | None,
+           data_dir: Path | None = None) -> ExperimentConfig:
     _only(data, {"format", "version", "name", "description", "seed", "demonstration", "steps",
                  "demonstrations", "robot", "grasps", "planning", "segmentation"}, "", w)
     if data.get("format") != FORMAT:
@@ -294,7 +328,7 @@ def _parse(data: Mapping[str, Any], w: _Where, base: Path | None) -> ExperimentC
     name = _str(data.get("name"), "name", w)
     demo = _table(data.get("demonstration", {}), "demonstration", w)
     _only(demo, {"objects"}, "demonstration", w)
-    demo_objects = _objects(demo.get("objects"), "demonstration.objects", w, base)
+    demo_objects = _objects(demo.get("objects"), "demonstration.objects", w, base, data_dir)
     demo_names = {o.name for o in demo_objects}
 
     steps: list[StepSpec] = []
@@ -361,7 +395,7 @@ def _parse(data: Mapping[str, Any], w: _Where, base: Path | None) -> ExperimentC
 
     robot = _table(data.get("robot", {}), "robot", w)
     _only(robot, {"objects", "obstacles", "goals"}, "robot", w)
-    robot_objects = _objects(robot.get("objects"), "robot.objects", w, base)
+    robot_objects = _objects(robot.get("objects"), "robot.objects", w, base, data_dir)
     missing = sorted(demo_names - {o.name for o in robot_objects})
     if missing:
         raise w.fail("robot.objects", f"the robot scene lacks the demonstrated object(s) "
@@ -408,8 +442,11 @@ def _parse(data: Mapping[str, Any], w: _Where, base: Path | None) -> ExperimentC
         segmentation=seg, source=w.file)
 
 
-def load_config(path: str | Path) -> ExperimentConfig:
+def load_config(path: str | Path, data: str | Path | None = None) -> ExperimentConfig:
     """Read and validate an experiment config file (TOML).
+
+    ``data`` is the folder a mesh path's ``{data}`` stands for (the SHREC'07 variants:
+    ``mesh = "{data}/off/143.off"``); a config that names it needs it.
 
     Raises
     ------
@@ -422,15 +459,17 @@ def load_config(path: str | Path) -> ExperimentConfig:
     except OSError as exc:
         raise ConfigError(f"{path}: cannot read config: {exc.strerror}") from None
     try:
-        data = tomllib.loads(text)
+        parsed = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: not valid TOML: {exc}") from None
-    return _parse(data, _Where(str(path)), path.parent)
+    return _parse(parsed, _Where(str(path)), path.parent,
+                  None if data is None else Path(data).resolve())
 
 
-def builtin_config(name: str) -> ExperimentConfig:
-    """One of :data:`BUILTIN_CONFIGS`, on the project's procedural objects."""
+def builtin_config(name: str, data: str | Path | None = None) -> ExperimentConfig:
+    """One of :data:`BUILTIN_CONFIGS`: on the project's procedural objects, or (``*_shrec``)
+    with robot objects from a folder laid out like SHREC'07's, given as ``data``."""
     if name not in BUILTIN_CONFIGS:
         raise ConfigError(f"no built-in config {name!r}; available: {', '.join(BUILTIN_CONFIGS)}")
     res = resources.files("partgrasp.experiments") / "configs" / f"{name}.toml"
-    return load_config(Path(str(res)))
+    return load_config(Path(str(res)), data)

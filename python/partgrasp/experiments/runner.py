@@ -25,11 +25,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from partgrasp.errors import InvalidInputError
 from partgrasp.experiments.config import ExperimentConfig, ObjectSpec
 
 __all__ = ["ExperimentReport", "PerceivedObject", "build_mesh", "phase_table", "run_experiment",
-           "without_timings"]
+           "upright_rotation", "without_timings"]
 
 Progress = Callable[[str], None]
 
@@ -52,7 +54,8 @@ class PerceivedObject:
             "vertices": self.mesh.n_vertices, "parts": self.segmentation.n_parts,
             "class": rec.object_class,
             "ranking": [(c.name, round(c.score, 4)) for c in rec.ranking[:3]],
-            "tags": [p.tag for p in rec.parts], "seconds": dict(self.seconds),
+            "tags": [p.tag for p in rec.parts], "override": dict(rec.override),
+            "seconds": dict(self.seconds),
         }
 
 
@@ -72,18 +75,41 @@ class ExperimentReport:
                 "phase_table": phase_table(self)}
 
 
+_UP = {"+x": (0, 1.0), "-x": (0, -1.0), "+y": (1, 1.0), "-y": (1, -1.0), "+z": (2, 1.0),
+       "-z": (2, -1.0)}
+
+
+def upright_rotation(up: str) -> np.ndarray:
+    """The proper rotation (3, 3) taking the mesh axis ``up`` to +z."""
+    axis, sign = _UP[up]
+    z = np.zeros(3)
+    z[axis] = sign
+    # Any x perpendicular to the new z; the right-handed completion keeps det = +1, so a
+    # mesh's orientation (outward normals) survives.
+    x = np.eye(3)[(axis + 1) % 3]
+    y = np.cross(z, x)
+    return np.vstack([x, y, z])
+
+
 def build_mesh(spec: ObjectSpec) -> Any:
-    """The object's mesh in its own frame, scaled (built-in objects stand on z = 0)."""
+    """The object's mesh in its own frame, standing on z = 0, centred on its footprint.
+
+    Built-in objects are made that way. A mesh file (SHREC'07's models have arbitrary pose and
+    scale) is turned so that its ``up`` axis points to +z, centred in x, y on its bounding box,
+    put on z = 0 and scaled to ``height`` (or by ``scale``).
+    """
     from partgrasp.mesh import Mesh, load_mesh
     from partgrasp.objects import make_object
 
     if spec.kind is not None:
         obj = make_object(spec.kind, seed=spec.seed, **dict(spec.params))
-        mesh = Mesh(obj.vertices * spec.scale, obj.faces, source=spec.source)
-    else:
-        m = load_mesh(spec.mesh)  # type: ignore[arg-type]
-        mesh = Mesh(m.vertices * spec.scale, m.faces, source=spec.source)
-    return mesh
+        return Mesh(obj.vertices * spec.scale, obj.faces, source=spec.source)
+    m = load_mesh(spec.mesh)  # type: ignore[arg-type]
+    V = m.vertices @ upright_rotation(spec.up).T
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    V = V - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
+    scale = spec.scale if spec.height is None else spec.height / float(hi[2] - lo[2])
+    return Mesh(V * scale, m.faces, source=spec.source)
 
 
 def _perceive(cfg: ExperimentConfig, report: ExperimentReport, progress: Progress,
@@ -103,7 +129,10 @@ def _perceive(cfg: ExperimentConfig, report: ExperimentReport, progress: Progres
             seg = segment(mesh, **dict(cfg.segmentation))
             t_seg = time.perf_counter() - t
             t = time.perf_counter()
-            rec = recognize(seg)
+            # A config's class override resolves what recognition cannot (recorded in the
+            # result and the report), like the CLI's --class.
+            rec = recognize(seg, override={"class": spec.object_class}
+                            if spec.object_class else None)
             t_rec = time.perf_counter() - t
             obj = PerceivedObject(spec, env, mesh, seg, rec,
                                   {"build": t_build, "segmentation": t_seg, "recognition": t_rec})
