@@ -2,7 +2,7 @@
 # it installs what is missing (apt packages, the virtual environment, the package) and does
 # nothing again when nothing changed.
 #
-#   make demo    set up, then run the main job on the embedded default (writes partgrasp-demo/)
+#   make demo    set up, then run experiment 1 on the embedded default (partgrasp-experiment1/)
 #   make test    set up, then run every test: the C++ suite (ctest) and the Python suite (pytest)
 #   make stubs   regenerate python/partgrasp/_core/*.pyi after changing a binding
 #   make bench   run the benchmarks (JSON on stdout)
@@ -57,7 +57,7 @@ venv: $(PY)
 install: $(INSTALL_STAMP)
 
 demo: install
-	$(VENV)/bin/partgrasp demo --out partgrasp-demo
+	$(VENV)/bin/partgrasp run experiment1 --out partgrasp-experiment1
 
 test-cpp: install
 	ctest --test-dir $(BUILD_DIR) --output-on-failure --no-tests=error -j2
@@ -75,4 +75,4 @@ bench: install
 	$(PY) benchmarks/bench_decimation.py
 
 clean:
-	rm -rf build $(VENV) partgrasp-demo
+	rm -rf build $(VENV) partgrasp-demo partgrasp-experiment1
