@@ -253,3 +253,57 @@ def test_mesh_object_keys_are_validated(tmp_path: Path) -> None:
         load_config(tmp_path / "a.toml")
     (tmp_path / "b.toml").write_text(text.replace("UP", "+y") + "")
     assert load_config(tmp_path / "b.toml").robot_objects[0].up == "+y"
+
+
+IMPOSSIBLE = """format = "partgrasp-experiment"
+version = 1
+name = "impossible"
+[[demonstration.objects]]
+name = "table"
+kind = "table"
+[[demonstration.objects]]
+name = "cup"
+kind = "cup"
+position = [-0.26, -0.06]
+[[steps]]
+label = "A"
+object = "table"
+part = "leg"
+relation = "inside"
+target = "cup"
+[[demonstrations]]
+order = ["A"]
+[[robot.objects]]
+name = "table"
+kind = "table"
+seed = 3
+position = [0.50, 0.30]
+[[robot.objects]]
+name = "cup"
+kind = "cup"
+seed = 3
+position = [0.50, 0.0]
+[grasps]
+per_part = 4
+baseline = []
+"""
+
+
+def test_an_impossible_placement_is_a_reported_failure(tmp_path: Path) -> None:
+    import json
+
+    from partgrasp.experiments.runner import run_experiment
+
+    # A table cannot go inside a cup: the demonstrator tries, the scene shows something else,
+    # and the run reports that step as not performed instead of learning a wrong task.
+    (tmp_path / "x.toml").write_text(IMPOSSIBLE)
+    report = run_experiment(load_config(tmp_path / "x.toml"), tmp_path / "out", pictures=False)
+    demo = report.stages["demonstration"]
+    assert demo["status"] == "failed"
+    assert demo["reason"].startswith("demonstration 1: step A (table by its leg, inside cup) "
+                                     "was not performed: the scene shows")
+    assert report.stages["planning"]["status"] == "skipped"
+    data = json.loads((tmp_path / "out" / "report.json").read_text())
+    assert data["phase_table"]["total_s"] is None
+    assert "| demonstration | failed: demonstration 1: step A" in (
+        tmp_path / "out" / "report.md").read_text()

@@ -203,6 +203,7 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
     script = task_script(cfg)
     labels = [s.label for s in script.steps]
     sequences, names, per_demo = [], [], []
+    mismatches: list[str] = []
     seconds = {"synthesis": 0.0, "replay": 0.0, "recognition": 0.0, "tpg": 0.0}
     for k, demo in enumerate(cfg.demonstrations):
         seed = demo.seed if demo.seed is not None else cfg.seed + k + 1
@@ -229,11 +230,23 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
                      source=f"{cfg.name} demonstration {k + 1} ({name}, seed {seed})")
         sequences.append(actions)
         names.append(name)
+        if demo.order is not None:
+            mismatches += _check_demonstration(cfg, list(demo.order), actions, k + 1)
         per_demo.append({"name": name, "seed": seed, "duration_s": stream.duration,
                          "actions": [a.describe() for a in actions],
                          "seconds": {"synthesis": t_syn, "replay": t_rep, "recognition": t_rec}})
         progress(f"demonstration {k + 1} ({name}): {len(actions)} actions, replay {t_rep:.1f} s "
                  f"for {stream.duration:.1f} s of demonstration")
+    if mismatches:
+        # The synthetic demonstrator was asked for these steps and the scene saw otherwise
+        # (an impossible placement, a part the hand cannot hold): a reported failure of those
+        # actions, and nothing is learned from demonstrations that did not happen.
+        for m in mismatches:
+            progress(f"demonstration: {m}")
+        report.stages["demonstration"] = {
+            "status": "failed", "reason": "; ".join(mismatches), "seconds": sum(seconds.values()),
+            "phase_seconds": seconds, "demonstrations": per_demo, "mismatches": mismatches}
+        return
     t = time.perf_counter()
     tpg = learn_tpg(sequences, names)
     seconds["tpg"] = time.perf_counter() - t
@@ -248,6 +261,27 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
         "demonstrations": per_demo, "tpg_edges": [list(e) for e in edges],
         "linear_extensions": tpg.count_linear_extensions(),
     }
+
+
+def _check_demonstration(cfg: ExperimentConfig, order: list[str], actions: list[Any],
+                         number: int) -> list[str]:
+    """How the recognised actions of a synthesised demonstration differ from its steps."""
+    out = []
+    if len(actions) != len(order):
+        out.append(f"demonstration {number} ({''.join(order)}): {len(actions)} actions "
+                   f"recognised for {len(order)} steps: "
+                   + "; ".join(a.describe() for a in actions))
+        return out
+    for label, a in zip(order, actions):
+        st = cfg.step(label)
+        want = (st.object, st.part, st.relation, st.target, st.turned)
+        got = (a.object, a.part_class or a.part, a.relation, a.target, a.turned)
+        if want != got:
+            out.append(f"demonstration {number}: step {label} ({st.object} by its {st.part}, "
+                       f"{'turned, ' if st.turned else ''}{st.relation.replace('_', ' ')}"
+                       f"{' ' + st.target if st.target else ''}) was not performed: the scene "
+                       f"shows '{a.describe()}'")
+    return out
 
 
 def _robot_scene(cfg: ExperimentConfig, report: ExperimentReport) -> Any:
@@ -430,8 +464,13 @@ def run_experiment(cfg: ExperimentConfig, out_dir: str | Path,
     report = ExperimentReport(cfg, out)
     _perceive(cfg, report, say, pictures)
     _demonstrate(cfg, report, say, pictures)
-    maps = _grasp_maps(cfg, report, say, baseline, pictures)
-    _plan(cfg, report, maps, say, pictures)
+    if report.stages["demonstration"]["status"] == "done":
+        maps = _grasp_maps(cfg, report, say, baseline, pictures)
+        _plan(cfg, report, maps, say, pictures)
+    else:
+        for stage in ("grasp_maps", "planning"):
+            report.stages[stage] = {"status": "skipped",
+                                    "reason": "the demonstrations did not give the task"}
     atomic_write_json(out / "report.json", report.to_dict())
     atomic_write_text(out / "report.md", to_markdown(report))
     return report
@@ -477,7 +516,8 @@ def phase_table(report: ExperimentReport) -> dict[str, Any]:
             "plan_message": None if pl is None else pl["message"],
         }
     total = None
-    if {"perception", "demonstration", "grasp_maps", "planning"} <= set(st):
+    if all(st.get(k, {}).get("status") not in (None, "skipped")
+           for k in ("perception", "demonstration", "grasp_maps", "planning")):
         phases = st["demonstration"]["phase_seconds"]
         total = (st["perception"]["seconds"]
                  + st["demonstration"]["seconds"] - phases["synthesis"]
