@@ -10,6 +10,15 @@ import pytest
 EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.py"))
 
 
+# The experiment examples and what each must learn and plan (issue 8: they succeed end to end).
+EXPERIMENTS = {
+    "experiment1": ([["A1", "B1"]], {"A1": "leg", "B1": "handle", "C1": "back"}),
+    "experiment1_obstacles": ([["A1", "B1"]], {"A1": "leg", "B1": "handle", "C1": "back"}),
+    "experiment2": ([["A2", "B2"], ["C2", "D2"]],
+                    {"A2": "body", "B2": "handle", "C2": "leg", "D2": "body"}),
+}
+
+
 def _load(path: Path):
     spec = importlib.util.spec_from_file_location(f"example_{path.stem}", path)
     module = importlib.util.module_from_spec(spec)
@@ -22,9 +31,17 @@ def test_there_are_examples():
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
-def test_example_runs(path, capsys):
-    result = _load(path).main([])
+def test_example_runs(path, capsys, tmp_path):
+    experiment = path.stem in EXPERIMENTS
+    result = _load(path).main(["--out", str(tmp_path)] if experiment else [])
     assert capsys.readouterr().out
+    if experiment:
+        edges, steps = EXPERIMENTS[path.stem]
+        assert result["tpg_edges"] == edges
+        assert result["plan_status"] == "success", result
+        assert result["steps"] == steps
+        assert result["dense_check_ok"]
+        assert (tmp_path / "report.md").is_file() and (tmp_path / "report.json").is_file()
     if path.stem == "mesh_preprocessing":
         assert result["genus_before"] == result["genus_after"] == 0
     if path.stem == "segment_objects":

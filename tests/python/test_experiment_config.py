@@ -255,34 +255,17 @@ def test_mesh_object_keys_are_validated(tmp_path: Path) -> None:
     assert load_config(tmp_path / "b.toml").robot_objects[0].up == "+y"
 
 
-IMPOSSIBLE = """format = "partgrasp-experiment"
-version = 1
-name = "impossible"
-[[demonstration.objects]]
-name = "table"
-kind = "table"
-[[demonstration.objects]]
+# MINI's table, to be put inside a cup (TOML lets an array of tables go on after others).
+IMPOSSIBLE = MINI.replace("PART", "leg").replace(
+    'relation = "on_ground"', 'relation = "inside"\ntarget = "cup"') + """[[demonstration.objects]]
 name = "cup"
 kind = "cup"
 position = [-0.26, -0.06]
-[[steps]]
-label = "A"
-object = "table"
-part = "leg"
-relation = "inside"
-target = "cup"
-[[demonstrations]]
-order = ["A"]
-[[robot.objects]]
-name = "table"
-kind = "table"
-seed = 3
-position = [0.50, 0.30]
 [[robot.objects]]
 name = "cup"
 kind = "cup"
 seed = 3
-position = [0.50, 0.0]
+position = [0.50, 0.30]
 [grasps]
 per_part = 4
 baseline = []
