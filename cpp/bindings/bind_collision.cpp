@@ -85,7 +85,17 @@ void bind_collision(py::module_ m) {
              w.in_collision(&c);
              return c;
            }, py::call_guard<py::gil_scoped_release>(), "Every colliding checked pair.")
-      .def("distance", &CollisionWorld::distance, py::call_guard<py::gil_scoped_release>());
+      .def("distance", &CollisionWorld::distance, py::call_guard<py::gil_scoped_release>())
+      .def("shapes_collide", [](const CollisionWorld& w, const std::vector<Shape>& shapes, const PoseIn& X,
+                                const std::vector<int>& ignore) {
+             return w.shapes_collide(shapes, to_isometry(X, "shapes_collide: X_WL"), ignore);
+           }, py::arg("shapes"), py::arg("X_WL"), py::arg("ignore") = std::vector<int>{},
+           "Would `shapes` at X_WL hit an enabled, unattached object outside `ignore`? (no links)")
+      .def("object_collides_at", [](const CollisionWorld& w, int object, const PoseIn& X,
+                                    const std::vector<int>& ignore) {
+             return w.object_collides_at(object, to_isometry(X, "object_collides_at: X_WO"), ignore);
+           }, py::arg("object"), py::arg("X_WO"), py::arg("ignore") = std::vector<int>{},
+           "Would the object at X_WO hit another enabled, unattached object outside `ignore`?");
 }
 
 }  // namespace partgrasp::bindings

@@ -148,6 +148,11 @@ void bind_planning(py::module_ m) {
       .def("attach", &WamWorld::attach, py::arg("object"))
       .def("detach", &WamWorld::detach, py::arg("object"))
       .def("set_hand_object_allowed", &WamWorld::set_hand_object_allowed, py::arg("object"), py::arg("allowed"))
+      .def("hand_free", [](const WamWorld& w, const PoseIn& X, const Eigen::Ref<const Eigen::VectorXd>& j,
+                           const std::vector<int>& ignore) {
+             return w.hand_free(to_isometry(X, "hand_free: X_WH"), to_hand(j), ignore);
+           }, py::arg("X_WH"), py::arg("joints"), py::arg("ignore") = std::vector<int>{},
+           "The hand alone (no arm) at X_WH with these joints touches no scene object outside `ignore`.")
       .def("first_invalid", [](WamWorld& w, const Eigen::Ref<const Eigen::MatrixXd>& path, double res) {
              return w.first_invalid(path, res);
            }, py::arg("path"), py::arg("resolution"), py::call_guard<py::gil_scoped_release>(),

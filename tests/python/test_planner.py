@@ -89,7 +89,9 @@ def test_goal_poses_turned_table_rests_upside_down_on_the_floor():
     poses["table"] = X
     Xc = goal_poses(scene, tpg.action("B1"), poses, (0.0,), clearance=0.003)[0]
     Vc = scene.objects["cup"].world_vertices(Xc)
-    top_thickness = scene.objects["table"].vertices[:, 2].max() - 0.146  # legs reach 0.146 m
+    table = scene.objects["table"]
+    top = table.vertices[np.unique(table.faces[table.face_parts == table.part_tags.index("top")])]
+    top_thickness = float(np.ptp(top[:, 2]))
     assert 0.003 < Vc[:, 2].min() < 0.05
     assert Vc[:, 2].min() > top_thickness - 0.01
 

@@ -11,6 +11,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -93,6 +94,7 @@ struct CollisionWorld::Impl {
   struct Object {
     std::string name;
     std::unique_ptr<fcl::CollisionObjectd> fcl;
+    std::shared_ptr<fcl::CollisionGeometryd> geometry;  // shared with probes (object_collides_at)
     Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
     bool enabled = true;
     int attached_to = -1;
@@ -106,6 +108,7 @@ struct CollisionWorld::Impl {
     std::string name;
     std::vector<Piece> pieces;
     Eigen::Isometry3d X_WL = Eigen::Isometry3d::Identity();
+    fcl::AABBd aabb;  // union of the pieces' world AABBs: a link-level broad phase
   };
   std::vector<Object> objects;
   std::vector<Link> links;
@@ -133,15 +136,20 @@ struct CollisionWorld::Impl {
     o.name = name;
     o.X_WO = X_WO;
     o.fcl = std::make_unique<fcl::CollisionObjectd>(geom, X_WO);
+    o.geometry = geom;
     o.fcl->computeAABB();
     objects.push_back(std::move(o));
     object_index[name] = static_cast<int>(objects.size()) - 1;
     return static_cast<int>(objects.size()) - 1;
   }
   void place_link(Link& l) {
+    bool first = true;
     for (auto& p : l.pieces) {
       p.fcl->setTransform(l.X_WL * p.X_LS);
       p.fcl->computeAABB();
+      if (first) l.aabb = p.fcl->getAABB();
+      else l.aabb += p.fcl->getAABB();
+      first = false;
     }
   }
   void place_attached(int link) {
@@ -154,28 +162,40 @@ struct CollisionWorld::Impl {
     }
   }
 
-  // Calls f(a, b, name_a, name_b) for every checked pair of FCL objects whose AABBs overlap (or
-  // every pair when `all`): the AABB test is the broad phase, cheap next to GJK and BVH traversal.
+  // Names of the checked pairs' members, built only when a caller reports them (a contact list,
+  // the closest pair): building two strings per visited pair cost more than the AABB tests.
+  std::string link_label(int i) const { return "link:" + links[i].name; }
+  std::string object_label(int k) const { return "object:" + objects[k].name; }
+
+  // Calls f(a, b, label_a, label_b) for every checked pair of FCL objects whose AABBs overlap
+  // (or every pair when `all`); label_a() and label_b() make the pair's names on demand. The
+  // AABB tests are the broad phase, first per link (the union of its pieces), then per piece:
+  // cheap next to GJK and BVH traversal.
   template <typename F>
   bool for_pairs(bool all, F&& f) const {
     const int nl = static_cast<int>(links.size()), no = static_cast<int>(objects.size());
-    auto visit = [&](const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b,
-                     const std::string& na, const std::string& nb) {
-      if (!all && !a.getAABB().overlap(b.getAABB())) return false;
-      return f(a, b, na, nb);
-    };
     for (int i = 0; i < nl; ++i) {
+      const auto& li = links[i];
+      if (li.pieces.empty()) continue;
       for (int j = i + 1; j < nl; ++j) {
-        if (allowed_links.count({i, j})) continue;
-        for (const auto& pa : links[i].pieces)
-          for (const auto& pb : links[j].pieces)
-            if (visit(*pa.fcl, *pb.fcl, "link:" + links[i].name, "link:" + links[j].name)) return true;
+        const auto& lj = links[j];
+        if (lj.pieces.empty() || allowed_links.count({i, j})) continue;
+        if (!all && !li.aabb.overlap(lj.aabb)) continue;
+        for (const auto& pa : li.pieces) {
+          for (const auto& pb : lj.pieces) {
+            if (!all && !pa.fcl->getAABB().overlap(pb.fcl->getAABB())) continue;
+            if (f(*pa.fcl, *pb.fcl, [&] { return link_label(i); }, [&] { return link_label(j); })) return true;
+          }
+        }
       }
       for (int k = 0; k < no; ++k) {
         const auto& o = objects[k];
         if (!o.enabled || o.attached_to == i || allowed_link_object.count({i, k})) continue;
-        for (const auto& p : links[i].pieces)
-          if (visit(*p.fcl, *o.fcl, "link:" + links[i].name, "object:" + o.name)) return true;
+        if (!all && !li.aabb.overlap(o.fcl->getAABB())) continue;
+        for (const auto& p : li.pieces) {
+          if (!all && !p.fcl->getAABB().overlap(o.fcl->getAABB())) continue;
+          if (f(*p.fcl, *o.fcl, [&] { return link_label(i); }, [&] { return object_label(k); })) return true;
+        }
       }
     }
     for (int a = 0; a < no; ++a) {
@@ -186,7 +206,8 @@ struct CollisionWorld::Impl {
         if (oa.attached_to < 0 && ob.attached_to < 0) continue;
         if (oa.attached_to >= 0 && oa.attached_to == ob.attached_to) continue;
         if (allowed_objects.count({a, b})) continue;
-        if (visit(*oa.fcl, *ob.fcl, "object:" + oa.name, "object:" + ob.name)) return true;
+        if (!all && !oa.fcl->getAABB().overlap(ob.fcl->getAABB())) continue;
+        if (f(*oa.fcl, *ob.fcl, [&] { return object_label(a); }, [&] { return object_label(b); })) return true;
       }
     }
     return false;
@@ -264,7 +285,7 @@ void CollisionWorld::set_object_enabled(int id, bool enabled) {
 int CollisionWorld::add_link(const std::string& name, const std::vector<Shape>& shapes) {
   if (name.empty()) throw InvalidInputError("add_link: the name is empty");
   if (impl_->link_index.count(name)) throw InvalidInputError(cat("add_link: '", name, "' exists already"));
-  impl_->links.push_back(Impl::Link{name, {}, Eigen::Isometry3d::Identity()});
+  impl_->links.push_back(Impl::Link{name, {}, Eigen::Isometry3d::Identity(), fcl::AABBd()});
   const int id = static_cast<int>(impl_->links.size()) - 1;
   impl_->link_index[name] = id;
   set_link_shapes(id, shapes);
@@ -344,11 +365,12 @@ bool CollisionWorld::in_collision(std::vector<Contact>* contacts) const {
   fcl::CollisionRequestd request;  // one contact is enough to decide
   bool any = false;
   impl_->for_pairs(false, [&](const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b,
-                              const std::string& na, const std::string& nb) {
+                              auto label_a, auto label_b) {
     fcl::CollisionResultd result;
     if (fcl::collide(&a, &b, request, result) == 0) return false;
     any = true;
     if (!contacts) return true;  // stop at the first contact
+    const std::string na = label_a(), nb = label_b();
     if (contacts->empty() || contacts->back().first != na || contacts->back().second != nb) {
       contacts->push_back(Contact{na, nb});
     }
@@ -362,7 +384,7 @@ DistanceResult CollisionWorld::distance() const {
   best.distance = std::numeric_limits<double>::infinity();
   fcl::DistanceRequestd request(true);  // nearest points
   impl_->for_pairs(true, [&](const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b,
-                             const std::string& na, const std::string& nb) {
+                             auto label_a, auto label_b) {
     fcl::DistanceResultd result;
     fcl::distance(&a, &b, request, result);
     // FCL reports a negative (or zero) distance for overlapping pairs without signed distance;
@@ -370,14 +392,62 @@ DistanceResult CollisionWorld::distance() const {
     const double d = std::max(result.min_distance, 0.0);
     if (d < best.distance) {
       best.distance = d;
-      best.first = na;
-      best.second = nb;
+      best.first = label_a();
+      best.second = label_b();
       best.point_first = result.nearest_points[0];
       best.point_second = result.nearest_points[1];
     }
     return false;
   });
   return best;
+}
+
+namespace {
+
+bool ignored(const std::vector<int>& ignore, int k) {
+  return std::find(ignore.begin(), ignore.end(), k) != ignore.end();
+}
+
+}  // namespace
+
+bool CollisionWorld::shapes_collide(const std::vector<Shape>& shapes, const Eigen::Isometry3d& X_WL,
+                                    const std::vector<int>& ignore) const {
+  check_pose(X_WL, "shapes_collide");
+  for (int k : ignore) impl_->check_object(k, "shapes_collide: ignore");
+  fcl::CollisionRequestd request;
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    const std::string where = cat("shapes_collide: shape ", i);
+    check_pose(shapes[i].X_LS, where);
+    fcl::CollisionObjectd probe(make_geometry(shapes[i], where), X_WL * shapes[i].X_LS);
+    probe.computeAABB();
+    for (int k = 0; k < static_cast<int>(impl_->objects.size()); ++k) {
+      const auto& o = impl_->objects[k];
+      if (!o.enabled || o.attached_to >= 0 || ignored(ignore, k)) continue;
+      if (!probe.getAABB().overlap(o.fcl->getAABB())) continue;
+      fcl::CollisionResultd result;
+      if (fcl::collide(&probe, o.fcl.get(), request, result) > 0) return true;
+    }
+  }
+  return false;
+}
+
+bool CollisionWorld::object_collides_at(int object, const Eigen::Isometry3d& X_WO,
+                                        const std::vector<int>& ignore) const {
+  impl_->check_object(object, "object_collides_at");
+  check_pose(X_WO, "object_collides_at");
+  for (int k : ignore) impl_->check_object(k, "object_collides_at: ignore");
+  // A second FCL object over the same (shared, immutable) geometry: the object itself stays put.
+  fcl::CollisionObjectd probe(impl_->objects[object].geometry, X_WO);
+  probe.computeAABB();
+  fcl::CollisionRequestd request;
+  for (int k = 0; k < static_cast<int>(impl_->objects.size()); ++k) {
+    const auto& o = impl_->objects[k];
+    if (k == object || !o.enabled || o.attached_to >= 0 || ignored(ignore, k)) continue;
+    if (!probe.getAABB().overlap(o.fcl->getAABB())) continue;
+    fcl::CollisionResultd result;
+    if (fcl::collide(&probe, o.fcl.get(), request, result) > 0) return true;
+  }
+  return false;
 }
 
 }  // namespace partgrasp::collision

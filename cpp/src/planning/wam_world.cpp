@@ -151,6 +151,11 @@ void WamWorld::set_hand_object_allowed(int object, bool allowed) {
   world_.set_link_object_allowed(hand_link_, object, allowed);
 }
 
+bool WamWorld::hand_free(const Eigen::Isometry3d& X_WH, const HandJoints& joints,
+                         const std::vector<int>& ignore) const {
+  return !world_.shapes_collide(hand_shapes(joints), X_WH, ignore);
+}
+
 int WamWorld::first_invalid(const Eigen::Ref<const Eigen::MatrixXd>& path, double resolution) {
   if (path.cols() != kWamDof) {
     throw InvalidInputError(detail::cat("path must have ", kWamDof, " columns, got ", path.cols()));

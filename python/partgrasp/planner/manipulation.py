@@ -178,6 +178,11 @@ class PlanResult:
         }
 
 
+# Shortest pregrasp standoff (metres): the pregrasp keeps the open hand off the object, and the
+# approach from it is a straight line checked densely (1 cm: well above FCL's contact tolerance).
+_MIN_STANDOFF = 0.01
+
+
 def _tz(d: float) -> np.ndarray:
     X = np.eye(4)
     X[2, 3] = d
@@ -321,6 +326,7 @@ class _Clock:
             "rrt": 0.0,
             "cartesian": 0.0,
             "goals": 0.0,
+            "screen": 0.0,
             "checks": 0.0,
         }
 
@@ -425,6 +431,92 @@ class _Planner:
             raise _Fail("no_ik" if st == "no_ik" else "no_path", what, f"{st}: {res.message}")
         return np.asarray(res.path)
 
+    # ---- cheap screens (no IK, no arm): necessary conditions of a grasp in this scene
+    def _hit_names(self, world: Any, X: np.ndarray, joints: np.ndarray, ignore: list[int]) -> str:
+        """Names of the scene objects the lone hand at X touches (for failure messages)."""
+        col = world.collision
+        ids = [k for k in range(col.n_objects()) if k not in ignore]
+        hit = [
+            col.object_name(k)
+            for k in ids
+            if not world.hand_free(X, joints, [i for i in ids if i != k] + list(ignore))
+        ]
+        return ", ".join(hit) or "the scene"
+
+    def screen_pick(
+        self, world: Any, X_grasp: np.ndarray, blk: GraspBlockArrays, gi: int, oid: int
+    ) -> float:
+        """Standoff of a collision-free pregrasp for grasp ``gi`` at its object's current pose.
+
+        The lone hand, closed at the grasp, may touch only its object; open at the pregrasp,
+        nothing. A grasp map is computed on the object alone (§IV-B), so in the scene many grasps
+        put the hand through the floor (e.g. end-on under a table's foot): this rejects them in
+        microseconds, before any IK. When the map's pregrasp (the closing simulation's start,
+        ``standoff`` back along -z_H) hits something, shorter standoffs on the same approach line
+        are tried: the simulated approach was free of the object all along it.
+        """
+        t = time.perf_counter()
+        try:
+            j_pre, j_close = blk.joints_pre[gi], blk.joints[gi]
+            if not world.hand_free(X_grasp, j_close, [oid]):
+                raise _Fail(
+                    "no_ik",
+                    "grasp",
+                    "the closed hand at the grasp hits "
+                    + self._hit_names(world, X_grasp, j_close, [oid]),
+                )
+            s0 = float(blk.standoff[gi])
+            for frac in (1.0, 0.66, 0.33):
+                s = max(s0 * frac, _MIN_STANDOFF)
+                if world.hand_free(X_grasp @ _tz(-s), j_pre, []):
+                    return s
+            raise _Fail(
+                "no_ik",
+                "pregrasp",
+                "the open hand at the pregrasp hits "
+                + self._hit_names(world, X_grasp @ _tz(-s0), j_pre, []),
+            )
+        finally:
+            self.clock.add("screen", t)
+
+    def screen_place(
+        self,
+        world: Any,
+        q: np.ndarray,
+        blk: GraspBlockArrays,
+        gi: int,
+        oid: int,
+        goals: list[np.ndarray],
+    ) -> list[np.ndarray]:
+        """The goal poses where grasp ``gi`` can release its object: the lone closed hand at the
+        place pose touches nothing but the held object, and the arm reaches the place pose and the
+        pose ``lift`` above it (IK without collisions: microseconds). Raises when none is left."""
+        t, ik0 = time.perf_counter(), self.clock.phases["ik"]
+        X_OH, j_close = blk.X_OH[gi], blk.joints[gi]
+        hand_hits = []
+        reachable = []
+        for X_goal in goals:
+            Xp = X_goal @ X_OH
+            if not world.hand_free(Xp, j_close, [oid]):
+                hand_hits.append(Xp)
+                continue
+            if len(self.ik(world, Xp, q, collision=False, solutions=1)) and len(
+                self.ik(world, _tz(self.req.lift) @ Xp, q, collision=False, solutions=1)
+            ):
+                reachable.append(X_goal)
+        # The IK calls count as "ik"; "screen" is the hand probes.
+        self.clock.phases["screen"] += time.perf_counter() - t - (self.clock.phases["ik"] - ik0)
+        if reachable:
+            return reachable
+        if len(hand_hits) == len(goals):
+            raise _Fail(
+                "no_ik",
+                "place",
+                "the closed hand at every place pose hits "
+                + self._hit_names(world, hand_hits[0], j_close, [oid]),
+            )
+        raise _Fail("no_ik", "place", "no IK solution at any place pose")
+
     # ---- one grasp of one action
     def try_grasp(
         self,
@@ -442,37 +534,43 @@ class _Planner:
         X_WO = poses[name]
         X_OH = blk.X_OH[gi]
         X_grasp = X_WO @ X_OH
-        X_pre = X_grasp @ _tz(-float(blk.standoff[gi]))
         j_pre, j_close = blk.joints_pre[gi], blk.joints[gi]
-        # Place poses first: IK without collisions is microseconds and prunes most grasps.
-        reachable = []
-        for X_goal in goals:
-            Xp = X_goal @ X_OH
-            if len(self.ik(world, Xp, q, collision=False, solutions=1)) and len(
-                self.ik(world, _tz(self.req.lift) @ Xp, q, collision=False, solutions=1)
-            ):
-                reachable.append(X_goal)
-        if not reachable:
-            raise _Fail("no_ik", "place", "no IK solution at any place pose")
+        # Cheap screens first: the lone hand at the grasp, pregrasp and place poses against the
+        # scene, IK without collisions at the place poses; only then collision-aware IK and RRT.
+        standoff = self.screen_pick(world, X_grasp, blk, gi, oid)
+        X_pre = X_grasp @ _tz(-standoff)
+        reachable = self.screen_place(world, q, blk, gi, oid, goals)
         world.set_hand_joints(j_pre)
         # The pregrasp and the way to it keep the hand off the target; from the approach on the
         # hand may touch it (the fingers close on it).
         q_pres = self.ik(world, X_pre, q)
         if not len(q_pres):
             raise _Fail("no_ik", "pregrasp", "no collision-free IK solution at the pregrasp")
-        approach = None
-        world.set_hand_object_allowed(oid, True)
+        # Each IK solution of the pregrasp (closest to the current configuration first) whose
+        # straight approach is free is a candidate goal for the RRT: an arm posture that the
+        # search cannot reach in its time may have a sibling it reaches at once.
+        approach = to_pre = None
         last = _Fail("no_path", "approach", "no approach")
         for q_pre in q_pres:
+            world.set_hand_object_allowed(oid, True)
             try:
-                approach = self.line(world, q_pre, X_grasp, "approach")
-                break
+                cand = self.line(world, q_pre, X_grasp, "approach")
             except _Fail as f:
                 last = f
-        world.set_hand_object_allowed(oid, False)
-        if approach is None:
+                continue
+            finally:
+                world.set_hand_object_allowed(oid, False)
+            try:
+                to_pre = self.rrt(world, q, cand[0], "move_to_pregrasp")
+            except _Fail as f:
+                if f.status == "timeout":
+                    raise
+                last = f
+                continue
+            approach = cand
+            break
+        if approach is None or to_pre is None:
             raise last
-        to_pre = self.rrt(world, q, approach[0], "move_to_pregrasp")
         world.set_hand_object_allowed(oid, True)
         segs = [
             Segment("move_to_pregrasp", to_pre, j_pre.copy()),
@@ -566,7 +664,20 @@ class _Planner:
             ]
         t = time.perf_counter()
         goals = goal_poses(self.scene, action, poses, self.req.yaws, self.req.place_clearance)
+        # A goal pose where the object would overlap a neighbour (or an obstacle) is no goal,
+        # whatever the grasp.
+        free_goals = [G for G in goals if not col.object_collides_at(oid, G)]
         self.clock.add("goals", t)
+        if not free_goals:
+            return None, [
+                {
+                    "label": action.label,
+                    "status": "infeasible",
+                    "primitive": "goal",
+                    "message": f"every goal pose of {obj.name} overlaps another object",
+                }
+            ]
+        goals = free_goals
         failures: list[dict[str, Any]] = []
         attempts = 0
         for part in exact + equiv:

@@ -10,6 +10,8 @@ A scene file is TOML::
     name = "table"
     builtin = "table"               # a partgrasp.objects builder (ground-truth parts) ...
     seed = 0
+    params = { height = 0.30 }      # optional: the builder's size parameters
+    scale = 1.0                     # optional: uniform scale of the built mesh
     # mesh = "table.off"            # ... or a mesh file with `parts` = per-face labels file
     position = [0.55, 0.25, 0.0]    # object frame origin (the builders put z = 0 on the floor)
     yaw = 0.0                       # degrees about +z
@@ -185,7 +187,11 @@ def _check_keys(d: Mapping[str, Any], allowed: set[str], where: str) -> None:
 
 
 def _load_object(d: Mapping[str, Any], where: str, base_dir: Path) -> SceneObject:
-    _check_keys(d, {"name", "builtin", "seed", "mesh", "parts", "tags", "position", "yaw"}, where)
+    _check_keys(
+        d,
+        {"name", "builtin", "seed", "params", "scale", "mesh", "parts", "tags", "position", "yaw"},
+        where,
+    )
     name = d.get("name")
     if not isinstance(name, str) or not name:
         raise InvalidInputError(f"{where}: 'name' must be a non-empty string")
@@ -198,18 +204,27 @@ def _load_object(d: Mapping[str, Any], where: str, base_dir: Path) -> SceneObjec
         seed = d.get("seed", 0)
         if not isinstance(seed, int):
             raise InvalidInputError(f"{where}: 'seed' must be an integer")
+        params = d.get("params", {})
+        if not isinstance(params, Mapping) or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in params.values()
+        ):
+            raise InvalidInputError(f"{where}: 'params' must be a table of numbers")
+        scale = _number(d, "scale", where, 1.0)
+        if not scale > 0:
+            raise InvalidInputError(f"{where}: 'scale' must be positive, got {scale}")
         try:
-            b = make_object(str(d["builtin"]), seed=seed)
+            b = make_object(str(d["builtin"]), seed=seed, **{str(k): float(v) for k, v in params.items()})
         except (ValueError, TypeError) as exc:
             raise InvalidInputError(f"{where}: builtin {d['builtin']!r}: {exc}") from None
+        query = "".join(f"&{k}={v}" for k, v in sorted(params.items()))
         return SceneObject(
             name,
-            b.vertices,
+            np.asarray(b.vertices) * scale,
             b.faces,
             b.face_parts,
             tuple(b.part_tags),
             X,
-            f"builtin:{d['builtin']}?seed={seed}",
+            f"builtin:{d['builtin']}?seed={seed}{query}" + (f" (x{scale:g})" if scale != 1 else ""),
         )
     from partgrasp.mesh import load_mesh
 

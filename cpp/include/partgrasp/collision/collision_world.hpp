@@ -100,6 +100,17 @@ class CollisionWorld {
   /// Minimum distance over the checked pairs (robot and attached objects vs the rest).
   DistanceResult distance() const;
 
+  // ---- probes: where something would collide, without moving anything
+  /// True when `shapes`, posed at X_WL * X_LS, intersect an enabled object that is attached to no
+  /// link and is not listed in `ignore`. Links are not involved: the planner asks this of the
+  /// hand at a grasp or place pose before any IK exists (a cheap screen of a grasp).
+  bool shapes_collide(const std::vector<Shape>& shapes, const Eigen::Isometry3d& X_WL,
+                      const std::vector<int>& ignore = {}) const;
+  /// True when `object`'s geometry, placed at X_WO, intersects another enabled, unattached
+  /// object not listed in `ignore` (e.g. a goal pose that overlaps a neighbour).
+  bool object_collides_at(int object, const Eigen::Isometry3d& X_WO,
+                          const std::vector<int>& ignore = {}) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

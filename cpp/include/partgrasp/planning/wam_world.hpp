@@ -66,6 +66,12 @@ class WamWorld {
   /// Allow or forbid contact between the hand (not the arm) and `object` (a grasp's target).
   void set_hand_object_allowed(int object, bool allowed);
 
+  /// The hand alone at X_WH with `joints`, no arm: true when it touches no enabled, unattached
+  /// scene object outside `ignore` (the floor counts). A necessary condition for any arm
+  /// configuration that puts the hand there, thousands of times cheaper than a collision-free IK.
+  bool hand_free(const Eigen::Isometry3d& X_WH, const HandJoints& joints,
+                 const std::vector<int>& ignore = {}) const;
+
   /// Checks the straight joint-space segments of `path` (k, 7) so that no joint moves more than
   /// `resolution` radians between checked states. Returns the index of the first invalid
   /// segment's start (or of the invalid waypoint), -1 when the whole path is valid.
