@@ -220,8 +220,17 @@ MotionResult plan_motion(WamWorld& world, const MotionRequest& req) {
   result.raw_waypoints = static_cast<int>(path.getStateCount());
   const auto t1 = Clock::now();
   if (req.simplify_time > 0) {
+    // Only the vertex-removing steps of OMPL's simplify() (reduceVertices, collapseCloseVertices:
+    // the same in OMPL 1.5 and 1.6), repeated while they change the path and time remains.
+    // simplify(path, t) runs at least one full round whatever t, B-spline smoothing included,
+    // whose subdivided motions are each checked densely: 0.8-1.8 s per path in experiment 1,
+    // for paths RRTConnect had already made of 3-5 waypoints.
     SeededSimplifier simplifier(si, seed + 2);
-    simplifier.simplify(path, req.simplify_time);
+    while (path.getStateCount() > 2 && since(t1) < req.simplify_time) {
+      const bool reduced = simplifier.reduceVertices(path);
+      const bool collapsed = simplifier.collapseCloseVertices(path);
+      if (!reduced && !collapsed) break;
+    }
   }
   result.seconds_simplify = since(t1);
   result.path = to_matrix(path);

@@ -12,6 +12,12 @@ The compiled pieces (WAM kinematics, IK, the FCL collision world, RRTConnect) ar
 
 from __future__ import annotations
 
+from partgrasp.planner.experiment_plan import (
+    ExperimentPlan,
+    GraspMapSource,
+    plan_experiment,
+    scene_grasp_maps,
+)
 from partgrasp.planner.experiments import (
     StandInGraspMap,
     experiment1,
@@ -40,9 +46,11 @@ from partgrasp.planner.tpg import TaskGraph, as_task_graph, load_tpg
 
 __all__ = [
     "STATUSES",
+    "ExperimentPlan",
     "Goal",
     "GraspBlock",
     "GraspBlockArrays",
+    "GraspMapSource",
     "ObjectGraspMap",
     "Obstacle",
     "PlanRequest",
@@ -60,9 +68,11 @@ __all__ = [
     "goal_poses",
     "load_scene",
     "load_tpg",
+    "plan_experiment",
     "plan_task",
     "recheck",
     "scene_from_dict",
+    "scene_grasp_maps",
     "stand_in_block",
     "stand_in_grasp_maps",
 ]
