@@ -7,7 +7,13 @@ Runs, each with its own seed (stand-in grasp maps and planner):
 * ``experiment1_obstacles``: the same with the static obstacles of the paper's Fig. 6;
 * ``no_leg_grasps``: the table's leg blocks removed: the failure the paper reports for the
   bounding-box baseline at 90 grasps per object (no grasp on a leg) and how fast it is reported;
-* micro: collision-free IK of one pregrasp, and RRTConnect around a wall.
+* micro: collision-free IK of one pregrasp, and RRTConnect around a wall;
+* ``table1``: the paper's Table I through the planner with REAL grasp maps
+  (partgrasp.graspmap on the scene's objects, ground-truth parts): part-based (20 grasps per part)
+  and the OpenRAVE-style baseline at 90 and 270 grasps per object, without and with the Fig. 6
+  obstacles; per row the status, the failing action and why, seconds per phase (grasp maps,
+  planning and its phases). Maps are cached in ``--cache`` (default ``.bench-cache/graspmaps``),
+  so a second run times the planner alone.
 
 Reported per scenario: status of every run, median / max total seconds (wall) and process CPU
 seconds (the planner is single-threaded: its time on one core, whatever else the machine runs),
@@ -15,6 +21,7 @@ per-phase seconds of the median run, attempts per action. The target is under 2 
 core.
 
     python benchmarks/bench_planning.py [--runs 5] [--seed 0] [--scenarios ...]
+    python benchmarks/bench_planning.py --scenarios table1 --runs 3 --cache DIR
 
 Stand-in grasp blocks (partgrasp.planner.stand_in_block) are used: the hand area's force-closure
 grasp maps are not in this branch yet. Timings on a shared machine are noisy; the load average is
@@ -33,7 +40,14 @@ import time
 
 import numpy as np
 from partgrasp import _core
-from partgrasp.planner import PlanRequest, experiment1, plan_task, stand_in_grasp_maps
+from partgrasp.planner import (
+    GraspMapSource,
+    PlanRequest,
+    experiment1,
+    plan_experiment,
+    plan_task,
+    stand_in_grasp_maps,
+)
 
 
 def _plan_runs(
@@ -99,6 +113,54 @@ def _plan_runs(
     }
 
 
+def _table1(runs: int, seed: int, cache: str) -> list[dict]:
+    """Part-based vs baseline 90 / 270 grasp maps through the planner (paper Table I)."""
+    rows = []
+    sources = [
+        GraspMapSource("part_based", per_part=20, seed=seed),
+        GraspMapSource("baseline", cap=90, seed=seed),
+        GraspMapSource("baseline", cap=270, seed=seed),
+    ]
+    for obstacles in (False, True):
+        for src in sources:
+            scene, tpg = experiment1(obstacles=obstacles)
+            out = []
+            for r in range(runs):
+                cpu0 = time.process_time()
+                row = plan_experiment(
+                    scene, tpg, src, PlanRequest(time_limit=60.0, seed=seed + r), cache_dir=cache
+                )
+                d = row.to_dict()
+                # Process CPU seconds of grasp maps (unless cached) and planning.
+                d["cpu_s"] = time.process_time() - cpu0
+                d["seed"] = seed + r
+                out.append(d)
+            plan_s = [o["timings"]["planning"] for o in out]
+            rows.append(
+                {
+                    "scenario": "table1",
+                    "obstacles": obstacles,
+                    "grasp_maps": src.describe(),
+                    "statuses": [o["status"] for o in out],
+                    "success_rate": sum(o["status"] == "success" for o in out) / runs,
+                    "median_planning_s": statistics.median(plan_s),
+                    "max_planning_s": max(plan_s),
+                    "failed_action": out[-1]["failed_action"],
+                    "reason": out[-1]["reason"],
+                    "runs": out,
+                }
+            )
+            print(
+                f"table1 obstacles={obstacles} {src.describe()}: {rows[-1]['statuses']} "
+                f"median {rows[-1]['median_planning_s']:.2f} s"
+                + (f" failed {rows[-1]['failed_action']}: {rows[-1]['reason']}"
+                   if rows[-1]["failed_action"] else ""),
+                file=sys.stderr,
+                flush=True,
+            )
+    return rows
+
+
 def _micro(seed: int) -> dict:
     pl = _core.planning
     world = pl.WamWorld()
@@ -144,6 +206,7 @@ def main(argv: list[str] | None = None) -> int:
         nargs="*",
         default=["experiment1", "experiment1_obstacles", "no_leg_grasps", "micro"],
     )
+    ap.add_argument("--cache", default=".bench-cache/graspmaps", help="grasp-map cache (table1)")
     args = ap.parse_args(argv)
     report: dict = {
         "machine": platform.machine(),
@@ -161,6 +224,8 @@ def main(argv: list[str] | None = None) -> int:
             results.append(_plan_runs(s, args.runs, args.seed, obstacles=True))
         elif s == "no_leg_grasps":
             results.append(_plan_runs(s, max(1, args.runs // 2), args.seed, no_legs=True))
+        elif s == "table1":
+            results += _table1(args.runs, args.seed, args.cache)
         elif s == "micro":
             results.append({"scenario": "micro", **_micro(args.seed)})
         else:

@@ -103,3 +103,26 @@ TEST(CollisionWorld, BadInputThrowsNamedErrors) {
   w.add_box("d", {0.1, 0.1, 0.1}, Eigen::Isometry3d::Identity());
   EXPECT_THROW(w.add_box("d", {0.1, 0.1, 0.1}, Eigen::Isometry3d::Identity()), InvalidInputError);
 }
+
+TEST(CollisionWorld, ProbesTestShapesAndObjectPosesWithoutMovingAnything) {
+  CollisionWorld w;
+  const int box = w.add_box("box", {0.2, 0.2, 0.2}, at(1.0, 0, 0));
+  auto cube = partgrasp::test::cube();  // unit cube [0, 1]^3
+  const int mesh = w.add_mesh("cube", cube.v, cube.f, at(0, 2.0, 0));
+  const std::vector<Shape> ball{Shape::sphere(0.1, Eigen::Vector3d::Zero())};
+  EXPECT_FALSE(w.shapes_collide(ball, at(0.5, 0, 0)));
+  EXPECT_TRUE(w.shapes_collide(ball, at(0.85, 0, 0)));
+  EXPECT_FALSE(w.shapes_collide(ball, at(0.85, 0, 0), {box}));  // ignored
+  EXPECT_TRUE(w.shapes_collide(ball, at(0.05, 2.05, 0.05)));  // through the mesh cube's corner
+  // The cube moved onto the box collides there; its own pose is unchanged.
+  // (FCL's meshes are surfaces: the cube's face x = 1 must cut the box.)
+  EXPECT_TRUE(w.object_collides_at(mesh, at(1.0, -0.5, -0.5)));
+  EXPECT_FALSE(w.object_collides_at(mesh, at(1.0, -0.5, -0.5), {box}));
+  EXPECT_FALSE(w.object_collides_at(mesh, at(3.0, 3.0, 0)));
+  EXPECT_TRUE(w.object_pose(mesh).isApprox(at(0, 2.0, 0)));
+  // Disabled objects take part in no probe; bad ids are errors, not crashes.
+  w.set_object_enabled(box, false);
+  EXPECT_FALSE(w.shapes_collide(ball, at(0.85, 0, 0)));
+  EXPECT_THROW(w.shapes_collide(ball, at(0, 0, 0), {7}), InvalidInputError);
+  EXPECT_THROW(w.object_collides_at(9, at(0, 0, 0)), InvalidInputError);
+}

@@ -298,3 +298,116 @@ def test_same_seed_same_plan_and_time_limit_gives_timeout():
     short = plan_task(scene, tpg, maps, PlanRequest(time_limit=0.01))
     assert short.status == "timeout"
     assert any(f["status"] == "timeout" for f in short.failures)
+
+
+def _lift(dz: float) -> np.ndarray:
+    X = np.eye(4)
+    X[2, 3] = dz
+    return X
+
+
+def test_hand_free_probes_the_lone_hand_against_the_scene():
+    from partgrasp import _core
+
+    scene, _ = experiment1()
+    world = scene.build_world()
+    col = world.collision
+    table = col.object_id("table")
+    hand = np.asarray(_core.planning.open_hand())
+    X = np.eye(4)
+    X[:3, 3] = [0.0, -0.8, 0.4]  # in the air, away from everything
+    assert world.hand_free(X, hand)
+    X[2, 3] = -0.02  # the hand's body reaches through the floor plane
+    assert not world.hand_free(X, hand)
+    X[:3, 3] = scene.objects["table"].X_WO[:3, 3] + [0.0, 0.0, 0.28]  # through the table top
+    assert not world.hand_free(X, hand)
+    assert world.hand_free(X, hand, [table])
+    # The table where it stands touches only the floor; upside down over the chair (its top
+    # 5 mm above the floor) it cuts the chair's legs.
+    floor = col.object_id("floor")
+    assert col.object_collides_at(table, scene.objects["table"].X_WO)
+    assert not col.object_collides_at(table, scene.objects["table"].X_WO, [floor])
+    height = float(scene.objects["table"].vertices[:, 2].max())
+    over = scene.objects["chair"].X_WO @ _lift(height + 0.005) @ np.diag([1.0, -1, -1, 1])
+    assert col.object_collides_at(table, over)
+    assert not col.object_collides_at(table, over, [col.object_id("chair")])
+
+
+def test_grasps_under_the_floor_are_screened_out_before_any_search():
+    # Every leg grasp moved 5 cm down: the closed hand meets the floor at the pick; the planner
+    # says so for every grasp, without one IK with collisions or one RRT query.
+    scene, tpg = experiment1()
+    maps = stand_in_grasp_maps(scene, per_part=5)
+    legs = scene.objects["table"].parts_tagged("leg")
+    original = maps["table"]
+
+    class Sunk:
+        def block(self, part):
+            b = original.block(part)
+            X = b.X_OH.copy()
+            X[:, 2, 3] = -0.03  # object frame: z = 0 is the floor
+            return type(b)(X, b.standoff, b.joints_pre, b.joints, b.epsilon, b.volume, b.part)
+
+    maps["table"] = Sunk()
+    only_a1 = TaskGraph((tpg.action("A1"),))
+    res = plan_task(scene, only_a1, maps, PlanRequest(time_limit=20.0))
+    assert res.status == "no_ik"
+    assert len(res.failures) == 5 * len(legs)
+    assert all("hits floor" in f["message"] for f in res.failures), res.failures[:2]
+    assert res.timings["rrt"] == 0.0
+
+
+def test_plan_experiment_reports_the_failing_action_and_why():
+    from partgrasp.planner import GraspMapSource, plan_experiment
+
+    scene, tpg = experiment1()
+    maps = stand_in_grasp_maps(scene, per_part=20)
+    ok = plan_experiment(scene, tpg, GraspMapSource(), PlanRequest(seed=0), maps=maps)
+    assert ok.status == "success" and ok.failed_action is None
+    d = ok.to_dict()
+    assert d["dense_check_ok"]
+    assert {"grasp_maps", "planning", "planning.rrt", "planning.ik"} <= set(d["timings"])
+    assert d["steps"]["A1"]["part_tag"] == "leg"
+
+    original = maps["table"]
+
+    class NoLegs:
+        def block(self, part):
+            if part == "leg" or scene.objects["table"].part_tags[part] == "leg":
+                raise KeyError(part)
+            return original.block(part)
+
+    maps["table"] = NoLegs()
+    bad = plan_experiment(scene, tpg, GraspMapSource("baseline", cap=90), maps=maps)
+    assert bad.status == "infeasible"
+    assert bad.failed_action == "A1"
+    assert "no grasps on table part" in bad.reason and "(leg)" in bad.reason
+    assert bad.to_dict()["grasp_maps"] == "baseline, 90 grasps per object"
+    with pytest.raises(InvalidInputError, match="kind"):
+        GraspMapSource("random")
+
+
+@pytest.mark.slow
+def test_experiment1_with_real_part_based_grasp_maps(tmp_path):
+    # Algorithm 1's maps (20 grasps per part at most) on the scene's objects; the table is
+    # grasped by a leg and turned over, the cup by its handle onto it, the chair by its back.
+    from partgrasp.planner import GraspMapSource, plan_experiment
+
+    scene, tpg = experiment1()
+    row = plan_experiment(
+        scene, tpg, GraspMapSource("part_based", per_part=20), PlanRequest(seed=0),
+        cache_dir=tmp_path,
+    )
+    res = row.result
+    assert res.status == "success", (row.reason, res.failures[-3:])
+    by = {s.label: s for s in res.steps}
+    assert (by["A1"].part_tag, by["B1"].part_tag, by["C1"].part_tag) == ("leg", "handle", "back")
+    assert by["A1"].X_WO_goal[2, 2] == pytest.approx(-1.0, abs=1e-6)
+    assert res.dense_check_ok
+    assert recheck(scene, res, 0.0025)
+    assert all(m["grasps_on_parts_of_interest"] <= 80 for m in row.maps.values())
+    # The cache gives the same maps back.
+    again = plan_experiment(scene, tpg, GraspMapSource("part_based"), PlanRequest(seed=0),
+                            cache_dir=tmp_path)
+    assert all(m["cached"] for m in again.maps.values())
+    assert again.status == "success"

@@ -134,6 +134,7 @@ class ExperimentPlan:
             "steps": {s.label: {"part": s.part, "part_tag": s.part_tag, "grasp": s.grasp_index,
                                 "attempts": s.attempts, "seconds": s.seconds} for s in r.steps},
             "failed_attempts": len(r.failures),
+            "failures_by_sequence": _failures_by_sequence(r),
             "maps": self.maps,
             "timings": dict(self.timings),
         }
@@ -240,22 +241,42 @@ def scene_grasp_maps(
     return maps, info
 
 
-def _failure(result: PlanResult) -> tuple[str | None, str | None]:
-    """The action that failed in the last sequence tried, and its most telling reason."""
-    if result.success or not result.failures:
-        return None, None
-    last_seq = max(f.get("sequence", 0) for f in result.failures)
-    fails = [f for f in result.failures if f.get("sequence", 0) == last_seq]
-    label = fails[-1]["label"]
-    mine = [f for f in fails if f["label"] == label]
-    # Reasons by how often they occur over the action's attempts, the commonest first.
+def _reason(fails: list[dict[str, Any]]) -> str:
+    """The reasons of an action's failed attempts, the commonest first, with their counts."""
     counts: dict[str, int] = {}
-    for f in mine:
+    for f in fails:
         key = f"{f['status']} at {f['primitive']}: {f['message']}"
         counts[key] = counts.get(key, 0) + 1
-    parts = sorted(counts.items(), key=lambda kv: -kv[1])
-    reason = "; ".join(f"{msg} ({n}x)" for msg, n in parts[:3])
-    return str(label), reason
+    ranked = sorted(counts.items(), key=lambda kv: -kv[1])
+    return "; ".join(f"{msg} ({n}x)" for msg, n in ranked[:3])
+
+
+def _failures_by_sequence(result: PlanResult) -> list[dict[str, Any]]:
+    """Per sequence tried without success: the action that failed there and why."""
+    out = []
+    for k in sorted({f.get("sequence", 0) for f in result.failures}):
+        fails = [f for f in result.failures if f.get("sequence", 0) == k]
+        label = fails[-1]["label"]
+        out.append(
+            {
+                "sequence": k,
+                "action": str(label),
+                "reason": _reason([f for f in fails if f["label"] == label]),
+            }
+        )
+    if result.success:
+        out = [o for o in out if o["sequence"] != result.sequences_tried]
+    return out
+
+
+def _failure(result: PlanResult) -> tuple[str | None, str | None]:
+    """The action that failed in most sequences (the first such on ties), and its reason."""
+    if result.success or not result.failures:
+        return None, None
+    per = _failures_by_sequence(result)
+    labels = [p["action"] for p in per]
+    label = max(labels, key=lambda x: (labels.count(x), -labels.index(x)))
+    return label, next(p["reason"] for p in per if p["action"] == label)
 
 
 def plan_experiment(
