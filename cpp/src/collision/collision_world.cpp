@@ -13,7 +13,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <unordered_map>
 #include <utility>
@@ -71,6 +73,59 @@ void check_pose(const Eigen::Isometry3d& X, const std::string& where) {
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
     throw InvalidInputError(cat(where, ": rotation part is not a rotation matrix"));
   }
+}
+
+// Building a mesh's BVHModel<OBBRSS> (an OBB and an RSS fitted to every node) costs 0.15-0.3 s
+// for the 9k-triangle procedural objects, a third of a whole experiment-1 plan; the planner, its
+// benchmark and the experiment runner build worlds of the same meshes again and again (one per
+// plan, per Table I row). Built models are immutable and FCL shares them between collision
+// objects, so the last few are kept, keyed by their exact vertex and face arrays (compared in
+// full on a hash hit).
+struct CachedMesh {
+  std::vector<fcl::Vector3d> points;
+  std::vector<fcl::Triangle> tris;
+  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
+};
+constexpr std::size_t kMeshCacheSize = 8;
+
+bool same_mesh(const CachedMesh& c, const std::vector<fcl::Vector3d>& points,
+               const std::vector<fcl::Triangle>& tris) {
+  if (c.points.size() != points.size() || c.tris.size() != tris.size()) return false;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (c.points[i] != points[i]) return false;
+  }
+  for (std::size_t i = 0; i < tris.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (c.tris[i][k] != tris[i][k]) return false;
+    }
+  }
+  return true;
+}
+
+std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> mesh_model(std::vector<fcl::Vector3d> points,
+                                                        std::vector<fcl::Triangle> tris) {
+  static std::mutex mutex;
+  static std::deque<CachedMesh> cache;  // most recently used first
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (auto it = cache.begin(); it != cache.end(); ++it) {
+      if (same_mesh(*it, points, tris)) {
+        CachedMesh hit = std::move(*it);
+        cache.erase(it);
+        cache.push_front(std::move(hit));
+        return cache.front().model;
+      }
+    }
+  }
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  model->beginModel(static_cast<int>(tris.size()), static_cast<int>(points.size()));
+  model->addSubModel(points, tris);
+  model->endModel();
+  model->computeLocalAABB();
+  std::lock_guard<std::mutex> lock(mutex);
+  cache.push_front(CachedMesh{std::move(points), std::move(tris), model});
+  if (cache.size() > kMeshCacheSize) cache.pop_back();
+  return model;
 }
 
 }  // namespace
@@ -238,12 +293,7 @@ int CollisionWorld::add_mesh(const std::string& name, const VertexRef& V, const 
     }
     tris[f] = fcl::Triangle(F(f, 0), F(f, 1), F(f, 2));
   }
-  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  model->beginModel(static_cast<int>(tris.size()), static_cast<int>(points.size()));
-  model->addSubModel(points, tris);
-  model->endModel();
-  model->computeLocalAABB();
-  return impl_->add_object(name, model, X_WO);
+  return impl_->add_object(name, mesh_model(std::move(points), std::move(tris)), X_WO);
 }
 
 int CollisionWorld::add_box(const std::string& name, const Eigen::Vector3d& size,
