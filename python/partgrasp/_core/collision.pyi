@@ -150,6 +150,10 @@ class CollisionWorld:
         ...
     def n_objects(self) -> int:
         ...
+    def object_collides_at(self, object: typing.SupportsInt | typing.SupportsIndex, X_WO: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], ignore: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> bool:
+        """
+        Would the object at X_WO hit another enabled, unattached object outside `ignore`?
+        """
     def object_id(self, name: str) -> int:
         ...
     def object_name(self, id: typing.SupportsInt | typing.SupportsIndex) -> str:
@@ -170,3 +174,7 @@ class CollisionWorld:
         ...
     def set_object_pose(self, id: typing.SupportsInt | typing.SupportsIndex, X_WO: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"]) -> None:
         ...
+    def shapes_collide(self, shapes: collections.abc.Sequence[Shape], X_WL: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], ignore: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> bool:
+        """
+        Would `shapes` at X_WL hit an enabled, unattached object outside `ignore`? (no links)
+        """

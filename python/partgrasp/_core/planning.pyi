@@ -2,6 +2,7 @@
 WAM kinematics, IK, RRTConnect motion planning.
 """
 from __future__ import annotations
+import collections.abc
 import numpy
 import numpy.typing
 import partgrasp._core.collision
@@ -209,6 +210,10 @@ class WamWorld:
     def first_invalid(self, path: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], resolution: typing.SupportsFloat | typing.SupportsIndex) -> int:
         """
         Index of the first invalid segment of a (k, 7) path, -1 when all are valid.
+        """
+    def hand_free(self, X_WH: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"], joints: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], ignore: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> bool:
+        """
+        The hand alone (no arm) at X_WH with these joints touches no scene object outside `ignore`.
         """
     def is_valid(self, q: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]) -> bool:
         """
