@@ -417,7 +417,10 @@ class _Planner:
         self.clock.add("rrt", t)
         if not res.success():
             st = _status_name(res.status)
-            raise _Fail("timeout" if st == "timeout" else "no_path", what, f"{st}: {res.message}")
+            # One query's own time limit (rrt_time) running out is this attempt's "no path";
+            # only the whole search's limit makes the plan a timeout.
+            over = self.clock.left() <= 0
+            raise _Fail("timeout" if over else "no_path", what, f"{st}: {res.message}")
         return np.asarray(res.path)
 
     def line(self, world: Any, q0: np.ndarray, X_goal: np.ndarray, what: str) -> np.ndarray:
@@ -633,15 +636,60 @@ class _Planner:
                 world.set_configuration(q_p)
                 X_final = np.asarray(col.object_pose(oid))
                 world.detach(oid)
-                world.set_hand_joints(j_pre)
-                segs.append(Segment("open", place[-1:], j_close.copy(), None, j_pre.copy()))
-                X_back = np.asarray(world.arm.fk(q_p)) @ _tz(-float(blk.standoff[gi]))
-                retreat = self.line(world, q_p, X_back, "retreat")
-                world.set_hand_object_allowed(oid, False)
-                if not world.is_valid(retreat[-1]):
-                    raise _Fail("no_path", "retreat", "the hand still touches the placed object")
-                segs.append(Segment("retreat", retreat, j_pre.copy()))
+                opened, retreat = self.release(world, q_p, oid, blk, gi)
+                segs.append(Segment("open", place[-1:], j_close.copy(), None, opened.copy()))
+                segs.append(Segment("retreat", retreat, opened.copy()))
                 return segs, X_final, retreat[-1]
+        raise last
+
+    def release(
+        self, world: Any, q_p: np.ndarray, oid: int, blk: GraspBlockArrays, gi: int
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Open the hand at the place pose and back it out along -z_H by the standoff.
+
+        The grasp's own pregrasp opening comes first; where its fingers, stretched out, would
+        meet the support (a leg held near the floor after a turn, the pregrasp fingers of an
+        end-on grasp), the fingers open less: to upright (π/2, parallel to the retreat) or
+        0.3 rad off the closed angles, never more closed than the grasp itself (the closing
+        stopped at the contacts, so every angle between the two is free of the object).
+        """
+        j_pre, j_close = blk.joints_pre[gi], blk.joints[gi]
+        upright = np.minimum(np.full(3, np.pi / 2), j_close[1:] - 0.15)
+        choices = [
+            j_pre,
+            np.concatenate([j_close[:1], np.maximum(upright, j_pre[1:])]),
+            np.concatenate([j_close[:1], np.maximum(j_close[1:] - 0.3, j_pre[1:])]),
+        ]
+        last = _Fail("no_path", "open", "the opened hand hits the scene")
+        X_p = np.asarray(world.arm.fk(q_p))
+        # Back out along -z_H; when that leads down (an approach that pointed down at the pick
+        # points up after a turn), level: the wrist of a hand placed low meets the floor.
+        back = -X_p[:3, 2]
+        dirs = [back]
+        if back[2] < -0.05 and np.linalg.norm(back[:2]) > 0.3:
+            dirs.append(np.array([back[0], back[1], 0.0]) / np.linalg.norm(back[:2]))
+        dist = max(float(blk.standoff[gi]), 0.05)
+        for opened in choices:
+            world.set_hand_joints(opened)
+            world.set_hand_object_allowed(oid, True)
+            if not world.is_valid(q_p):
+                world.set_hand_object_allowed(oid, False)
+                continue
+            for d in dirs:
+                X_back = X_p.copy()
+                X_back[:3, 3] += dist * d
+                world.set_hand_object_allowed(oid, True)
+                try:
+                    retreat = self.line(world, q_p, X_back, "retreat")
+                except _Fail as f:
+                    last = f
+                    continue
+                finally:
+                    world.set_hand_object_allowed(oid, False)
+                if not world.is_valid(retreat[-1]):
+                    last = _Fail("no_path", "retreat", "the hand still touches the placed object")
+                    continue
+                return np.asarray(opened, dtype=np.float64), retreat
         raise last
 
     def plan_action(
