@@ -40,6 +40,8 @@ add_subdirectory(src/physics)
 # each its own static library so a change there rebuilds only that area.
 add_subdirectory(src/grasp)
 add_subdirectory(src/hand)
+# Algorithm 1's trial loop (grasp maps), over hand and grasp.
+add_subdirectory(src/graspmap)
 
 # PATH graph matching and the linear assignment solver: Eigen only, its own small library so that
 # iterating on it rebuilds neither CGAL unit (cmake --build build/venv --target partgrasp_matching).

@@ -18,9 +18,10 @@ pybind11_add_module(_core MODULE
   bind_matching.cpp
   bind_grasp.cpp
   bind_hand.cpp
+  bind_graspmap.cpp
   bind_collision.cpp
   bind_planning.cpp
 )
 target_link_libraries(_core PRIVATE partgrasp::core partgrasp::physics partgrasp::matching partgrasp::grasp
-                                    partgrasp::hand partgrasp::planning)
+                                    partgrasp::hand partgrasp::graspmap partgrasp::planning)
 install(TARGETS _core LIBRARY DESTINATION partgrasp COMPONENT python)

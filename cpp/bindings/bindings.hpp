@@ -19,5 +19,6 @@ void bind_collision(py::module_ m);  // by value, like bind_geodesic
 void bind_planning(py::module_ m);   // by value; after collision (WamWorld exposes its world)
 void bind_grasp(py::module_ m);  // by value, like bind_geodesic
 void bind_hand(py::module_ m);  // by value; uses grasp's Quality, so bound after it
+void bind_graspmap(py::module_ m);  // by value; uses hand's GraspSimulator and ClosingResult
 
 }  // namespace partgrasp::bindings

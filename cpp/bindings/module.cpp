@@ -19,6 +19,7 @@ PYBIND11_MODULE(_core, m) {
   partgrasp::bindings::bind_matching(m.def_submodule("matching", "PATH graph matching and linear assignment."));
   partgrasp::bindings::bind_grasp(m.def_submodule("grasp", "Wrench-space grasp quality (force closure, ε, volume)."));
   partgrasp::bindings::bind_hand(m.def_submodule("hand", "BarrettHand kinematics and closing on Bullet."));
+  partgrasp::bindings::bind_graspmap(m.def_submodule("graspmap", "Algorithm 1: the part-based grasp sampler."));
   partgrasp::bindings::bind_collision(m.def_submodule("collision", "FCL collision world: scene objects, robot links, attachments."));
   partgrasp::bindings::bind_planning(m.def_submodule("planning", "WAM kinematics, IK, RRTConnect motion planning."));
 }

@@ -52,11 +52,12 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from partgrasp import _core
 from partgrasp._io import atomic_write_bytes
 from partgrasp.errors import InvalidInputError
 from partgrasp.hand import ClosingOptions, ClosingStatus, GraspSimulator, collision_boxes
 from partgrasp.mesh import Mesh
-from partgrasp.parts import PartSampler
+from partgrasp.parts import PartSampler, sample_surface
 
 __all__ = [
     "OPENRAVE_PRESHAPES",
@@ -497,11 +498,18 @@ class _Collected:
 
 @dataclass(frozen=True)
 class PartBasedOptions:
-    """Sampling parameters of Algorithm 1 (see the module docstring for their roles)."""
+    """Sampling parameters of Algorithm 1 (see the module docstring for their roles).
+
+    ``surface_probability`` is the share of trials aimed at a point of the part's surface
+    (against its normal, fingers closing across the part's thinnest local direction within
+    ``local_radius``); the others aim at the principal axis as the paper does.
+    ``n_samples`` is the size of the eq. (1)-(2) surface sample.
+    """
 
     per_part: int = 20
     max_trials_per_part: int = 600
-    batch: int = 16
+    surface_probability: float = 0.5
+    local_radius: float = 0.03
     axis_fraction: float = 0.7
     tilt_deg: float = 15.0
     roll_deg: float = 20.0
@@ -516,6 +524,27 @@ class PartBasedOptions:
     clearance: float = 0.01
     friction: float = 0.4
     cone_edges: int = 8
+    n_samples: int = 10000
+
+    def _sampler(self, has_samples: bool) -> Any:
+        o = _core.graspmap.SamplerOptions()
+        o.per_part = self.per_part
+        o.max_trials = self.max_trials_per_part
+        # A part too small to hold a surface sample is sampled along its axis only.
+        o.surface_probability = self.surface_probability if has_samples else 0.0
+        for name in ("local_radius", "axis_fraction", "tilt_deg", "roll_deg", "max_spread",
+                     "t_preshape_probability", "end_approach_probability", "min_pre_proximal",
+                     "max_pre_proximal", "pre_jitter", "zero_offset_probability", "max_offset",
+                     "clearance"):
+            setattr(o, name, float(getattr(self, name)))
+        return o
+
+
+def _part_seed(seed: int, part: int) -> int:
+    """An independent 64-bit stream per (seed, part), so adding a part never changes another's
+    grasps."""
+    return int(np.random.SeedSequence([int(seed) & 0xFFFFFFFF, int(part)]).generate_state(
+        1, np.uint64)[0])
 
 
 def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | str], *,
@@ -523,6 +552,10 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
                       options: PartBasedOptions = PartBasedOptions(), seed: int = 0,
                       progress: bool = False) -> GraspMap:
     """Algorithm 1: per part of interest, sample until `per_part` force-closure grasps touch it.
+
+    The trial loop of each part runs in the C++ core in one call (``_core.graspmap.
+    sample_part_grasps``, GIL released): sampling, approach and closing, the eq. (1)-(2) vote
+    and the wrench-space quality.
 
     Parameters
     ----------
@@ -537,16 +570,17 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
         Tag of every part id.
     options : PartBasedOptions
     seed : int
-        Seed of every random choice.
+        Seed of every random choice (the same seed gives the same map).
     progress : bool
-        Show a progress bar on stderr.
+        Show a progress bar on stderr (advanced part by part).
 
     Returns
     -------
     GraspMap
-        Blocks for the parts of interest; ``stats`` per part: trials, closed grasps whose
-        contacts voted for another part, force-closure grasps on the part, kept grasps,
-        seconds. (Off-part grasps are never evaluated, so their closure is not counted.)
+        Blocks for the parts of interest; ``stats`` per part: trials and where they ended
+        (start in collision, no contact, closed on another part, rejected by rank, by a 3-D
+        projection or by the 6-D hull, force closure on the part), kept grasps, seconds (wall
+        and CPU).
 
     Raises
     ------
@@ -558,107 +592,50 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     mesh.check()
     labels, tags = _labels(mesh, face_parts, part_tags)
     ids = resolve_parts(parts, tags, labels)
-    if options.per_part < 1 or options.max_trials_per_part < 1 or options.batch < 1:
-        raise InvalidInputError("per_part, max_trials_per_part and batch must be positive")
-    t0 = time.perf_counter()
-    closing = ClosingOptions()
-    # The vote (eq. 1-2) is cheap and the 6-D hull is not: grasps are voted first and only
-    # those on the intended part are evaluated.
-    closing.evaluate_quality = False
-    sim = GraspSimulator(mesh, closing, friction=options.friction, cone_edges=options.cone_edges)
-    sampler = PartSampler(mesh, labels, seed=seed)
-    rng = np.random.default_rng(seed)
+    if options.per_part < 1 or options.max_trials_per_part < 1 or options.n_samples < 1:
+        raise InvalidInputError("per_part, max_trials_per_part and n_samples must be positive")
+    t0, c0 = time.perf_counter(), time.process_time()
+    sim = GraspSimulator(mesh, ClosingOptions(), friction=options.friction,
+                         cone_edges=options.cone_edges)
+    # The eq. (1)-(2) sample, drawn exactly as partgrasp.parts.PartSampler draws it.
+    points, sample_faces = sample_surface(mesh, options.n_samples, np.random.default_rng(seed))
+    sample_labels = labels[sample_faces]
+    sample_normals = mesh.face_normals()[sample_faces]
+    voter = _core.graspmap.PartVoter(np.ascontiguousarray(points), sample_labels)
     setup = time.perf_counter() - t0
     bar = _progress_bar(len(ids) * options.per_part, "grasp map", progress)
     blocks: dict[int, GraspBlock] = {}
     per_part_stats: dict[str, Any] = {}
     done = 0
     for pid in ids:
-        tp = time.perf_counter()
-        faces = mesh.faces[labels == pid]
-        pv = mesh.vertices[np.unique(faces)]
-        c = pv.mean(axis=0)
-        # PCA of the part's vertices (paper: "three principal axes of inertia").
-        _, _, Vt = np.linalg.svd(pv - c, full_matrices=False)
-        e1, e2, e3 = Vt[0], Vt[1], Vt[2] if Vt.shape[0] > 2 else np.cross(Vt[0], Vt[1])
-        along = (pv - c) @ e1
-        half = float(np.max(np.abs(along)))
-        radial = float(np.max(np.linalg.norm((pv - c) - np.outer(along, e1), axis=1)))
+        tp, cp = time.perf_counter(), time.process_time()
+        pv = mesh.vertices[np.unique(mesh.faces[labels == pid])]
+        sel = sample_labels == pid
+        kept, st = _core.graspmap.sample_part_grasps(
+            sim._sim, voter, pid, np.ascontiguousarray(pv), np.ascontiguousarray(points[sel]),
+            np.ascontiguousarray(sample_normals[sel]), options._sampler(bool(sel.any())),
+            _part_seed(seed, pid))
         got = _Collected()
-        trials = fc = start_collisions = off_part = 0
-        while len(got) < options.per_part and trials < options.max_trials_per_part:
-            b = min(options.batch, options.max_trials_per_part - trials)
-            t = rng.uniform(-options.axis_fraction, options.axis_fraction, b) * half
-            beta = rng.uniform(0.0, 2.0 * np.pi, b)
-            tilt = np.radians(rng.normal(0.0, options.tilt_deg, b))
-            u = np.cos(beta)[:, None] * e2 + np.sin(beta)[:, None] * e3
-            u = np.cos(tilt)[:, None] * u + np.sin(tilt)[:, None] * e1
-            # Some trials come in along the axis, onto the part's end (a leg's foot, a handle's
-            # tip): the T preshape then closes F1 and F2 on its sides (what OpenRAVE's bottom
-            # rays find on table legs).
-            end = rng.random(b) < options.end_approach_probability
-            sign = np.where(rng.random(b) < 0.5, 1.0, -1.0)
-            u[end] = sign[end, None] * e1 + np.radians(options.tilt_deg) * rng.normal(
-                0.0, 1.0, (int(end.sum()), 3))
-            u /= np.linalg.norm(u, axis=1, keepdims=True)
-            # Two preshapes (the BarrettHand's usual ones): "opposed" (spread within [0, π/3],
-            # F3 against F1 and F2) and "T" (spread π/2, F1 against F2, their closing lines
-            # through the palm centre, which is what holds a part thinner than the 5 cm between
-            # F1 and F2). Roll 0 puts the opposing fingers' closing plane across the principal
-            # axis (x_H ⟂ e1 for "opposed", y_H ⟂ e1 for "T"); the roll is that, or it turned by
-            # π, plus a normal deviation (uniform rolls put most trials along the part).
-            tee = rng.random(b) < options.t_preshape_probability
-            spread = np.where(tee, np.clip(np.pi / 2 + np.radians(rng.normal(0.0, 10.0, b)),
-                                           0.0, np.pi),
-                              rng.uniform(0.0, options.max_spread, b))
-            roll = (np.pi * rng.integers(0, 2, b) + np.where(tee, np.pi / 2, 0.0)
-                    + np.radians(rng.normal(0.0, options.roll_deg, b)))
-            # One pregrasp closure for the three fingers plus a small per-finger jitter: fingers
-            # pre-closed unequally meet the part at different times and push it off-centre.
-            pre = rng.uniform(options.min_pre_proximal, options.max_pre_proximal, b)
-            jitter = rng.uniform(-options.pre_jitter, options.pre_jitter, (b, 3))
-            q = np.column_stack([spread, np.clip(pre[:, None] + jitter, 0.0, None)])
-            offset = np.where(rng.random(b) < options.zero_offset_probability, 0.0,
-                              rng.uniform(0.0, options.max_offset, b))
-            target = c + t[:, None] * e1
-            X = np.tile(np.eye(4), (b, 1, 1))
-            X[:, :3, :3] = _frames(-u, np.cross(np.tile(e1, (b, 1)), -u), roll)
-            # The open hand starts with its highest point `clearance` outside the part's
-            # radius, then approaches until the palm or a finger touches.
-            reach = np.array([_hand_reach(qi) for qi in q])
-            lead = np.where(end, half - sign * t, radial)  # part extent ahead of the target
-            X[:, :3, 3] = target + (lead + reach + options.clearance)[:, None] * u
-            results = sim.simulate_batch(X, q, offset)
-            for i, r in enumerate(results):
-                trials += 1
-                if r.status == ClosingStatus.start_in_collision:
-                    start_collisions += 1
-                if r.status != ClosingStatus.closed:
-                    continue
-                vote = sampler.vote(r.contact_points)
-                if vote.part != pid:
-                    off_part += 1
-                    continue
-                quality = sim.evaluate(r.contact_points, r.contact_normals)
-                if not quality.force_closure:
-                    continue
-                fc += 1
-                if len(got) < options.per_part:
-                    got.add(r, roll[i], offset[i], vote.part, vote.share, quality)
-                    done += 1
-                    bar(done)
+        for k in kept:
+            got.add(k.result, k.roll, k.offset, pid, k.share)
         blocks[pid] = got.block(pid, tags[pid])
-        per_part_stats[str(pid)] = {
-            "tag": tags[pid], "trials": trials, "force_closure_on_part": fc, "kept": len(got),
-            "closed_off_part": off_part, "start_in_collision": start_collisions,
-            "seconds": time.perf_counter() - tp}
+        d = st.to_dict()
+        d.update({"tag": tags[pid], "kept": len(got),
+                  # Force closure counted on the intended part only: off-part grasps are never
+                  # evaluated (the vote comes first, the 6-D hull is the expensive step).
+                  "force_closure_on_part": d["force_closure"],
+                  "seconds": time.perf_counter() - tp, "cpu_seconds": time.process_time() - cp})
+        per_part_stats[str(pid)] = d
+        done += len(got)
+        bar(done)
     bar(len(ids) * options.per_part)
     total = time.perf_counter() - t0
     trials_all = sum(s["trials"] for s in per_part_stats.values())
     fc_all = sum(s["force_closure_on_part"] for s in per_part_stats.values())
-    stats = {"seconds": total, "setup_seconds": setup, "trials": trials_all,
-             "force_closure_on_part": fc_all, "kept": sum(len(b) for b in blocks.values()),
-             "per_part": per_part_stats, "seed": seed, "per_part_target": options.per_part}
+    stats = {"seconds": total, "cpu_seconds": time.process_time() - c0, "setup_seconds": setup,
+             "trials": trials_all, "force_closure_on_part": fc_all,
+             "kept": sum(len(b) for b in blocks.values()), "per_part": per_part_stats,
+             "seed": seed, "per_part_target": options.per_part}
     return GraspMap(mesh.content_hash(), tags, blocks, "part_based", stats)
 
 

@@ -34,6 +34,9 @@ gtest_discover_tests(partgrasp_grasp_tests DISCOVERY_MODE PRE_TEST)
 add_executable(partgrasp_hand_tests test_hand.cpp)
 target_link_libraries(partgrasp_hand_tests PRIVATE partgrasp::hand GTest::gtest_main)
 gtest_discover_tests(partgrasp_hand_tests DISCOVERY_MODE PRE_TEST)
+add_executable(partgrasp_graspmap_tests test_graspmap.cpp)
+target_link_libraries(partgrasp_graspmap_tests PRIVATE partgrasp::graspmap GTest::gtest_main)
+gtest_discover_tests(partgrasp_graspmap_tests DISCOVERY_MODE PRE_TEST)
 
 # The matching area has its own executable: it links only partgrasp::matching (Eigen), so it
 # builds in seconds without the CGAL units.

@@ -36,7 +36,71 @@ FILE* qhull_errfile() {
   return f != nullptr ? f : stderr;
 }
 
+struct Hull {
+  bool ok = false;
+  double distance = -std::numeric_limits<double>::infinity();  // origin to the nearest facet
+  double volume = 0.0;
+};
+
+// Convex hull of n points in dim dimensions (row-major) by libqhull_r; the signed distance of
+// the origin to the hull's nearest facet plane (positive inside) and, when asked and the origin
+// is inside, the hull volume.
+//
+// Option QJ (joggled input) rather than qhull's default exact pre-merging (Qx in 5-D and up):
+// every friction cone puts its 8 edge wrenches on one 2-D circle, a degenerate input that Qx
+// resolves by merging facets, measured at 8.6 ms per closure grasp against 5.0 ms with QJ (CPU,
+// 337 contact sets of the grasp sampler, 6-D, volume included); the joggle (~1e-11 relative,
+// fixed seed, so deterministic) moves ε by ~1e-10, far below kRelTol and any useful ε. A
+// simplicial (joggled) hull also makes the volume a plain sum of simplex volumes.
+Hull origin_distance(const double* data, int dim, int n, bool want_volume) {
+  Hull h;
+  std::vector<coordT> pts(data, data + static_cast<size_t>(dim) * static_cast<size_t>(n));
+  qhT qh_qh;
+  qhT* qh = &qh_qh;
+  FILE* err = qhull_errfile();
+  qh_zero(qh, err);
+  // Pp: no precision warnings on the error stream.
+  char flags[] = "qhull Pp QJ";
+  const int exitcode = qh_new_qhull(qh, dim, n, pts.data(), False, flags, nullptr, err);
+  if (exitcode == 0) {
+    h.ok = true;
+    double min_dist = std::numeric_limits<double>::infinity();
+    facetT* facet;
+    FORALLfacets {
+      // Inside points satisfy normal·x + offset <= 0, normals unit: -offset is the signed
+      // distance of the origin to that facet's plane (positive when the origin is inside).
+      min_dist = std::min(min_dist, -facet->offset);
+    }
+    h.distance = min_dist;
+    if (want_volume && min_dist > 0.0) {
+      // The volume costs a pass over the facets; only closure grasps are kept, so only they pay.
+      qh_getarea(qh, qh->facet_list);
+      h.volume = qh->totvol;
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  return h;
+}
+
 }  // namespace
+
+bool projections_contain_origin(const Eigen::Ref<const Wrenches>& W) {
+  if (W.rows() < 4) return false;
+  const double scale = std::max(1.0, W.cwiseAbs().maxCoeff());
+  for (int part = 0; part < 2; ++part) {
+    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> P = W.middleCols<3>(3 * part);
+    // A flat projection (all torques in one plane, e.g. contacts on a line through the centre)
+    // cannot contain a 3-D ball; qhull would fail on it anyway.
+    const Eigen::RowVector3d mean = P.colwise().mean();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd((P.rowwise() - mean).eval());
+    if (svd.singularValues()[2] <= kRelTol * scale * std::sqrt(double(P.rows()))) return false;
+    const Hull h = origin_distance(P.data(), 3, static_cast<int>(P.rows()), false);
+    if (!h.ok || !(h.distance > kRelTol * scale)) return false;
+  }
+  return true;
+}
 
 Wrenches primitive_wrenches(const Eigen::Ref<const Vertices>& points,
                             const Eigen::Ref<const Vertices>& normals,
@@ -97,38 +161,23 @@ Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W) {
   int rank = 0;
   for (Eigen::Index i = 0; i < s.size(); ++i) rank += s[i] > kRelTol * scale * std::sqrt(W.rows());
   q.rank = rank;
-  if (rank < 6 || W.rows() < 7) return q;
-
-  std::vector<coordT> pts(W.data(), W.data() + W.size());
-  qhT qh_qh;
-  qhT* qh = &qh_qh;
-  FILE* err = qhull_errfile();
-  qh_zero(qh, err);
-  // Pp: no precision warnings on the error stream; default merging (Qx in 6-D) keeps facets
-  // convex so the facet offsets are the hull's true supporting planes.
-  char flags[] = "qhull Pp";
-  const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(W.rows()), pts.data(), False, flags,
-                                    nullptr, err);
-  if (exitcode == 0) {
-    double min_dist = std::numeric_limits<double>::infinity();
-    facetT* facet;
-    FORALLfacets {
-      // Inside points satisfy normal·x + offset <= 0, normals unit: -offset is the signed
-      // distance of the origin to that facet's plane (positive when the origin is inside).
-      min_dist = std::min(min_dist, -facet->offset);
-    }
-    if (min_dist > kRelTol * scale) {
-      q.force_closure = true;
-      q.epsilon = min_dist;
-      // The volume costs about as much as the hull in 6-D; only closure grasps are kept, so
-      // only they pay for it (a non-closure grasp reports volume 0).
-      qh_getarea(qh, qh->facet_list);
-      q.volume = qh->totvol;
-    }
+  if (rank < 6 || W.rows() < 7) {
+    q.stage = 1;
+    return q;
   }
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
+
+  if (!projections_contain_origin(W)) {
+    q.stage = 2;
+    return q;
+  }
+  const Hull hull = origin_distance(W.data(), 6, static_cast<int>(W.rows()), true);
+  if (hull.ok && hull.distance > kRelTol * scale) {
+    q.force_closure = true;
+    q.epsilon = hull.distance;
+    q.volume = hull.volume;
+  } else {
+    q.stage = 3;
+  }
   return q;
 }
 

@@ -505,7 +505,15 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
 
 ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
                                        double offset) const {
+  return simulate(X_OH_start, joints_pre, offset, options_.max_approach);
+}
+
+ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
+                                       double offset, double max_approach) const {
   check_joints(joints_pre);
+  if (!std::isfinite(max_approach) || max_approach <= 0.0) {
+    throw InvalidInputError(cat("max_approach must be finite and > 0, got ", max_approach));
+  }
   if (!std::isfinite(offset) || offset < 0.0) {
     throw InvalidInputError(cat("offset must be finite and >= 0, got ", offset));
   }
@@ -529,8 +537,8 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
   }
   double s = 0.0;
   bool touched = false;
-  while (s < options_.max_approach) {
-    const double next = std::min(s + options_.approach_step, options_.max_approach);
+  while (s < max_approach) {
+    const double next = std::min(s + options_.approach_step, max_approach);
     if (!m.hand_hits(at(next), joints_pre, d)) {
       s = next;
       continue;

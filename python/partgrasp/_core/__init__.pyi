@@ -10,9 +10,10 @@ from . import physics
 from . import matching
 from . import grasp
 from . import hand
+from . import graspmap
 from . import collision
 from . import planning
-__all__: list[str] = ['GeometryError', 'InvalidInputError', 'PartgraspError', 'baselines', 'collision', 'geodesic', 'grasp', 'hand', 'matching', 'mesh', 'physics', 'planning', 'reeb']
+__all__: list[str] = ['GeometryError', 'InvalidInputError', 'PartgraspError', 'baselines', 'collision', 'geodesic', 'grasp', 'graspmap', 'hand', 'matching', 'mesh', 'physics', 'planning', 'reeb']
 class PartgraspError(Exception):
     pass
 class InvalidInputError(PartgraspError, ValueError):

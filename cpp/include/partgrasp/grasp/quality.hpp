@@ -41,6 +41,9 @@ struct Quality {
   double volume = 0.0;   ///< 6-D volume of the hull (computed for closure grasps only, else 0).
   int n_wrenches = 0;    ///< Primitive wrenches that went into the hull.
   int rank = 0;          ///< Affine dimension of the wrench set (6 is needed for closure).
+  /// Where a non-closure set was decided: 0 not decided (closure, or no wrenches), 1 rank < 6,
+  /// 2 a 3-D projection (forces or torques) does not contain the origin, 3 the 6-D hull.
+  int stage = 0;
 };
 
 /// @brief Primitive wrenches of a contact set, (n·m, 6) (n when μ = 0). Throws
@@ -49,7 +52,15 @@ Wrenches primitive_wrenches(const Eigen::Ref<const Vertices>& points,
                             const Eigen::Ref<const Vertices>& normals,
                             const QualityOptions& options);
 
+/// @brief Whether the origin lies strictly inside the convex hull of the wrenches' force parts
+/// and of their torque parts (two 3-D hulls). A necessary condition of force closure: the
+/// projection of an origin-centred 6-D ball of radius ε inside the wrench hull is a 3-D ball of
+/// radius ε inside the projected hull. It costs tens of microseconds against milliseconds for
+/// the 6-D hull, and rejects most non-closure contact sets of a grasp sampler.
+bool projections_contain_origin(const Eigen::Ref<const Wrenches>& wrenches);
+
 /// @brief Force closure, ε and volume of the hull of the given wrenches (any number of rows).
+/// Rank and the 3-D projections are checked first; only sets passing both pay for the 6-D hull.
 Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& wrenches);
 
 /// @brief primitive_wrenches() then wrench_hull_quality(): the quality of a contact set.

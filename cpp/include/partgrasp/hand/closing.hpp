@@ -106,6 +106,10 @@ class GraspSimulator {
   /// @brief Approach from X_OH_start along +z_H, back off `offset`, close, evaluate.
   ClosingResult simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
                          double offset) const;
+  /// @brief simulate() with its own travel limit (m, > 0) instead of options().max_approach: a
+  /// sampler that knows where the part is stops an approach that has passed it.
+  ClosingResult simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
+                         double offset, double max_approach) const;
   /// @brief Close at a fixed hand pose (no approach) and evaluate.
   ClosingResult close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre) const;
   /// @brief Whether any link of the hand at (X_OH, q, distal) touches or penetrates the object.

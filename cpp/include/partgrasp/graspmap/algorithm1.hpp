@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// @file
+/// Part-based grasp maps, paper §IV-B Algorithm 1: the whole trial loop of one part in C++
+/// (sampling, approach and closing on the hand area's GraspSimulator, the eq. (1)-(2) vote,
+/// the wrench-space quality), one call per part with no Python in the loop.
+///
+/// @par Trial (one iteration of Algorithm 1's inner loop, lines 5-12)
+/// 1. A start point and approach direction, in one of two modes:
+///    - axis: a point c + t·e1 on the part's principal axis (t uniform over `axis_fraction` of
+///      the half length), the approach perpendicular to e1 (uniform azimuth, tilted toward e1 by
+///      a normal `tilt_deg` deviation) and pointing at the axis; `end_approach_probability` of
+///      these come in along ±e1 onto the part's end instead (the paper's sampling);
+///    - surface: a point of the part's surface sample (area-uniform) approached against its
+///      outward normal (tilted likewise); the fingers then close across the thinnest direction of
+///      the part's surface within `local_radius` of that point (local PCA), so a plate (a chair's
+///      back) is taken across its thickness from its edge and a bar across its section.
+/// 2. A pregrasp: "opposed" (spread uniform in [0, max_spread], F3 against F1/F2) or "T"
+///    (spread π/2 ± 10°, F1 against F2: the preshape whose fingers meet on a part thinner than
+///    the F1-F2 gap); the wrist roll puts the opposing fingers' closing line across the part
+///    (or turned by π), plus a normal `roll_deg` deviation; one proximal angle for the three
+///    fingers plus a per-finger jitter; a palm offset 0 or uniform up to `max_offset`.
+/// 3. The open hand starts with its highest point `clearance` outside the part along the
+///    approach; a start pose already touching the object is dropped (one collision query). It
+///    approaches along its palm normal, at most until the palm would have passed the part,
+///    backs off by the offset and closes (hand::GraspSimulator).
+/// 4. Closed trials vote (eq. 1-2) over their contacts; only those on the intended part are
+///    evaluated: rank, then the force and torque projections, then the 6-D hull (grasp::
+///    wrench_hull_quality). Force-closure grasps are kept until `per_part` are found or the
+///    trial budget is spent.
+///
+/// Randomness comes from one seeded generator per call (SplitMix64 seeding a xoshiro256**
+/// stream, own uniform and normal draws): the same seed gives the same grasps on every platform.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "partgrasp/common/types.hpp"
+#include "partgrasp/hand/closing.hpp"
+
+namespace partgrasp::graspmap {
+
+/// @brief The eq. (1)-(2) vote: each contact votes for the part label of its nearest surface
+/// sample; the part with most votes wins (ties to the smaller label). Exact nearest neighbours
+/// over a uniform grid, built once per object.
+class PartVoter {
+ public:
+  /// @param points (n, 3) surface samples; @param labels (n,) their part labels (>= 0).
+  PartVoter(const Eigen::Ref<const Vertices>& points, const Eigen::Ref<const IndexVector>& labels);
+
+  /// @brief Index of the sample nearest to p.
+  Index nearest(const Eigen::Vector3d& p) const;
+
+  struct Vote {
+    Index part = -1;     ///< Winner (-1 without contacts).
+    double share = 0.0;  ///< Winner's share of the votes.
+  };
+  /// @brief The vote of a set of contact points.
+  Vote vote(const std::vector<Eigen::Vector3d>& contacts) const;
+
+  const Vertices& points() const { return points_; }
+  const IndexVector& labels() const { return labels_; }
+
+ private:
+  Vertices points_;
+  IndexVector labels_;
+  Eigen::Vector3d lo_;
+  double cell_ = 1.0;
+  Eigen::Vector3i dims_;
+  std::vector<int> start_;  // cell -> first sample in order_ (CSR), size cells + 1
+  std::vector<int> order_;
+};
+
+/// @brief Sampling parameters of Algorithm 1 (see the file comment for their roles).
+struct SamplerOptions {
+  int per_part = 20;                 ///< Force-closure grasps wanted.
+  int max_trials = 600;              ///< Trial budget.
+  double surface_probability = 0.5;  ///< Share of trials aimed at a surface sample.
+  double local_radius = 0.03;        ///< Neighbourhood of the surface mode's local PCA, m.
+  double axis_fraction = 0.7;
+  double tilt_deg = 15.0;
+  double roll_deg = 20.0;
+  double max_spread = 3.14159265358979323846 / 3.0;
+  double t_preshape_probability = 0.5;
+  double end_approach_probability = 0.2;
+  double min_pre_proximal = 0.0;
+  double max_pre_proximal = 1.0;
+  double pre_jitter = 0.1;
+  double zero_offset_probability = 0.5;
+  double max_offset = 0.02;
+  double clearance = 0.01;
+};
+
+/// @brief The part a map is built for: its vertices (centroid and PCA axes, Algorithm 1 lines
+/// 2-3) and its own surface samples with outward normals (the surface mode's targets).
+struct PartSurface {
+  Vertices vertices;
+  Vertices sample_points;
+  Vertices sample_normals;
+};
+
+/// @brief Centroid, PCA axes (columns e1, e2, e3 by decreasing variance), half length along e1
+/// and radius about it of a point set.
+struct PartFrame {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  double half_length = 0.0;
+  double radius = 0.0;
+};
+PartFrame part_frame(const Eigen::Ref<const Vertices>& points);
+
+/// @brief One kept grasp.
+struct KeptGrasp {
+  hand::ClosingResult result;  ///< Closed pose, joints, contacts, quality.
+  double roll = 0.0;           ///< Wrist roll about the approach axis (from the part's frame).
+  double offset = 0.0;         ///< Palm offset.
+  double share = 0.0;          ///< The intended part's share of the contact votes.
+  bool surface_mode = false;   ///< Sampled in the surface mode (else the axis mode).
+};
+
+/// @brief Where the trials of one part ended.
+struct PartGraspStats {
+  int trials = 0;
+  int start_in_collision = 0;
+  int no_contact = 0;
+  int closed_off_part = 0;     ///< Closed, but the contacts voted for another part.
+  int rejected_rank = 0;       ///< On the part; wrench rank < 6.
+  int rejected_projection = 0; ///< On the part; a 3-D projection excludes the origin.
+  int rejected_hull = 0;       ///< On the part; the 6-D hull excludes the origin.
+  int force_closure = 0;       ///< On the part and force closure (all kept, up to per_part).
+  int surface_trials = 0;
+  int surface_force_closure = 0;
+  double seconds_closing = 0.0;  ///< CPU-bound stages, wall clock of this thread.
+  double seconds_vote = 0.0;
+  double seconds_quality = 0.0;
+  double seconds = 0.0;
+};
+
+struct PartGraspResult {
+  std::vector<KeptGrasp> kept;
+  PartGraspStats stats;
+};
+
+/// @brief Algorithm 1 for one part: trials until `per_part` force-closure grasps whose contacts
+/// vote for `part` are found, or `max_trials` are spent. Deterministic for a seed.
+/// @throws InvalidInputError for an empty part, non-finite input or bad options.
+PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVoter& voter,
+                                   Index part, const PartSurface& surface,
+                                   const SamplerOptions& options, std::uint64_t seed);
+
+}  // namespace partgrasp::graspmap

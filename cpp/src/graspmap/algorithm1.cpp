@@ -1,0 +1,390 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "partgrasp/graspmap/algorithm1.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "partgrasp/common/errors.hpp"
+#include "partgrasp/grasp/quality.hpp"
+#include "partgrasp/hand/barrett_hand.hpp"
+
+namespace partgrasp::graspmap {
+
+using detail::cat;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+// SplitMix64 (Steele, Lea, Flood 2014) seeds xoshiro256** (Blackman, Vigna 2018): both fully
+// specified integer recurrences, so a seed gives the same stream everywhere (std::
+// uniform_real_distribution and normal_distribution are implementation-defined).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) {
+    std::uint64_t z = seed;
+    for (auto& s : s_) {
+      z += 0x9e3779b97f4a7c15ULL;
+      std::uint64_t x = z;
+      x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+      s = x ^ (x >> 31);
+    }
+  }
+  std::uint64_t next() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
+  /// Uniform in [0, 1) with 53 random bits.
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform(double a, double b) { return a + (b - a) * uniform(); }
+  /// Standard normal by Box–Muller (one draw per call: no hidden state across trials).
+  double normal() {
+    const double u1 = 1.0 - uniform();  // (0, 1]
+    const double u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  }
+  bool bernoulli(double p) { return uniform() < p; }
+  std::uint64_t below(std::uint64_t n) { return static_cast<std::uint64_t>(uniform() * double(n)) % n; }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::uint64_t s_[4];
+};
+
+// A unit vector perpendicular to n.
+Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& n) {
+  const Eigen::Vector3d h = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return n.cross(h).normalized();
+}
+
+// Height in H of the open hand's highest point (its fingertips, or the palm surface).
+double hand_reach(const hand::Joints& q) {
+  double top = 0.0;
+  for (const hand::OrientedBox& b : hand::collision_boxes(q)) {
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d s((i & 1) ? 1.0 : -1.0, (i & 2) ? 1.0 : -1.0, (i & 4) ? 1.0 : -1.0);
+      top = std::max(top, (b.X_HB * s.cwiseProduct(b.half_extents)).z());
+    }
+  }
+  return top;
+}
+
+// Hand rotation with z_H = z, x_H = x_ref made perpendicular to z, then turned by roll about z.
+Eigen::Matrix3d hand_frame(const Eigen::Vector3d& z_in, const Eigen::Vector3d& x_ref, double roll) {
+  const Eigen::Vector3d z = z_in.normalized();
+  Eigen::Vector3d x = x_ref - x_ref.dot(z) * z;
+  if (x.norm() < 1e-6) x = any_perpendicular(z);
+  x.normalize();
+  const Eigen::Vector3d y = z.cross(x);
+  const double c = std::cos(roll), s = std::sin(roll);
+  Eigen::Matrix3d R;
+  R.col(0) = c * x + s * y;
+  R.col(1) = -s * x + c * y;
+  R.col(2) = z;
+  return R;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+// ---- PartVoter ---------------------------------------------------------------------------------
+
+PartVoter::PartVoter(const Eigen::Ref<const Vertices>& points,
+                     const Eigen::Ref<const IndexVector>& labels)
+    : points_(points), labels_(labels) {
+  if (points.rows() == 0) throw InvalidInputError("the voter needs at least one surface sample");
+  if (labels.rows() != points.rows()) {
+    throw InvalidInputError(cat("the voter has ", points.rows(), " samples but ", labels.rows(),
+                                " labels"));
+  }
+  if (!points.allFinite()) throw InvalidInputError("voter samples contain a non-finite coordinate");
+  if (labels.minCoeff() < 0) throw InvalidInputError("voter labels must be >= 0");
+  lo_ = points.colwise().minCoeff().transpose();
+  const Eigen::Vector3d hi = points.colwise().maxCoeff().transpose();
+  const Eigen::Vector3d ext = (hi - lo_).cwiseMax(1e-9);
+  // About two samples per cell: a query then reads a few dozen samples.
+  const double volume = ext.prod();
+  cell_ = std::max(std::cbrt(2.0 * volume / double(points.rows())), 1e-6);
+  // Thin objects: a cell no smaller than 1/64 of the longest side keeps the grid small.
+  cell_ = std::max(cell_, ext.maxCoeff() / 64.0);
+  for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, static_cast<int>(std::ceil(ext[k] / cell_)));
+  const size_t cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
+  std::vector<int> cell_of(static_cast<size_t>(points.rows()));
+  start_.assign(cells + 1, 0);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    Eigen::Vector3i c;
+    for (int k = 0; k < 3; ++k) {
+      c[k] = std::clamp(static_cast<int>((points(i, k) - lo_[k]) / cell_), 0, dims_[k] - 1);
+    }
+    cell_of[i] = (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
+    ++start_[cell_of[i] + 1];
+  }
+  for (size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  order_.resize(static_cast<size_t>(points.rows()));
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) order_[fill[cell_of[i]]++] = static_cast<int>(i);
+}
+
+Index PartVoter::nearest(const Eigen::Vector3d& p) const {
+  Eigen::Vector3i c;
+  for (int k = 0; k < 3; ++k) {
+    c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) / cell_)), 0, dims_[k] - 1);
+  }
+  double best = std::numeric_limits<double>::infinity();
+  Index best_i = -1;
+  const int max_r = dims_.maxCoeff();
+  for (int r = 0; r <= max_r; ++r) {
+    // Shell r: cells at Chebyshev index distance exactly r from c. Every cell farther out is at
+    // least r·cell away from p (p lies in, or beyond the grid on the far side of, its cell c).
+    for (int z = c[2] - r; z <= c[2] + r; ++z) {
+      if (z < 0 || z >= dims_[2]) continue;
+      for (int y = c[1] - r; y <= c[1] + r; ++y) {
+        if (y < 0 || y >= dims_[1]) continue;
+        const bool face_zy = std::abs(z - c[2]) == r || std::abs(y - c[1]) == r;
+        for (int x = c[0] - r; x <= c[0] + r; x += (face_zy ? 1 : std::max(1, 2 * r))) {
+          if (x < 0 || x >= dims_[0]) continue;
+          const int cell = (z * dims_[1] + y) * dims_[0] + x;
+          for (int j = start_[cell]; j < start_[cell + 1]; ++j) {
+            const int i = order_[j];
+            const double d = (points_.row(i).transpose() - p).squaredNorm();
+            // Ties to the smaller sample index: independent of the grid's visiting order.
+            if (d < best || (d == best && i < best_i)) {
+              best = d;
+              best_i = i;
+            }
+          }
+        }
+      }
+    }
+    const double reach = double(r) * cell_;
+    if (best_i >= 0 && best <= reach * reach) break;
+  }
+  return best_i;
+}
+
+PartVoter::Vote PartVoter::vote(const std::vector<Eigen::Vector3d>& contacts) const {
+  Vote v;
+  if (contacts.empty()) return v;
+  std::map<Index, int> counts;  // ordered: ties go to the smaller label
+  for (const Eigen::Vector3d& p : contacts) ++counts[labels_[nearest(p)]];
+  int best = 0;
+  for (const auto& [label, n] : counts) {
+    if (n > best) {
+      best = n;
+      v.part = label;
+    }
+  }
+  v.share = double(best) / double(contacts.size());
+  return v;
+}
+
+// ---- Part frame --------------------------------------------------------------------------------
+
+PartFrame part_frame(const Eigen::Ref<const Vertices>& points) {
+  if (points.rows() < 3) {
+    throw InvalidInputError(cat("a part needs at least 3 vertices for its principal axes, got ",
+                                points.rows()));
+  }
+  if (!points.allFinite()) throw InvalidInputError("part vertices contain a non-finite coordinate");
+  PartFrame f;
+  f.centroid = points.colwise().mean().transpose();
+  const Eigen::MatrixXd X = points.rowwise() - f.centroid.transpose();
+  const Eigen::Matrix3d C = X.transpose() * X / double(points.rows());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  // Eigen sorts eigenvalues increasingly: e1 (largest variance) is the last column.
+  f.axes.col(0) = es.eigenvectors().col(2);
+  f.axes.col(1) = es.eigenvectors().col(1);
+  f.axes.col(2) = f.axes.col(0).cross(f.axes.col(1));
+  const Eigen::VectorXd along = X * f.axes.col(0);
+  f.half_length = along.cwiseAbs().maxCoeff();
+  const Eigen::MatrixXd radial = X - along * f.axes.col(0).transpose();
+  f.radius = radial.rowwise().norm().maxCoeff();
+  return f;
+}
+
+// ---- Algorithm 1 -------------------------------------------------------------------------------
+
+PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVoter& voter,
+                                   Index part, const PartSurface& surface,
+                                   const SamplerOptions& o, std::uint64_t seed) {
+  if (o.per_part < 1 || o.max_trials < 1) {
+    throw InvalidInputError(cat("per_part and max_trials must be positive, got ", o.per_part,
+                                " and ", o.max_trials));
+  }
+  const double probs[] = {o.surface_probability, o.t_preshape_probability,
+                          o.end_approach_probability, o.zero_offset_probability};
+  for (const double p : probs) {
+    if (!(p >= 0.0 && p <= 1.0)) throw InvalidInputError(cat("probabilities must be in [0, 1], got ", p));
+  }
+  if (!(o.local_radius > 0 && o.axis_fraction >= 0 && o.tilt_deg >= 0 && o.roll_deg >= 0 &&
+        o.max_spread >= 0 && o.max_spread <= hand::SPREAD_MAX && o.min_pre_proximal >= 0 &&
+        o.max_pre_proximal >= o.min_pre_proximal && o.max_pre_proximal <= hand::PROXIMAL_MAX &&
+        o.pre_jitter >= 0 && o.max_offset >= 0 && o.clearance >= 0)) {
+    throw InvalidInputError("sampler options out of range (see SamplerOptions)");
+  }
+  if (surface.sample_points.rows() != surface.sample_normals.rows()) {
+    throw InvalidInputError("part sample points and normals differ in length");
+  }
+  if (surface.sample_points.rows() == 0 && o.surface_probability > 0.0) {
+    throw InvalidInputError(cat("part ", part, " has no surface samples (an empty or tiny part)"));
+  }
+  if (!surface.sample_points.allFinite() || !surface.sample_normals.allFinite()) {
+    throw InvalidInputError("part samples contain a non-finite value");
+  }
+  const PartFrame f = part_frame(surface.vertices);
+  const Eigen::Vector3d c = f.centroid, e1 = f.axes.col(0), e2 = f.axes.col(1), e3 = f.axes.col(2);
+  const double half = f.half_length, radial = f.radius;
+  const grasp::QualityOptions& qo = sim.quality_options();
+
+  PartGraspResult out;
+  PartGraspStats& st = out.stats;
+  const auto t_start = std::chrono::steady_clock::now();
+  Rng rng(seed);
+  const Eigen::Index n_samples = surface.sample_points.rows();
+  const double local_r2 = o.local_radius * o.local_radius;
+  std::vector<Eigen::Vector3d> pts;
+  while (static_cast<int>(out.kept.size()) < o.per_part && st.trials < o.max_trials) {
+    ++st.trials;
+    // -- 1. start point and approach direction u (pointing from the part toward the hand) --
+    const bool surface_mode = rng.bernoulli(o.surface_probability);
+    Eigen::Vector3d target, u, across;
+    double lead;  // extent of the part ahead of the target, along u
+    double travel_extra;
+    if (surface_mode) {
+      ++st.surface_trials;
+      const Eigen::Index s = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(n_samples)));
+      target = surface.sample_points.row(s).transpose();
+      Eigen::Vector3d n = surface.sample_normals.row(s).transpose();
+      n.normalize();
+      const Eigen::Vector3d t1 = any_perpendicular(n), t2 = n.cross(t1);
+      const double tilt = o.tilt_deg * kDeg;
+      u = (n + tilt * rng.normal() * t1 + tilt * rng.normal() * t2).normalized();
+      // Local PCA: the thinnest direction across u of the part near the target.
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+      int k = 0;
+      for (Eigen::Index i = 0; i < n_samples; ++i) {
+        const Eigen::Vector3d d = surface.sample_points.row(i).transpose() - target;
+        if (d.squaredNorm() > local_r2) continue;
+        mean += d;
+        M += d * d.transpose();
+        ++k;
+      }
+      const Eigen::Vector3d a = any_perpendicular(u), b = u.cross(a);
+      across = a;
+      if (k >= 3) {
+        mean /= k;
+        const Eigen::Matrix3d C = M / k - mean * mean.transpose();
+        // The 2x2 covariance in the plane across u; its smaller eigenvector is the direction
+        // the opposing fingers should close along.
+        const double caa = a.dot(C * a), cbb = b.dot(C * b), cab = a.dot(C * b);
+        const double phi = 0.5 * std::atan2(2.0 * cab, caa - cbb);  // major axis angle
+        across = -std::sin(phi) * a + std::cos(phi) * b;            // minor axis
+      }
+      lead = 0.0;
+      travel_extra = 2.0 * radial + 0.01;
+    } else {
+      const double t = rng.uniform(-o.axis_fraction, o.axis_fraction) * half;
+      const double beta = rng.uniform(0.0, 2.0 * kPi);
+      const double tilt = o.tilt_deg * kDeg * rng.normal();
+      u = std::cos(tilt) * (std::cos(beta) * e2 + std::sin(beta) * e3) + std::sin(tilt) * e1;
+      target = c + t * e1;
+      lead = radial;
+      // Some trials come in along the axis, onto the part's end (a leg's foot, a handle's tip).
+      if (rng.bernoulli(o.end_approach_probability)) {
+        const double sign = rng.bernoulli(0.5) ? 1.0 : -1.0;
+        const double s = o.tilt_deg * kDeg;
+        u = sign * e1 + s * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+        lead = half - sign * t;
+      }
+      u.normalize();
+      across = e1.cross(u);
+      if (across.norm() < 1e-6) across = e2;
+      across.normalize();
+      travel_extra = radial + 0.01;
+    }
+    // -- 2. pregrasp: preshape, roll, finger angles, palm offset --
+    const bool tee = rng.bernoulli(o.t_preshape_probability);
+    const double spread =
+        tee ? std::clamp(kPi / 2 + 10.0 * kDeg * rng.normal(), 0.0, hand::SPREAD_MAX)
+            : rng.uniform(0.0, o.max_spread);
+    // Roll 0 puts x_H (F3 against F1/F2) along `across`; the T preshape closes F1 against F2
+    // along y_H, so it is turned by π/2. Either may be turned by π.
+    const double roll = kPi * double(rng.below(2)) + (tee ? kPi / 2 : 0.0) +
+                        o.roll_deg * kDeg * rng.normal();
+    const double pre = rng.uniform(o.min_pre_proximal, o.max_pre_proximal);
+    hand::Joints q;
+    q[0] = spread;
+    for (int k = 0; k < 3; ++k) {
+      q[1 + k] = std::clamp(pre + rng.uniform(-o.pre_jitter, o.pre_jitter), 0.0, hand::PROXIMAL_MAX);
+    }
+    const double offset = rng.bernoulli(o.zero_offset_probability) ? 0.0 : rng.uniform(0.0, o.max_offset);
+    // -- 3. start pose, approach, close --
+    const double reach = hand_reach(q);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = hand_frame(-u, across, roll);
+    const double start = lead + reach + o.clearance;
+    X.translation() = target + start * u;
+    // The palm reaches the target after start - PALM_Z; beyond the part's far side it has missed.
+    const double max_travel = std::max(1e-3, start - hand::PALM_Z + travel_extra);
+    auto t0 = std::chrono::steady_clock::now();
+    hand::ClosingResult r = sim.simulate(X, q, offset, max_travel);
+    st.seconds_closing += seconds_since(t0);
+    if (r.status == hand::ClosingStatus::StartInCollision) {
+      ++st.start_in_collision;
+      continue;
+    }
+    if (r.status != hand::ClosingStatus::Closed) {
+      ++st.no_contact;
+      continue;
+    }
+    // -- 4. vote, then quality --
+    t0 = std::chrono::steady_clock::now();
+    pts.clear();
+    for (const auto& ct : r.contacts) pts.push_back(ct.point);
+    const PartVoter::Vote v = voter.vote(pts);
+    st.seconds_vote += seconds_since(t0);
+    if (v.part != part) {
+      ++st.closed_off_part;
+      continue;
+    }
+    t0 = std::chrono::steady_clock::now();
+    Vertices P(static_cast<Eigen::Index>(r.contacts.size()), 3), N(P.rows(), 3);
+    for (size_t i = 0; i < r.contacts.size(); ++i) {
+      P.row(static_cast<Eigen::Index>(i)) = r.contacts[i].point.transpose();
+      N.row(static_cast<Eigen::Index>(i)) = r.contacts[i].normal.transpose();
+    }
+    r.quality = grasp::evaluate_contacts(P, N, qo);
+    st.seconds_quality += seconds_since(t0);
+    if (!r.quality.force_closure) {
+      if (r.quality.stage == 1) ++st.rejected_rank;
+      else if (r.quality.stage == 2) ++st.rejected_projection;
+      else ++st.rejected_hull;
+      continue;
+    }
+    ++st.force_closure;
+    if (surface_mode) ++st.surface_force_closure;
+    out.kept.push_back({std::move(r), roll, offset, v.share, surface_mode});
+  }
+  st.seconds = seconds_since(t_start);
+  return out;
+}
+
+}  // namespace partgrasp::graspmap

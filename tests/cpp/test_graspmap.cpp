@@ -1,0 +1,160 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Algorithm 1 in C++: the eq. (1)-(2) voter, the part frame, and the trial loop on a bar.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "partgrasp/common/errors.hpp"
+#include "partgrasp/graspmap/algorithm1.hpp"
+
+using namespace partgrasp;
+using namespace partgrasp::graspmap;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Closed cylinder along z (radius r, from z0 to z1, n segments, rings along the length so the
+// triangles stay small), outward oriented; samples on its side with outward normals.
+void bar(double r, double z0, double z1, int n, int rings, Vertices& V, Faces& F) {
+  V.resize(n * (rings + 1) + 2, 3);
+  for (int j = 0; j <= rings; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * kPi * i / n;
+      V.row(j * n + i) << r * std::cos(a), r * std::sin(a), z0 + (z1 - z0) * j / rings;
+    }
+  }
+  const int b = n * (rings + 1), t = b + 1;
+  V.row(b) << 0, 0, z0;
+  V.row(t) << 0, 0, z1;
+  std::vector<Eigen::Vector3i> f;
+  for (int j = 0; j < rings; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int i1 = (i + 1) % n;
+      f.push_back({j * n + i, j * n + i1, (j + 1) * n + i1});
+      f.push_back({j * n + i, (j + 1) * n + i1, (j + 1) * n + i});
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const int i1 = (i + 1) % n;
+    f.push_back({b, i1, i});
+    f.push_back({t, rings * n + i, rings * n + i1});
+  }
+  F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (size_t k = 0; k < f.size(); ++k) F.row(static_cast<Eigen::Index>(k)) = f[k].cast<Index>().transpose();
+}
+
+void side_samples(double r, double z0, double z1, int n, Vertices& P, Vertices& N) {
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> ua(0, 2 * kPi), uz(z0, z1);
+  P.resize(n, 3);
+  N.resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double a = ua(g);
+    N.row(i) << std::cos(a), std::sin(a), 0.0;
+    P.row(i) << r * std::cos(a), r * std::sin(a), uz(g);
+  }
+}
+
+}  // namespace
+
+TEST(PartVoter, NearestIsExact) {
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vertices P(500, 3);
+  for (int i = 0; i < 500; ++i) P.row(i) << u(g), 0.2 * u(g), 0.01 * u(g);  // a flat cloud
+  IndexVector L = IndexVector::Zero(500);
+  for (int i = 0; i < 500; ++i) L[i] = P(i, 0) > 0 ? 1 : 0;
+  const PartVoter v(P, L);
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector3d q(1.5 * u(g), 1.5 * u(g), 1.5 * u(g));  // inside and outside the grid
+    Eigen::Index best = 0;
+    (P.rowwise() - q.transpose()).rowwise().squaredNorm().minCoeff(&best);
+    EXPECT_EQ(v.nearest(q), best);
+  }
+  // Two contacts on part 1, one on part 0: part 1 wins with 2/3; a tie goes to the smaller label.
+  const PartVoter::Vote w = v.vote({{0.5, 0, 0}, {0.7, 0, 0}, {-0.6, 0, 0}});
+  EXPECT_EQ(w.part, 1);
+  EXPECT_NEAR(w.share, 2.0 / 3.0, 1e-15);
+  EXPECT_EQ(v.vote({{0.5, 0, 0}, {-0.6, 0, 0}}).part, 0);
+  EXPECT_EQ(v.vote({}).part, -1);
+  EXPECT_THROW(PartVoter(P, IndexVector::Zero(3)), InvalidInputError);
+}
+
+TEST(PartFrame, PrincipalAxisOfABar) {
+  Vertices V;
+  Faces F;
+  bar(0.015, -0.1, 0.1, 24, 10, V, F);
+  const PartFrame f = part_frame(V);
+  EXPECT_NEAR(std::abs(f.axes.col(0).z()), 1.0, 1e-9);
+  EXPECT_NEAR(f.half_length, 0.1, 1e-12);
+  EXPECT_NEAR(f.radius, 0.015, 1e-12);
+  EXPECT_NEAR(f.axes.determinant(), 1.0, 1e-12);
+}
+
+TEST(Algorithm1, BarGetsForceClosureGraspsDeterministically) {
+  Vertices V, P, N;
+  Faces F;
+  bar(0.015, -0.1, 0.1, 32, 20, V, F);
+  side_samples(0.015, -0.1, 0.1, 2000, P, N);
+  hand::GraspSimulator sim(V, F);
+  const PartVoter voter(P, IndexVector::Zero(P.rows()));
+  PartSurface s{V, P, N};
+  SamplerOptions o;
+  o.per_part = 5;
+  o.max_trials = 400;
+  const PartGraspResult a = sample_part_grasps(sim, voter, 0, s, o, 11);
+  ASSERT_EQ(a.kept.size(), 5u);
+  EXPECT_EQ(a.stats.force_closure, 5);
+  EXPECT_LE(a.stats.trials, o.max_trials);
+  EXPECT_EQ(a.stats.trials, a.stats.start_in_collision + a.stats.no_contact +
+                                a.stats.closed_off_part + a.stats.rejected_rank +
+                                a.stats.rejected_projection + a.stats.rejected_hull +
+                                a.stats.force_closure);
+  for (const KeptGrasp& k : a.kept) {
+    EXPECT_TRUE(k.result.quality.force_closure);
+    EXPECT_GT(k.result.quality.epsilon, 0.0);
+    EXPECT_GT(k.result.quality.volume, 0.0);
+    // Closed links rest on the bar: no contact deeper than the bisection tolerance allows.
+    for (const auto& ct : k.result.contacts) EXPECT_GT(ct.distance, -0.002);
+  }
+  std::printf("trials %d sic %d nc %d off %d rank %d proj %d hull %d fc %d; %.3f s (closing %.3f, "
+              "quality %.3f)\n", a.stats.trials, a.stats.start_in_collision, a.stats.no_contact,
+              a.stats.closed_off_part, a.stats.rejected_rank, a.stats.rejected_projection,
+              a.stats.rejected_hull, a.stats.force_closure, a.stats.seconds,
+              a.stats.seconds_closing, a.stats.seconds_quality);
+  const PartGraspResult b = sample_part_grasps(sim, voter, 0, s, o, 11);
+  ASSERT_EQ(b.kept.size(), a.kept.size());
+  for (size_t i = 0; i < a.kept.size(); ++i) {
+    EXPECT_TRUE(a.kept[i].result.X_OH.matrix() == b.kept[i].result.X_OH.matrix());
+    EXPECT_TRUE(a.kept[i].result.joints == b.kept[i].result.joints);
+  }
+  const PartGraspResult c = sample_part_grasps(sim, voter, 0, s, o, 12);
+  EXPECT_FALSE(c.kept.front().result.X_OH.matrix() == a.kept.front().result.X_OH.matrix());
+  // A part nobody's contacts vote for yields nothing, within the budget.
+  o.max_trials = 30;
+  const PartGraspResult d = sample_part_grasps(sim, voter, 3, s, o, 11);
+  EXPECT_TRUE(d.kept.empty());
+  EXPECT_EQ(d.stats.trials, 30);
+}
+
+TEST(Algorithm1, RejectsBadOptions) {
+  Vertices V, P, N;
+  Faces F;
+  bar(0.015, -0.1, 0.1, 16, 4, V, F);
+  side_samples(0.015, -0.1, 0.1, 50, P, N);
+  hand::GraspSimulator sim(V, F);
+  const PartVoter voter(P, IndexVector::Zero(P.rows()));
+  SamplerOptions o;
+  o.per_part = 0;
+  EXPECT_THROW(sample_part_grasps(sim, voter, 0, {V, P, N}, o, 1), InvalidInputError);
+  o = SamplerOptions();
+  o.surface_probability = 1.5;
+  EXPECT_THROW(sample_part_grasps(sim, voter, 0, {V, P, N}, o, 1), InvalidInputError);
+  o = SamplerOptions();
+  EXPECT_THROW(sample_part_grasps(sim, voter, 0, {V, Vertices(0, 3), Vertices(0, 3)}, o, 1),
+               InvalidInputError);
+  EXPECT_THROW(sample_part_grasps(sim, voter, 0, {V.topRows(2), P, N}, o, 1), InvalidInputError);
+}
