@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from collections.abc import Sequence
 
 from partgrasp.graspmap import (
@@ -53,6 +54,10 @@ def run(objects: Sequence[str], per_part: int, max_trials: int, caps: Sequence[i
             "part": part,
             "part_based": {
                 "seconds": round(s["seconds"], 3),
+                # One core: the sampler is single-threaded; CPU seconds are what a loaded,
+                # shared machine does not inflate.
+                "cpu_seconds": round(s["cpu_seconds"], 3),
+                "under_1s_cpu": s["cpu_seconds"] < 1.0,
                 "kept": s["kept"],
                 "parts": len(s["per_part"]),
                 "target": per_part * len(s["per_part"]),
@@ -65,18 +70,28 @@ def run(objects: Sequence[str], per_part: int, max_trials: int, caps: Sequence[i
                 "force_closure_on_part_per_second": round(s["force_closure_on_part"]
                                                           / max(1e-9, s["seconds"]), 2),
                 "kept_per_second": round(s["kept"] / max(1e-9, s["seconds"]), 2),
+                "force_closure_on_part_per_cpu_second": round(s["force_closure_on_part"]
+                                                              / max(1e-9, s["cpu_seconds"]), 2),
+                "trial_outcomes": {k: sum(v[k] for v in s["per_part"].values())
+                                   for k in ("start_in_collision", "no_contact",
+                                             "closed_off_part", "rejected_rank",
+                                             "rejected_projection", "rejected_hull",
+                                             "force_closure")},
                 "share_on_parts": _shares(pb, obj.part_tags),
             },
             "baseline": {},
         }
         ids = {int(k) for k in s["per_part"]}
         for cap in caps:
+            c0 = time.process_time()
             bl = compute_baseline_grasp_map(mesh, obj.face_parts, part_tags=obj.part_tags,
                                             seed=seed, options=BaselineOptions(max_grasps=cap))
+            cpu = time.process_time() - c0
             bs = bl.stats
             on_part = sum(len(b) for pid, b in bl.blocks.items() if pid in ids)
             entry["baseline"][str(cap)] = {
                 "seconds": round(bs["seconds"], 3),
+                "cpu_seconds": round(cpu, 3),
                 "kept": bs["kept"],
                 "reached_cap": bs["reached_cap"],
                 "trials": bs["trials"],
@@ -87,6 +102,10 @@ def run(objects: Sequence[str], per_part: int, max_trials: int, caps: Sequence[i
                 "grasps_on_part_of_interest": on_part,
                 "share_on_parts": _shares(bl, obj.part_tags),
             }
+        for cap in caps:
+            b = entry["baseline"][str(cap)]
+            b["part_based_cpu_speedup"] = round(b["cpu_seconds"]
+                                                / max(1e-9, entry["part_based"]["cpu_seconds"]), 2)
         report["objects"][spec] = entry
         print(f"{spec}: part-based {entry['part_based']['kept']}/{entry['part_based']['target']}"
               f" in {entry['part_based']['seconds']} s", file=sys.stderr)
@@ -103,6 +122,12 @@ def main(argv: Sequence[str] | None = None) -> dict:
     args = p.parse_args(argv)
     report = run(args.objects.split(","), args.per_part, args.max_trials,
                  [int(c) for c in args.caps.split(",")], args.seed)
+    # The paper's finding (Table I): at 90 grasps per object the baseline puts none on thin legs.
+    legs = {k: v["baseline"].get("90", {}).get("grasps_on_part_of_interest")
+            for k, v in report["objects"].items() if k.endswith(":leg")}
+    report["paper_finding_baseline90_no_leg_grasps"] = {
+        "grasps_on_legs_at_90": legs,
+        "reproduces": bool(legs) and all(n == 0 for n in legs.values() if n is not None)}
     print(json.dumps(report, indent=2))
     return report
 

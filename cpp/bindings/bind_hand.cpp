@@ -108,7 +108,8 @@ void bind_hand(py::module_ m) {
       .def_readwrite("contact_distance", &ClosingOptions::contact_distance)
       .def_readwrite("contact_merge", &ClosingOptions::contact_merge)
       .def_readwrite("max_contacts_per_link", &ClosingOptions::max_contacts_per_link)
-      .def_readwrite("evaluate_quality", &ClosingOptions::evaluate_quality);
+      .def_readwrite("evaluate_quality", &ClosingOptions::evaluate_quality)
+      .def_readwrite("bullet_candidates", &ClosingOptions::bullet_candidates);
 
   py::enum_<ClosingStatus>(m, "ClosingStatus", "How an approach-and-close trial ended.")
       .value("closed", ClosingStatus::Closed)

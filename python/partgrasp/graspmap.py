@@ -6,25 +6,30 @@ closed hand pose X_OH, the standoff back to the pregrasp, pregrasp and closed jo
 paper's vector g ∈ R¹²: pregrasp pose (position and rotation vector, 6), pregrasp joints (4),
 wrist roll (1) and palm offset (1).
 
-Algorithm 1, per part k (its faces from a segmentation or a ground truth):
+Algorithm 1, per part k (its faces from a segmentation or a ground truth), runs in the C++ core
+(``cpp/src/graspmap/algorithm1.cpp``, one call per part, GIL released; see its header for the
+details):
 
 1. centroid c and PCA axes e1 ≥ e2 ≥ e3 of the part's vertices;
-2. a start point on the principal axis, c + t·e1 with t uniform over 70% of the part's half
-   length, and an approach direction perpendicular to e1 (uniform azimuth about it, tilted
-   toward e1 by a normal 15° deviation), pointing at the axis; a fifth of the trials come in
-   along ±e1 onto the part's end instead;
-3. a random pregrasp: half the trials "opposed" (spread uniform in [0, π/3], F3 against F1/F2),
-   half "T" (spread π/2 ± 10°, F1 against F2: the only preshape whose fingers meet on a part
-   thinner than the gap between F1 and F2, e.g. a table leg); one proximal angle uniform in
-   [0, 1] rad for all fingers plus ±0.1 rad per finger (0 is the flat, fully open finger); a
-   wrist roll that puts the opposing fingers' closing plane across the principal axis (or
-   turned by π, plus a normal 20° deviation; the paper samples the roll uniformly, which wastes
-   most trials on thin parts); a palm offset 0 (half the trials) or uniform to 2 cm;
-4. the hand starts with its fingertips 1 cm outside the part's radius (a start pose where the
-   open hand already touches the object is rejected), approaches along its palm normal until
-   contact, backs off by the offset and closes (:mod:`partgrasp.hand`);
-5. the grasp is kept when it is force closure and its contacts vote for k (eq. 1–2,
-   :class:`partgrasp.parts.PartSampler`).
+2. a start point and approach: either on the principal axis (the paper's sampling: c + t·e1, an
+   approach perpendicular to e1, a share of end-on approaches along ±e1) or, by default, aimed at
+   a point of the part's surface sample against its outward normal, keeping only samples whose
+   normal ray leaves the object free for ``open_length`` (a hand can come from there: not a cup
+   handle's inner side), the fingers closing across the part's thinnest local direction;
+3. a random pregrasp: "T" (spread π/2 ± 10°, F1 against F2: the preshape whose fingers meet on
+   parts thinner than the F1-F2 gap: legs, handles, a chair's back) or "opposed" (spread in
+   [0, π/3]); the wrist roll puts the opposing fingers' closing line across the part (or turned
+   by π); one proximal angle in [0, 1] rad plus ±0.1 rad per finger; a palm offset;
+4. the open hand starts with its highest point 1 cm outside the part, approaches along its palm
+   normal until contact (at most until the palm has passed the part), backs off by the offset and
+   closes (:mod:`partgrasp.hand`);
+5. closed grasps vote (eq. 1–2) over their contacts; those on k go through the quality: rank,
+   force and torque 3-D projections, then the 6-D hull; force closure is kept.
+
+Measured on the procedural objects (``benchmarks/bench_graspmap.py``), the surface-aimed T
+preshape at zero offset gave the most force-closure grasps per trial on every part of the paper's
+experiments; those are the defaults, and every other choice stays available in
+:class:`PartBasedOptions`.
 
 The baseline is OpenRAVE's standard generator as the paper used it: approach rays from a 2 cm grid
 on the faces of the object's bounding box padded by 1 cm (faces in OpenRAVE's order: +z, -z, +y,
@@ -502,29 +507,32 @@ class PartBasedOptions:
 
     ``surface_probability`` is the share of trials aimed at a point of the part's surface
     (against its normal, fingers closing across the part's thinnest local direction within
-    ``local_radius``); the others aim at the principal axis as the paper does.
-    ``n_samples`` is the size of the eq. (1)-(2) surface sample.
+    ``local_radius``); the others aim at the principal axis as the paper does (``axis_fraction``,
+    ``end_approach_probability``). ``tilt_deg`` and ``roll_deg`` are normal deviations of the
+    approach and the wrist roll. ``n_samples`` is the size of the eq. (1)-(2) surface sample;
+    ``open_length`` the free ray length a surface target needs along its normal.
     """
 
     per_part: int = 20
-    max_trials_per_part: int = 600
-    surface_probability: float = 0.5
+    max_trials_per_part: int = 2000
+    surface_probability: float = 1.0
     local_radius: float = 0.03
     axis_fraction: float = 0.7
-    tilt_deg: float = 15.0
-    roll_deg: float = 20.0
+    tilt_deg: float = 0.0
+    roll_deg: float = 0.0
     max_spread: float = math.pi / 3
-    t_preshape_probability: float = 0.5
+    t_preshape_probability: float = 1.0
     end_approach_probability: float = 0.2
     min_pre_proximal: float = 0.0
     max_pre_proximal: float = 1.0
     pre_jitter: float = 0.1
-    zero_offset_probability: float = 0.5
+    zero_offset_probability: float = 1.0
     max_offset: float = 0.02
     clearance: float = 0.01
     friction: float = 0.4
     cone_edges: int = 8
     n_samples: int = 10000
+    open_length: float = 0.1
 
     def _sampler(self, has_samples: bool) -> Any:
         o = _core.graspmap.SamplerOptions()
@@ -538,6 +546,22 @@ class PartBasedOptions:
                      "clearance"):
             setattr(o, name, float(getattr(self, name)))
         return o
+
+
+def _open_samples(sim: GraspSimulator, points: np.ndarray, normals: np.ndarray,
+                  length: float) -> tuple[np.ndarray, np.ndarray]:
+    """The part's surface samples from which a ray along the outward normal leaves the object
+    free for `length` (a hand can come from there): a cup handle's inner side faces the body,
+    a leg's top end the table top. All samples when fewer than 10 are open."""
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    normals = np.ascontiguousarray(normals, dtype=np.float64)
+    if len(points) == 0 or length <= 0:
+        return points, normals
+    # Start 1 mm out so the ray does not report the sample's own face.
+    hit = np.asarray(sim._sim.raycast(points + 1e-3 * normals, normals, length)[0], dtype=bool)
+    if int((~hit).sum()) < 10:
+        return points, normals
+    return np.ascontiguousarray(points[~hit]), np.ascontiguousarray(normals[~hit])
 
 
 def _part_seed(seed: int, part: int) -> int:
@@ -595,8 +619,11 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     if options.per_part < 1 or options.max_trials_per_part < 1 or options.n_samples < 1:
         raise InvalidInputError("per_part, max_trials_per_part and n_samples must be positive")
     t0, c0 = time.perf_counter(), time.process_time()
-    sim = GraspSimulator(mesh, ClosingOptions(), friction=options.friction,
-                         cone_edges=options.cone_edges)
+    closing = ClosingOptions()
+    # The sampler votes first and evaluates only grasps on the intended part: the closing must
+    # not evaluate every closed trial itself (the 6-D hull is most of a trial's cost).
+    closing.evaluate_quality = False
+    sim = GraspSimulator(mesh, closing, friction=options.friction, cone_edges=options.cone_edges)
     # The eq. (1)-(2) sample, drawn exactly as partgrasp.parts.PartSampler draws it.
     points, sample_faces = sample_surface(mesh, options.n_samples, np.random.default_rng(seed))
     sample_labels = labels[sample_faces]
@@ -610,11 +637,11 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     for pid in ids:
         tp, cp = time.perf_counter(), time.process_time()
         pv = mesh.vertices[np.unique(mesh.faces[labels == pid])]
-        sel = sample_labels == pid
+        sp, sn = _open_samples(sim, points[sample_labels == pid],
+                               sample_normals[sample_labels == pid], options.open_length)
         kept, st = _core.graspmap.sample_part_grasps(
-            sim._sim, voter, pid, np.ascontiguousarray(pv), np.ascontiguousarray(points[sel]),
-            np.ascontiguousarray(sample_normals[sel]), options._sampler(bool(sel.any())),
-            _part_seed(seed, pid))
+            sim._sim, voter, pid, np.ascontiguousarray(pv), sp, sn,
+            options._sampler(len(sp) > 0), _part_seed(seed, pid))
         got = _Collected()
         for k in kept:
             got.add(k.result, k.roll, k.offset, pid, k.share)
@@ -833,7 +860,7 @@ def add_cli(subparsers: Any) -> Any:
     p.add_argument("file")
     p.add_argument("--parts", help="comma-separated part tags (builtin objects) or ids")
     p.add_argument("--per-part", type=int, default=20, help="force-closure grasps per part")
-    p.add_argument("--max-trials", type=int, default=600, help="trial budget per part")
+    p.add_argument("--max-trials", type=int, default=2000, help="trial budget per part")
     p.add_argument("--baseline", type=int, metavar="N",
                    help="run OpenRAVE's bounding-box generator up to N grasps instead")
     p.add_argument("--seed", type=int, default=0)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "partgrasp/common/errors.hpp"
 #include "partgrasp/hand/barrett_hand.hpp"
@@ -231,4 +232,40 @@ TEST(BarrettClosing, RejectsOpenMeshAndBadArguments) {
   Eigen::Matrix4d X = Eigen::Matrix4d::Identity();
   X(0, 0) = 2.0;
   EXPECT_THROW(checked_pose(X, "X_OH"), InvalidInputError);
+}
+
+TEST(BarrettClosing, OwnTreeAnswersLikeBulletCandidates) {
+  // A bar and a box: random hand poses and joints, both candidate paths, the same answers.
+  Vertices V1, V2;
+  Faces F1, F2;
+  cylinder_y({0.0, 0.0, 0.12}, 0.02, 0.2, 64, V1, F1);
+  box({-0.05, -0.04, 0.02}, {0.05, 0.04, 0.06}, V2, F2);
+  Vertices V(V1.rows() + V2.rows(), 3);
+  V << V1, V2;
+  Faces F(F1.rows() + F2.rows(), 3);
+  F << F1, (F2.array() + V1.rows()).matrix();
+  ClosingOptions ref;
+  ref.bullet_candidates = true;
+  GraspSimulator fast(V, F), slow(V, F, ref);
+  std::mt19937 g(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int hits = 0;
+  for (int i = 0; i < 300; ++i) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(kPi * u(g), Eigen::Vector3d(u(g), u(g), u(g)).normalized())
+                     .toRotationMatrix();
+    X.translation() = Eigen::Vector3d(0.15 * u(g), 0.15 * u(g), 0.1 + 0.15 * u(g));
+    const Joints q(0.5 * (1 + u(g)) * kPi, 1.2 * (1 + u(g)), 1.2 * (1 + u(g)), 1.2 * (1 + u(g)));
+    const bool a = fast.in_collision(X, q, coupled_distal(q));
+    ASSERT_EQ(a, slow.in_collision(X, q, coupled_distal(q))) << "pose " << i;
+    hits += a;
+    if (i % 10 == 0) {
+      const ClosingResult rf = fast.simulate(X, q, 0.0), rs = slow.simulate(X, q, 0.0);
+      EXPECT_EQ(rf.status, rs.status);
+      EXPECT_TRUE(rf.joints == rs.joints);
+      EXPECT_EQ(rf.contacts.size(), rs.contacts.size());
+    }
+  }
+  EXPECT_GT(hits, 30);
+  EXPECT_LT(hits, 270);
 }

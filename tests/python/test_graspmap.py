@@ -141,3 +141,63 @@ def test_picture_and_cli(tmp_path, plier, plier_map):
     assert code == 0 and out.exists() and (tmp_path / "cli.png").exists()
     assert len(GraspMap.load(out, mesh)) == 2
     assert main(["graspmap", "builtin:plier", "--parts", "wheel", "-q"]) == 2
+
+
+def test_core_voter_agrees_with_part_sampler(plier):
+    from partgrasp import _core
+    from partgrasp.parts import PartSampler, sample_surface
+
+    obj, mesh = plier
+    labels = np.asarray(obj.face_parts)
+    sampler = PartSampler(mesh, labels, n_samples=2000, seed=4)
+    points, faces = sample_surface(mesh, 2000, np.random.default_rng(4))
+    assert np.array_equal(points, sampler.points)  # the map draws the sampler's own sample
+    voter = _core.graspmap.PartVoter(points, labels[faces])
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        contacts = mesh.vertices[rng.integers(0, mesh.n_vertices, 4)] + rng.normal(0, 0.003, (4, 3))
+        part, share = voter.vote(contacts)
+        ref = sampler.vote(contacts)
+        assert part == ref.part and share == pytest.approx(ref.share)
+
+
+PAPER_PARTS = [("table", "leg"), ("cup", "handle"), ("chair", "back"), ("plier", "handle"),
+               ("fourleg", "leg")]
+
+
+def _check_full_blocks(gmap, ids, per_part=20):
+    for pid in ids:
+        b = gmap.block(pid)
+        assert len(b) == per_part, f"part {pid}: {len(b)} grasps"
+        assert np.all(b.touched == pid) and np.all(b.epsilon > 0) and np.all(b.volume > 0)
+        # The intended part won the eq. (1)-(2) vote (a plurality) of every kept grasp.
+        assert np.all(b.share > 0)
+    stats = gmap.stats["per_part"]
+    assert all(stats[str(pid)]["force_closure_on_part"] == per_part for pid in ids)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name,part", PAPER_PARTS)
+def test_twenty_grasps_on_each_paper_part_ground_truth(name, part):
+    obj = make_object(name)
+    mesh = obj.to_mesh()
+    gmap = compute_grasp_map(mesh, obj.face_parts, [part], part_tags=obj.part_tags, seed=0)
+    ids = [i for i, t in enumerate(obj.part_tags) if t == part]
+    _check_full_blocks(gmap, ids)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name,part", PAPER_PARTS)
+def test_twenty_grasps_on_segmented_and_recognised_parts(name, part):
+    # What `partgrasp run` does: labels from segment(), tags from recognize(); another instance
+    # of the class (seed 3, the experiments' robot objects).
+    from partgrasp.recognition import recognize
+    from partgrasp.segmentation import segment
+
+    mesh = make_object(name, seed=3).to_mesh()
+    seg = segment(mesh)
+    tags = [p.tag or "" for p in recognize(seg).parts]
+    ids = [i for i, t in enumerate(tags) if t == part]
+    assert ids, f"{name}: no part recognised as {part!r}: {tags}"
+    gmap = compute_grasp_map(mesh, seg.face_labels, [part], part_tags=tags, seed=0)
+    _check_full_blocks(gmap, ids)

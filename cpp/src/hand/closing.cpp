@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 #include "partgrasp/common/errors.hpp"
@@ -139,6 +140,111 @@ struct BoxOverlap : btTriangleCallback {
   }
 };
 
+// A bounding-volume tree (axis-aligned boxes, median splits, leaves of up to 4 triangles) over
+// the object in double precision, for the boolean query of the stepping loops. Bullet's BVH is
+// queried with an axis-aligned box and so reports every triangle under the AABB of a link's
+// oriented box; a finger link at 45° covers several times its own volume that way, and on a
+// finely meshed cup all of those triangles went through the separating-axis test (measured: 70 µs
+// per closing query). Here each node's box is also tested against the link box's own three
+// axes, so whole subtrees outside the oriented box are skipped; leaves keep the exact SAT test.
+// Bullet's BVH still serves contact collection and the baseline's rays.
+class ObbQueryTree {
+ public:
+  void build(const Vertices& V, const Faces& F) {
+    const Eigen::Index m = F.rows();
+    tri_.resize(static_cast<size_t>(m));
+    lo_.resize(static_cast<size_t>(m));
+    hi_.resize(static_cast<size_t>(m));
+    centre_.resize(static_cast<size_t>(m));
+    for (Eigen::Index f = 0; f < m; ++f) {
+      const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+      lo_[f] = a.cwiseMin(b).cwiseMin(c);
+      hi_[f] = a.cwiseMax(b).cwiseMax(c);
+      centre_[f] = (a + b + c) / 3.0;
+      tri_[f] = static_cast<int>(f);
+    }
+    nodes_.clear();
+    nodes_.reserve(static_cast<size_t>(2 * m / 2 + 2));
+    make(0, static_cast<int>(m));
+  }
+
+  // Whether the box (centre c, axes R columns, half extents h) overlaps any triangle.
+  bool any_overlap(const Vertices& V, const Faces& F, const Eigen::Vector3d& c,
+                   const Eigen::Matrix3d& R, const Eigen::Vector3d& h) const {
+    if (nodes_.empty()) return false;
+    const Eigen::Matrix3d A = R.cwiseAbs();
+    const Eigen::Vector3d ext = A * h;  // the box's AABB half extents
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[static_cast<size_t>(stack[--top])];
+      const Eigen::Vector3d nc = 0.5 * (n.lo + n.hi), nh = 0.5 * (n.hi - n.lo);
+      const Eigen::Vector3d d = nc - c;
+      // World axes (the AABB test), then the box's own axes.
+      if ((d.cwiseAbs() - ext - nh).maxCoeff() > 0.0) continue;
+      const Eigen::Vector3d dl = (R.transpose() * d).cwiseAbs();
+      if ((dl - h - A.transpose() * nh).maxCoeff() > 0.0) continue;
+      if (n.left < 0) {
+        for (int i = n.begin; i < n.end; ++i) {
+          const int f = tri_[static_cast<size_t>(i)];
+          if (box_triangle_overlap(c, R, h, V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(),
+                                   V.row(F(f, 2)).transpose())) {
+            return true;
+          }
+        }
+        continue;
+      }
+      if (top + 2 > 128) return true;  // cannot happen for < 2^64 triangles; stay conservative
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
+    return false;
+  }
+
+ private:
+  struct Node {
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    int left = -1, right = -1, begin = 0, end = 0;
+  };
+
+  int make(int begin, int end) {
+    const int id = static_cast<int>(nodes_.size());
+    nodes_.push_back({});
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d hi = -lo, clo = lo, chi = -lo;
+    for (int i = begin; i < end; ++i) {
+      const int f = tri_[static_cast<size_t>(i)];
+      lo = lo.cwiseMin(lo_[f]);
+      hi = hi.cwiseMax(hi_[f]);
+      clo = clo.cwiseMin(centre_[f]);
+      chi = chi.cwiseMax(centre_[f]);
+    }
+    nodes_[id].lo = lo;
+    nodes_[id].hi = hi;
+    nodes_[id].begin = begin;
+    nodes_[id].end = end;
+    if (end - begin <= 4) return id;
+    int axis = 0;
+    (chi - clo).maxCoeff(&axis);
+    const int mid = (begin + end) / 2;
+    std::nth_element(tri_.begin() + begin, tri_.begin() + mid, tri_.begin() + end,
+                     [&](int a, int b) {
+                       return centre_[a][axis] < centre_[b][axis] ||
+                              (centre_[a][axis] == centre_[b][axis] && a < b);
+                     });
+    const int l = make(begin, mid);
+    const int r = make(mid, end);
+    nodes_[id].left = l;
+    nodes_[id].right = r;
+    return id;
+  }
+
+  std::vector<Node> nodes_;
+  std::vector<int> tri_;
+  std::vector<Eigen::Vector3d> lo_, hi_, centre_;
+};
+
 }  // namespace
 
 struct GraspSimulator::Impl {
@@ -156,6 +262,7 @@ struct GraspSimulator::Impl {
   btCollisionWorld world{&dispatcher, &broadphase, &config};
   std::array<std::unique_ptr<btBoxShape>, N_LINKS> boxes;
   std::array<btCollisionObject, N_LINKS> links;
+  ObbQueryTree tree;
   mutable int queries = 0;
 
   // Poses link `l` (box in H) at X_OH and tests it against the mesh.
@@ -172,12 +279,20 @@ struct GraspSimulator::Impl {
     return c.any;
   }
 
-  // Boolean query of the stepping loops: Bullet's BVH finds the candidate triangles, an exact
-  // separating-axis test decides. Bullet's own box–triangle GJK/EPA for every candidate costs
-  // ~0.5 ms per query on a 9K-face object near contact; this costs a few microseconds.
+  // Boolean query of the stepping loops: the OBB tree (or, as the reference path, Bullet's BVH)
+  // finds the candidate triangles, an exact separating-axis test decides. Bullet's own
+  // box–triangle GJK/EPA for every candidate costs ~0.5 ms per query on a 9K-face object near
+  // contact; the SAT test costs tens of nanoseconds per candidate.
+  bool bullet_candidates = false;
   bool link_hits(Link l, const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d) {
-    BoxOverlap cb;
-    return overlap(l, X_OH, q, d, 0.0, cb);
+    if (bullet_candidates) {
+      BoxOverlap cb;
+      return overlap(l, X_OH, q, d, 0.0, cb);
+    }
+    const OrientedBox box = link_box(l, q, d);
+    const Eigen::Isometry3d X = X_OH * box.X_HB;
+    ++queries;
+    return tree.any_overlap(V, F, X.translation(), X.linear(), box.half_extents);
   }
 
   bool overlap(Link l, const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d,
@@ -308,6 +423,8 @@ GraspSimulator::GraspSimulator(const Eigen::Ref<const Vertices>& V, const Eigen:
   m.mesh_shape->setMargin(btScalar(0));
   m.mesh_object.setCollisionShape(m.mesh_shape.get());
   m.mesh_object.setWorldTransform(btTransform::getIdentity());
+  m.tree.build(m.V, m.F);
+  m.bullet_candidates = options.bullet_candidates;
   const std::vector<OrientedBox> open = collision_boxes(Joints::Zero());
   for (int i = 0; i < N_LINKS; ++i) {
     const Eigen::Vector3d h = open[i].half_extents;

@@ -73,6 +73,7 @@ class ClosingOptions:
     """
     Options of approach and closing.
     """
+    bullet_candidates: bool
     evaluate_quality: bool
     def __init__(self) -> None:
         ...

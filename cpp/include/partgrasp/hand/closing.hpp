@@ -64,6 +64,11 @@ struct ClosingOptions {
   /// map keeps only those whose contacts vote for the intended part) turns it off and evaluates
   /// the survivors itself: the 6-D hull is most of a trial's cost.
   bool evaluate_quality = true;
+  /// Take the candidate triangles of the stepping loops' boolean queries from Bullet's BVH (the
+  /// axis-aligned box of each link) instead of the simulator's own tree that also culls by the
+  /// link box's axes. Same answers, several times slower near a finely meshed object: kept as
+  /// the reference the tree is tested against.
+  bool bullet_candidates = false;
 };
 
 /// @brief How an approach-and-close trial ended.
