@@ -6,25 +6,30 @@ closed hand pose X_OH, the standoff back to the pregrasp, pregrasp and closed jo
 paper's vector g ∈ R¹²: pregrasp pose (position and rotation vector, 6), pregrasp joints (4),
 wrist roll (1) and palm offset (1).
 
-Algorithm 1, per part k (its faces from a segmentation or a ground truth):
+Algorithm 1, per part k (its faces from a segmentation or a ground truth), runs in the C++ core
+(``cpp/src/graspmap/algorithm1.cpp``, one call per part, GIL released; see its header for the
+details):
 
 1. centroid c and PCA axes e1 ≥ e2 ≥ e3 of the part's vertices;
-2. a start point on the principal axis, c + t·e1 with t uniform over 70% of the part's half
-   length, and an approach direction perpendicular to e1 (uniform azimuth about it, tilted
-   toward e1 by a normal 15° deviation), pointing at the axis; a fifth of the trials come in
-   along ±e1 onto the part's end instead;
-3. a random pregrasp: half the trials "opposed" (spread uniform in [0, π/3], F3 against F1/F2),
-   half "T" (spread π/2 ± 10°, F1 against F2: the only preshape whose fingers meet on a part
-   thinner than the gap between F1 and F2, e.g. a table leg); one proximal angle uniform in
-   [0, 1] rad for all fingers plus ±0.1 rad per finger (0 is the flat, fully open finger); a
-   wrist roll that puts the opposing fingers' closing plane across the principal axis (or
-   turned by π, plus a normal 20° deviation; the paper samples the roll uniformly, which wastes
-   most trials on thin parts); a palm offset 0 (half the trials) or uniform to 2 cm;
-4. the hand starts with its fingertips 1 cm outside the part's radius (a start pose where the
-   open hand already touches the object is rejected), approaches along its palm normal until
-   contact, backs off by the offset and closes (:mod:`partgrasp.hand`);
-5. the grasp is kept when it is force closure and its contacts vote for k (eq. 1–2,
-   :class:`partgrasp.parts.PartSampler`).
+2. a start point and approach: either on the principal axis (the paper's sampling: c + t·e1, an
+   approach perpendicular to e1, a share of end-on approaches along ±e1) or, by default, aimed at
+   a point of the part's surface sample against its outward normal, keeping only samples whose
+   normal ray leaves the object free for ``open_length`` (a hand can come from there: not a cup
+   handle's inner side), the fingers closing across the part's thinnest local direction;
+3. a random pregrasp: "T" (spread π/2 ± 10°, F1 against F2: the preshape whose fingers meet on
+   parts thinner than the F1-F2 gap: legs, handles, a chair's back) or "opposed" (spread in
+   [0, π/3]); the wrist roll puts the opposing fingers' closing line across the part (or turned
+   by π); one proximal angle in [0, 1] rad plus ±0.1 rad per finger; a palm offset;
+4. the open hand starts with its highest point 1 cm outside the part, approaches along its palm
+   normal until contact (at most until the palm has passed the part), backs off by the offset and
+   closes (:mod:`partgrasp.hand`);
+5. closed grasps vote (eq. 1–2) over their contacts; those on k go through the quality: rank,
+   force and torque 3-D projections, then the 6-D hull; force closure is kept.
+
+Measured on the procedural objects (``benchmarks/bench_graspmap.py``), the surface-aimed T
+preshape at zero offset gave the most force-closure grasps per trial on every part of the paper's
+experiments; those are the defaults, and every other choice stays available in
+:class:`PartBasedOptions`.
 
 The baseline is OpenRAVE's standard generator as the paper used it: approach rays from a 2 cm grid
 on the faces of the object's bounding box padded by 1 cm (faces in OpenRAVE's order: +z, -z, +y,
@@ -52,11 +57,12 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike
 
+from partgrasp import _core
 from partgrasp._io import atomic_write_bytes
 from partgrasp.errors import InvalidInputError
 from partgrasp.hand import ClosingOptions, ClosingStatus, GraspSimulator, collision_boxes
 from partgrasp.mesh import Mesh
-from partgrasp.parts import PartSampler
+from partgrasp.parts import PartSampler, sample_surface
 
 __all__ = [
     "OPENRAVE_PRESHAPES",
@@ -497,25 +503,72 @@ class _Collected:
 
 @dataclass(frozen=True)
 class PartBasedOptions:
-    """Sampling parameters of Algorithm 1 (see the module docstring for their roles)."""
+    """Sampling parameters of Algorithm 1 (see the module docstring for their roles).
+
+    ``surface_probability`` is the share of trials aimed at a point of the part's surface
+    (against its normal, fingers closing across the part's thinnest local direction within
+    ``local_radius``); the others aim at the principal axis as the paper does (``axis_fraction``,
+    ``end_approach_probability``). ``tilt_deg`` and ``roll_deg`` are normal deviations of the
+    approach and the wrist roll. ``n_samples`` is the size of the eq. (1)-(2) surface sample;
+    ``open_length`` the free ray length a surface target needs along its normal.
+    """
 
     per_part: int = 20
-    max_trials_per_part: int = 600
-    batch: int = 16
+    max_trials_per_part: int = 2000
+    surface_probability: float = 1.0
+    local_radius: float = 0.03
     axis_fraction: float = 0.7
-    tilt_deg: float = 15.0
-    roll_deg: float = 20.0
+    tilt_deg: float = 0.0
+    roll_deg: float = 0.0
     max_spread: float = math.pi / 3
-    t_preshape_probability: float = 0.5
+    t_preshape_probability: float = 1.0
     end_approach_probability: float = 0.2
     min_pre_proximal: float = 0.0
     max_pre_proximal: float = 1.0
     pre_jitter: float = 0.1
-    zero_offset_probability: float = 0.5
+    zero_offset_probability: float = 1.0
     max_offset: float = 0.02
     clearance: float = 0.01
     friction: float = 0.4
     cone_edges: int = 8
+    n_samples: int = 10000
+    open_length: float = 0.1
+
+    def _sampler(self, has_samples: bool) -> Any:
+        o = _core.graspmap.SamplerOptions()
+        o.per_part = self.per_part
+        o.max_trials = self.max_trials_per_part
+        # A part too small to hold a surface sample is sampled along its axis only.
+        o.surface_probability = self.surface_probability if has_samples else 0.0
+        for name in ("local_radius", "axis_fraction", "tilt_deg", "roll_deg", "max_spread",
+                     "t_preshape_probability", "end_approach_probability", "min_pre_proximal",
+                     "max_pre_proximal", "pre_jitter", "zero_offset_probability", "max_offset",
+                     "clearance"):
+            setattr(o, name, float(getattr(self, name)))
+        return o
+
+
+def _open_samples(sim: GraspSimulator, points: np.ndarray, normals: np.ndarray,
+                  length: float) -> tuple[np.ndarray, np.ndarray]:
+    """The part's surface samples from which a ray along the outward normal leaves the object
+    free for `length` (a hand can come from there): a cup handle's inner side faces the body,
+    a leg's top end the table top. All samples when fewer than 10 are open."""
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    normals = np.ascontiguousarray(normals, dtype=np.float64)
+    if len(points) == 0 or length <= 0:
+        return points, normals
+    # Start 1 mm out so the ray does not report the sample's own face.
+    hit = np.asarray(sim._sim.raycast(points + 1e-3 * normals, normals, length)[0], dtype=bool)
+    if int((~hit).sum()) < 10:
+        return points, normals
+    return np.ascontiguousarray(points[~hit]), np.ascontiguousarray(normals[~hit])
+
+
+def _part_seed(seed: int, part: int) -> int:
+    """An independent 64-bit stream per (seed, part), so adding a part never changes another's
+    grasps."""
+    return int(np.random.SeedSequence([int(seed) & 0xFFFFFFFF, int(part)]).generate_state(
+        1, np.uint64)[0])
 
 
 def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | str], *,
@@ -523,6 +576,10 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
                       options: PartBasedOptions = PartBasedOptions(), seed: int = 0,
                       progress: bool = False) -> GraspMap:
     """Algorithm 1: per part of interest, sample until `per_part` force-closure grasps touch it.
+
+    The trial loop of each part runs in the C++ core in one call (``_core.graspmap.
+    sample_part_grasps``, GIL released): sampling, approach and closing, the eq. (1)-(2) vote
+    and the wrench-space quality.
 
     Parameters
     ----------
@@ -537,16 +594,17 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
         Tag of every part id.
     options : PartBasedOptions
     seed : int
-        Seed of every random choice.
+        Seed of every random choice (the same seed gives the same map).
     progress : bool
-        Show a progress bar on stderr.
+        Show a progress bar on stderr (advanced part by part).
 
     Returns
     -------
     GraspMap
-        Blocks for the parts of interest; ``stats`` per part: trials, closed grasps whose
-        contacts voted for another part, force-closure grasps on the part, kept grasps,
-        seconds. (Off-part grasps are never evaluated, so their closure is not counted.)
+        Blocks for the parts of interest; ``stats`` per part: trials and where they ended
+        (start in collision, no contact, closed on another part, rejected by rank, by a 3-D
+        projection or by the 6-D hull, force closure on the part), kept grasps, seconds (wall
+        and CPU).
 
     Raises
     ------
@@ -558,107 +616,53 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     mesh.check()
     labels, tags = _labels(mesh, face_parts, part_tags)
     ids = resolve_parts(parts, tags, labels)
-    if options.per_part < 1 or options.max_trials_per_part < 1 or options.batch < 1:
-        raise InvalidInputError("per_part, max_trials_per_part and batch must be positive")
-    t0 = time.perf_counter()
+    if options.per_part < 1 or options.max_trials_per_part < 1 or options.n_samples < 1:
+        raise InvalidInputError("per_part, max_trials_per_part and n_samples must be positive")
+    t0, c0 = time.perf_counter(), time.process_time()
     closing = ClosingOptions()
-    # The vote (eq. 1-2) is cheap and the 6-D hull is not: grasps are voted first and only
-    # those on the intended part are evaluated.
+    # The sampler votes first and evaluates only grasps on the intended part: the closing must
+    # not evaluate every closed trial itself (the 6-D hull is most of a trial's cost).
     closing.evaluate_quality = False
     sim = GraspSimulator(mesh, closing, friction=options.friction, cone_edges=options.cone_edges)
-    sampler = PartSampler(mesh, labels, seed=seed)
-    rng = np.random.default_rng(seed)
+    # The eq. (1)-(2) sample, drawn exactly as partgrasp.parts.PartSampler draws it.
+    points, sample_faces = sample_surface(mesh, options.n_samples, np.random.default_rng(seed))
+    sample_labels = labels[sample_faces]
+    sample_normals = mesh.face_normals()[sample_faces]
+    voter = _core.graspmap.PartVoter(np.ascontiguousarray(points), sample_labels)
     setup = time.perf_counter() - t0
     bar = _progress_bar(len(ids) * options.per_part, "grasp map", progress)
     blocks: dict[int, GraspBlock] = {}
     per_part_stats: dict[str, Any] = {}
     done = 0
     for pid in ids:
-        tp = time.perf_counter()
-        faces = mesh.faces[labels == pid]
-        pv = mesh.vertices[np.unique(faces)]
-        c = pv.mean(axis=0)
-        # PCA of the part's vertices (paper: "three principal axes of inertia").
-        _, _, Vt = np.linalg.svd(pv - c, full_matrices=False)
-        e1, e2, e3 = Vt[0], Vt[1], Vt[2] if Vt.shape[0] > 2 else np.cross(Vt[0], Vt[1])
-        along = (pv - c) @ e1
-        half = float(np.max(np.abs(along)))
-        radial = float(np.max(np.linalg.norm((pv - c) - np.outer(along, e1), axis=1)))
+        tp, cp = time.perf_counter(), time.process_time()
+        pv = mesh.vertices[np.unique(mesh.faces[labels == pid])]
+        sp, sn = _open_samples(sim, points[sample_labels == pid],
+                               sample_normals[sample_labels == pid], options.open_length)
+        kept, st = _core.graspmap.sample_part_grasps(
+            sim._sim, voter, pid, np.ascontiguousarray(pv), sp, sn,
+            options._sampler(len(sp) > 0), _part_seed(seed, pid))
         got = _Collected()
-        trials = fc = start_collisions = off_part = 0
-        while len(got) < options.per_part and trials < options.max_trials_per_part:
-            b = min(options.batch, options.max_trials_per_part - trials)
-            t = rng.uniform(-options.axis_fraction, options.axis_fraction, b) * half
-            beta = rng.uniform(0.0, 2.0 * np.pi, b)
-            tilt = np.radians(rng.normal(0.0, options.tilt_deg, b))
-            u = np.cos(beta)[:, None] * e2 + np.sin(beta)[:, None] * e3
-            u = np.cos(tilt)[:, None] * u + np.sin(tilt)[:, None] * e1
-            # Some trials come in along the axis, onto the part's end (a leg's foot, a handle's
-            # tip): the T preshape then closes F1 and F2 on its sides (what OpenRAVE's bottom
-            # rays find on table legs).
-            end = rng.random(b) < options.end_approach_probability
-            sign = np.where(rng.random(b) < 0.5, 1.0, -1.0)
-            u[end] = sign[end, None] * e1 + np.radians(options.tilt_deg) * rng.normal(
-                0.0, 1.0, (int(end.sum()), 3))
-            u /= np.linalg.norm(u, axis=1, keepdims=True)
-            # Two preshapes (the BarrettHand's usual ones): "opposed" (spread within [0, π/3],
-            # F3 against F1 and F2) and "T" (spread π/2, F1 against F2, their closing lines
-            # through the palm centre, which is what holds a part thinner than the 5 cm between
-            # F1 and F2). Roll 0 puts the opposing fingers' closing plane across the principal
-            # axis (x_H ⟂ e1 for "opposed", y_H ⟂ e1 for "T"); the roll is that, or it turned by
-            # π, plus a normal deviation (uniform rolls put most trials along the part).
-            tee = rng.random(b) < options.t_preshape_probability
-            spread = np.where(tee, np.clip(np.pi / 2 + np.radians(rng.normal(0.0, 10.0, b)),
-                                           0.0, np.pi),
-                              rng.uniform(0.0, options.max_spread, b))
-            roll = (np.pi * rng.integers(0, 2, b) + np.where(tee, np.pi / 2, 0.0)
-                    + np.radians(rng.normal(0.0, options.roll_deg, b)))
-            # One pregrasp closure for the three fingers plus a small per-finger jitter: fingers
-            # pre-closed unequally meet the part at different times and push it off-centre.
-            pre = rng.uniform(options.min_pre_proximal, options.max_pre_proximal, b)
-            jitter = rng.uniform(-options.pre_jitter, options.pre_jitter, (b, 3))
-            q = np.column_stack([spread, np.clip(pre[:, None] + jitter, 0.0, None)])
-            offset = np.where(rng.random(b) < options.zero_offset_probability, 0.0,
-                              rng.uniform(0.0, options.max_offset, b))
-            target = c + t[:, None] * e1
-            X = np.tile(np.eye(4), (b, 1, 1))
-            X[:, :3, :3] = _frames(-u, np.cross(np.tile(e1, (b, 1)), -u), roll)
-            # The open hand starts with its highest point `clearance` outside the part's
-            # radius, then approaches until the palm or a finger touches.
-            reach = np.array([_hand_reach(qi) for qi in q])
-            lead = np.where(end, half - sign * t, radial)  # part extent ahead of the target
-            X[:, :3, 3] = target + (lead + reach + options.clearance)[:, None] * u
-            results = sim.simulate_batch(X, q, offset)
-            for i, r in enumerate(results):
-                trials += 1
-                if r.status == ClosingStatus.start_in_collision:
-                    start_collisions += 1
-                if r.status != ClosingStatus.closed:
-                    continue
-                vote = sampler.vote(r.contact_points)
-                if vote.part != pid:
-                    off_part += 1
-                    continue
-                quality = sim.evaluate(r.contact_points, r.contact_normals)
-                if not quality.force_closure:
-                    continue
-                fc += 1
-                if len(got) < options.per_part:
-                    got.add(r, roll[i], offset[i], vote.part, vote.share, quality)
-                    done += 1
-                    bar(done)
+        for k in kept:
+            got.add(k.result, k.roll, k.offset, pid, k.share)
         blocks[pid] = got.block(pid, tags[pid])
-        per_part_stats[str(pid)] = {
-            "tag": tags[pid], "trials": trials, "force_closure_on_part": fc, "kept": len(got),
-            "closed_off_part": off_part, "start_in_collision": start_collisions,
-            "seconds": time.perf_counter() - tp}
+        d = st.to_dict()
+        d.update({"tag": tags[pid], "kept": len(got),
+                  # Force closure counted on the intended part only: off-part grasps are never
+                  # evaluated (the vote comes first, the 6-D hull is the expensive step).
+                  "force_closure_on_part": d["force_closure"],
+                  "seconds": time.perf_counter() - tp, "cpu_seconds": time.process_time() - cp})
+        per_part_stats[str(pid)] = d
+        done += len(got)
+        bar(done)
     bar(len(ids) * options.per_part)
     total = time.perf_counter() - t0
     trials_all = sum(s["trials"] for s in per_part_stats.values())
     fc_all = sum(s["force_closure_on_part"] for s in per_part_stats.values())
-    stats = {"seconds": total, "setup_seconds": setup, "trials": trials_all,
-             "force_closure_on_part": fc_all, "kept": sum(len(b) for b in blocks.values()),
-             "per_part": per_part_stats, "seed": seed, "per_part_target": options.per_part}
+    stats = {"seconds": total, "cpu_seconds": time.process_time() - c0, "setup_seconds": setup,
+             "trials": trials_all, "force_closure_on_part": fc_all,
+             "kept": sum(len(b) for b in blocks.values()), "per_part": per_part_stats,
+             "seed": seed, "per_part_target": options.per_part}
     return GraspMap(mesh.content_hash(), tags, blocks, "part_based", stats)
 
 
@@ -856,7 +860,7 @@ def add_cli(subparsers: Any) -> Any:
     p.add_argument("file")
     p.add_argument("--parts", help="comma-separated part tags (builtin objects) or ids")
     p.add_argument("--per-part", type=int, default=20, help="force-closure grasps per part")
-    p.add_argument("--max-trials", type=int, default=600, help="trial budget per part")
+    p.add_argument("--max-trials", type=int, default=2000, help="trial budget per part")
     p.add_argument("--baseline", type=int, metavar="N",
                    help="run OpenRAVE's bounding-box generator up to N grasps instead")
     p.add_argument("--seed", type=int, default=0)

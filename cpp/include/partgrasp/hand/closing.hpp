@@ -64,6 +64,11 @@ struct ClosingOptions {
   /// map keeps only those whose contacts vote for the intended part) turns it off and evaluates
   /// the survivors itself: the 6-D hull is most of a trial's cost.
   bool evaluate_quality = true;
+  /// Take the candidate triangles of the stepping loops' boolean queries from Bullet's BVH (the
+  /// axis-aligned box of each link) instead of the simulator's own tree that also culls by the
+  /// link box's axes. Same answers, several times slower near a finely meshed object: kept as
+  /// the reference the tree is tested against.
+  bool bullet_candidates = false;
 };
 
 /// @brief How an approach-and-close trial ended.
@@ -106,6 +111,10 @@ class GraspSimulator {
   /// @brief Approach from X_OH_start along +z_H, back off `offset`, close, evaluate.
   ClosingResult simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
                          double offset) const;
+  /// @brief simulate() with its own travel limit (m, > 0) instead of options().max_approach: a
+  /// sampler that knows where the part is stops an approach that has passed it.
+  ClosingResult simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
+                         double offset, double max_approach) const;
   /// @brief Close at a fixed hand pose (no approach) and evaluate.
   ClosingResult close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre) const;
   /// @brief Whether any link of the hand at (X_OH, q, distal) touches or penetrates the object.
