@@ -30,9 +30,14 @@ def test_synthesize_then_replay(tmp_path, capsys):
     png = tmp_path / "frames.png"
     assert main(["demo", "synthesize", "--script", str(task), "--seed", "5", "-o", str(rec),
                  "--actions", str(first)]) == 0
-    assert main(["demo", "replay", str(rec), "-o", str(second), "--png", str(png)]) == 0
+    frames = tmp_path / "frames"
+    assert main(["demo", "replay", str(rec), "-o", str(second), "--png", str(png),
+                 "--frames", str(frames), "--per-action", "2"]) == 0
     out = capsys.readouterr().out
     assert "real time" in out
+    # The grasp and the carry of the one action, one PNG each.
+    assert sorted(p.name for p in frames.iterdir()) == ["frame_000.png", "frame_001.png"]
+    assert (frames / "frame_000.png").read_bytes() != (frames / "frame_001.png").read_bytes()
     # The recording carries its task script: the replay rebuilt the same scene by itself and
     # recognised what the live synthesis recognised.
     a1, a2 = load_actions(first), load_actions(second)

@@ -143,7 +143,9 @@ def test_hand_links_sense_an_object_without_moving_it(cup):
     assert s.object_pose(c)[1, 3] == pytest.approx(0.0, abs=1e-3)
 
 
-def test_contacts_hold_is_two_contact_force_closure():
+def test_contacts_hold_needs_two_digits_in_opposition_inside_their_cones():
+    # contacts_hold is the 6-D wrench-space test (more in test_demo_grasping.py); with two
+    # contacts it reduces to Nguyen's condition: the segment inside both friction cones.
     fol = HandModel().finger_of_link()
     thumb, index = 3, 6  # thumb_2 and index_2 are links of different digits
     p = np.array([[0.0, 0.0, 0.0], [0.0, 0.02, 0.0]])

@@ -5,6 +5,7 @@
     partgrasp demo synthesize (--experiment {1,2} [--order C1A1B1] | --script TASK.toml)
                               [--seed N] -o DEMO.pgrec [--actions ACTIONS.json]
     partgrasp demo replay DEMO.pgrec [--script TASK.toml] -o ACTIONS.json [--png FRAMES.png]
+                          [--frames DIR] [--gif REPLAY.gif] [--per-action N]
 
 A synthesized recording keeps its task script in the stream's metadata, so ``replay`` rebuilds
 the same scene from it; a recording from real devices needs ``--script`` for the scene.
@@ -13,6 +14,7 @@ the same scene from it; a recording from real devices needs ``--script`` for the
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 
@@ -54,7 +56,7 @@ def _cmd_synthesize(args: argparse.Namespace) -> int:
 
 def _cmd_replay(args: argparse.Namespace) -> int:
     from partgrasp.demo.actions_io import save_actions
-    from partgrasp.demo.frames import render_frames
+    from partgrasp.demo.frames import render_frames, render_replay
     from partgrasp.demo.recognize_actions import recognize_actions
     from partgrasp.demo.recording import load_recording
     from partgrasp.demo.replay import ReplayOptions, replay
@@ -65,6 +67,9 @@ def _cmd_replay(args: argparse.Namespace) -> int:
     script = _script_from(args, dict(stream.meta))
     scene = DemoScene.from_script(script)
     every = max(1, len(stream) // 12) if args.png else 0
+    if args.frames or args.gif:
+        # 20 frames a second: enough to find each action's key moments and to animate.
+        every = max(1, int(round(0.05 * len(stream) / max(stream.duration, 1e-9))))
     result = replay(stream, scene, ReplayOptions(record_every=every), progress=True)
     labels = [s.label for s in script.steps] if len(script.steps) == len(result.grasps) else None
     actions = recognize_actions(result, labels)
@@ -77,7 +82,23 @@ def _cmd_replay(args: argparse.Namespace) -> int:
         frames = result.frames[:: max(1, len(result.frames) // 8)][:8]
         render_frames(args.png, scene, frames)
         print(f"frames -> {args.png}")
+    if args.frames or args.gif:
+        pics = render_replay(result, args.frames, args.gif, per_action=args.per_action,
+                             labels=labels, progress=_bar("pictures"))
+        sys.stderr.write("\n")
+        if pics.frames:
+            print(f"{len(pics.frames)} frames -> {args.frames}")
+        if pics.gif:
+            print(f"animation -> {pics.gif}")
     return 0
+
+
+def _bar(what: str):
+    def report(done: int, total: int) -> None:
+        sys.stderr.write(f"\r{what} {done}/{total}")
+        sys.stderr.flush()
+
+    return report
 
 
 def add_cli(subparsers: Any) -> None:
@@ -96,6 +117,10 @@ def add_cli(subparsers: Any) -> None:
     r.add_argument("--script", help="task script of the scene (default: the recording's own)")
     r.add_argument("-o", "--output", required=True, help="actions file to write (JSON)")
     r.add_argument("--png", help="write a picture of frames of the replay")
+    r.add_argument("--frames", metavar="DIR", help="write each action's key moments as PNGs")
+    r.add_argument("--gif", metavar="OUT.gif", help="write an animation of the replay (GIF)")
+    r.add_argument("--per-action", type=int, default=4, choices=range(1, 6), metavar="N",
+                   help="key moments per action, 1-5 (default 4)")
     r.set_defaults(func=_cmd_replay)
 
 

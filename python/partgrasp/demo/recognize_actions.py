@@ -15,7 +15,8 @@ measured on the meshes:
 rest: turned over or onto its side (a horse put upside down on its round back rolls onto its
 side, and the person still turned it). For ``inside`` the hole dictates the orientation (a plier
 stood on its jaws in a cup), so a peg-in-hole placement is never a turn.
-The part is k* of eq. (1)–(2) over the grasp's onset contacts, named by its tag; its tag is also
+The part is k* of eq. (1)–(2) over the grasp's onset contacts, named by its tag (the contacts and
+the grasp's wrench-space ε and volume go into the action's evidence); its tag is also
 its equivalence class (all legs of a table are one class) until the ontology supplies classes.
 """
 
@@ -154,6 +155,14 @@ def _action(scene: DemoScene, g: GraspEvent, label: str | None) -> AugmentedActi
         "votes": {obj.part_name(p): int(n) for p, n in g.vote.votes.items()},
         "vote_share": g.vote.share,
         "n_contacts": int(len(g.links)),
+        # The grasp's onset contacts (object frame, mm-rounded metres) and its wrench-space
+        # metrics, so an actions file shows why the grasp began.
+        "grasp_quality": {"force_closure": g.quality.force_closure,
+                          "epsilon": round(g.quality.epsilon, 6),
+                          "volume": float(f"{g.quality.volume:.6g}")},
+        "contacts": {"links": [int(v) for v in g.links],
+                     "points_O": np.round(g.contacts_O, 4).tolist(),
+                     "normals_O": np.round(g.normals_O, 3).tolist()},
         "tilt_degrees": tilt,
         "t_grasp": g.t_start,
         "t_release": g.t_end,

@@ -34,7 +34,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from partgrasp._core import physics as _physics
 from partgrasp.demo.hand_model import FINGERS, J, HandModel
-from partgrasp.demo.replay import ReplayOptions, Replayer, contacts_hold, dedupe_contacts
+from partgrasp.demo.replay import ReplayOptions, Replayer, dedupe_contacts
 from partgrasp.demo.scene import DemoScene, ray_hits
 from partgrasp.demo.stream import N_HAND_JOINTS, DemoStream
 from partgrasp.demo.task_script import TaskScript, TaskStep
@@ -418,8 +418,10 @@ class Synthesizer:
         probe.set_hand_poses(self.hand.link_poses(q, X), self.dt)
         c = probe.probe_hand_contacts()
         links, pos, nrm = dedupe_contacts(c["link"], c["position"], c["normal"])
-        return contacts_hold(links, pos, nrm, self.hand.finger_of_link(),
-                             self.replayer.options.friction)
+        # The replay's own onset test (6-D force closure with the onset ε): the person squeezes
+        # until the grasp would begin.
+        q_hold = self.replayer.quality(self.scene.index[name], links, pos, nrm)
+        return q_hold.force_closure and q_hold.epsilon >= self.replayer.options.onset_epsilon
 
     def sample_grasp(self, step: TaskStep) -> tuple[np.ndarray, np.ndarray, int]:
         """Plan and close one grasp on the object where it stands now, without acting it out.
