@@ -8,7 +8,8 @@ replay's wall time, the real-time factor (> 1 is faster than real time), and the
 
     python benchmarks/bench_replay_ode.py [--demos 1:A1B1C1 1:C1A1B1] [--seed 0]
 
-Timings on a shared machine are noisy; the output records the load average.
+Timings on a shared machine are noisy; the output records the load average and the replay's
+process CPU time beside its wall time.
 """
 
 from __future__ import annotations
@@ -48,12 +49,17 @@ def main(argv: list[str] | None = None) -> dict:
             synth_s = time.perf_counter() - t0
             path = save_recording(Path(tmp) / f"{exp}-{order}.pgrec", stream)
             rec = load_recording(path)
+            c0 = time.process_time()
             res = replay(rec.stream, DemoScene.from_script(script))
+            cpu = time.process_time() - c0
             actions = recognize_actions(res, [s.label for s in script.steps])
             rows.append({
                 "demo": spec, "samples": len(stream), "duration_s": round(stream.duration, 3),
                 "synthesis_s": round(synth_s, 3), "replay_s": round(res.wall_seconds, 3),
                 "real_time_factor": round(res.real_time_factor, 2),
+                # Process CPU time: what the replay costs on one free core of a shared machine.
+                "replay_cpu_s": round(cpu, 3),
+                "cpu_real_time_factor": round(res.duration / max(cpu, 1e-9), 2),
                 "actions": [a.describe() for a in actions],
             })
     out = {"benchmark": "replay", "seed": args.seed, "loadavg": os.getloadavg(), "results": rows}
