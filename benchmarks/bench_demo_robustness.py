@@ -12,6 +12,7 @@ actions; the pair then learns a TPG. Reported per experiment:
   the wrong part, relation or turn), so a regression points at its cause.
 
     python benchmarks/bench_demo_robustness.py [--seeds 0-19] [--experiments 1 2] [--jobs 1]
+                                               [--log seeds.jsonl]
 
 ``--jobs N`` runs seeds in N processes (the machine is shared: 1 by default).
 """
@@ -121,8 +122,9 @@ def _one_seed(experiment: int, seed: int) -> dict:
             "tpg_edges": tpg_edges}
 
 
-def run(seeds: list[int], experiments: list[int], jobs: int = 1) -> dict:
-    tasks = [(e, s) for e in experiments for s in seeds]
+def run(seeds: list[int], experiments: list[int], jobs: int = 1, log: str | None = None) -> dict:
+    # Seed-major order: a run cut short still covers every experiment.
+    tasks = [(e, s) for s in seeds for e in experiments]
     t0 = time.perf_counter()
     if jobs > 1:
         with ProcessPoolExecutor(jobs) as pool:
@@ -131,6 +133,10 @@ def run(seeds: list[int], experiments: list[int], jobs: int = 1) -> dict:
         rows = []
         for e, s in tasks:
             rows.append(_one_seed(e, s))
+            if log:
+                # One JSON line per seed as it completes: a long run that is stopped keeps them.
+                with open(log, "a", encoding="utf-8") as fh:
+                    fh.write(json.dumps(rows[-1]) + "\n")
             verdict = "ok" if rows[-1]["tpg_ok"] else "FAIL"
             sys.stderr.write(f"\rexperiment {e} seed {s}: tpg {verdict}  ")
             sys.stderr.flush()
@@ -158,8 +164,9 @@ def main(argv: list[str] | None = None) -> dict:
     ap.add_argument("--seeds", default="0-19", help="seeds, e.g. 0-19 or 1,2,5")
     ap.add_argument("--experiments", type=int, nargs="+", default=[1, 2], choices=(1, 2))
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--log", help="append each seed's result to this file (JSON lines)")
     args = ap.parse_args(argv)
-    out = run(_parse_seeds(args.seeds), args.experiments, args.jobs)
+    out = run(_parse_seeds(args.seeds), args.experiments, args.jobs, args.log)
     json.dump(out, sys.stdout, indent=2)
     sys.stdout.write("\n")
     return out
