@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from partgrasp._validation import frozen
+from partgrasp.descriptors import descriptor_distance
 from partgrasp.errors import InvalidInputError
 from partgrasp.matching import match_graphs
 from partgrasp.ontology import Ontology, PrototypeGraph, default_ontology
@@ -43,14 +44,20 @@ __all__ = [
     "ATTRIBUTE_SCALES",
     "DELETION_AREA",
     "ClassScore",
+    "DESCRIPTOR_VERTICES",
     "ExemplarSet",
+    "GRAPH_CHANNEL",
     "builtin_exemplars",
+    "channel_distances",
+    "intrinsic_descriptors",
     "PartAnnotation",
     "PartGraph",
     "Recognition",
     "match_part_graphs",
     "part_graph",
     "recognize",
+    "select_channels",
+    "shape_descriptors",
 ]
 
 ATTRIBUTE_SCALES: tuple[float, float, float] = (0.1, float(np.log(2.0)), 0.2)
@@ -83,8 +90,11 @@ class PartGraph:
         Whole-shape histograms that exemplar matching compares besides the graph:
         ``mu_hist``, the area-weighted histogram of μ (Hilaga et al. 2001) and ``d2``, the
         shape distribution of distances between surface points scaled by their mean (Osada et
-        al. 2002). Both are invariant to pose and scale; μ also to bending. Empty for graphs
-        built by hand.
+        al. 2002). Both are invariant to pose and scale; μ also to bending. Beside them the
+        intrinsic descriptors of :mod:`partgrasp.descriptors` (:func:`intrinsic_descriptors`:
+        geodesic distributions, ShapeDNA, heat-kernel and GPS histograms, global scalars) and
+        ``sdf_hist``, the area-weighted histogram of CGAL's shape diameter function. Empty for
+        graphs built by hand.
     """
 
     adjacency: np.ndarray
@@ -141,10 +151,13 @@ class PartGraph:
             raise InvalidInputError(f"{where}: {exc}") from None
 
 
-def part_graph(segmentation: Segmentation) -> PartGraph:
+def part_graph(segmentation: Segmentation, *, descriptors: bool = True) -> PartGraph:
     """The part graph and part attributes of a segmentation.
 
     Mean μ is area-weighted over each part's faces (μ at a face = mean of its corners).
+    With ``descriptors`` (default) the whole-shape descriptors are computed too
+    (:func:`shape_descriptors` and :func:`intrinsic_descriptors`, about a second on a large mesh);
+    recognition against prototypes alone does not need them.
 
     Raises
     ------
@@ -165,8 +178,45 @@ def part_graph(segmentation: Segmentation) -> PartGraph:
         [p.elongation for p in segmentation.parts],
         part_mu,
     ])
+    desc = shape_descriptors(mesh, segmentation.mu, areas=area) if descriptors else {}
+    if descriptors:
+        desc.update(intrinsic_descriptors(mesh))
     return PartGraph(segmentation.adjacency().astype(np.float64), attrs, segmentation.cycle_rank,
-                     str(mesh.source or ""), shape_descriptors(mesh, segmentation.mu, areas=area))
+                     str(mesh.source or ""), desc)
+
+
+DESCRIPTOR_VERTICES = 3000
+"""Vertex budget of the copy the intrinsic descriptors are computed on: discrete geodesics and
+spectra then see alike resolutions on every model, and the eigen-solve stays well under a second."""
+
+SDF_VERTICES = 1500
+"""Vertex budget of the copy CGAL's shape diameter function is computed on (its ray casting
+costs a few seconds at 3,000 vertices on this project's 2-core machine)."""
+
+
+def intrinsic_descriptors(mesh: Any, *, seed: int = 0) -> dict[str, np.ndarray]:
+    """The descriptors of :mod:`partgrasp.descriptors` on a copy decimated to
+    :data:`DESCRIPTOR_VERTICES` (topology-preserving, so the genus is kept)."""
+    from partgrasp.mesh import simplify
+    from partgrasp.descriptors import compute_descriptors
+
+    work = mesh
+    if mesh.n_vertices > DESCRIPTOR_VERTICES:
+        work = simplify(mesh, vertices=DESCRIPTOR_VERTICES).mesh
+    out = compute_descriptors(work.vertices, work.faces, seed=seed)
+    # Shape diameter function (CGAL, the segmentation baseline's): local thickness, unchanged by
+    # bending; CGAL post-processes it to [0, 1] per mesh, so the histogram is scale-free.
+    from partgrasp import _core
+
+    # CGAL's SDF casts 25 rays per face: the costliest descriptor, so on a coarser copy.
+    coarse = work
+    if work.n_vertices > SDF_VERTICES:
+        coarse = simplify(work, vertices=SDF_VERTICES).mesh
+    sdf = np.asarray(_core.baselines.shape_diameter_function(coarse.vertices, coarse.faces))
+    fa = coarse.face_areas()
+    h = np.histogram(np.clip(sdf, 0.0, 1.0), bins=HISTOGRAM_BINS, range=(0.0, 1.0), weights=fa)[0]
+    out["sdf_hist"] = h / max(float(h.sum()), 1e-300)
+    return out
 
 
 HISTOGRAM_BINS = 32
@@ -484,43 +534,167 @@ def _apply_override(proto: PrototypeGraph, perm: list[str | None],
     return perm
 
 
-def _fused_scores(graph: PartGraph, exemplars: ExemplarSet, proto_match: Mapping[str, _Match],
-                  alpha: float, classes: set[str]) -> dict[str, tuple[float, str]]:
-    """Class scores from exemplars: graph match and whole-shape histograms, fused.
+GRAPH_CHANNEL = "graph"
+"""Name of the part-graph match among the fused channels (the others are descriptor names)."""
 
-    Each distance (the match score, and the L1 distance of each descriptor the query and the
-    exemplar share) is divided by its median over this query's exemplars, and the quotients are
-    added: a rank-like fusion that needs no weights or units. A prototype has no descriptors; its
-    descriptor terms count as typical (1 each, the median), so a prototype beats the exemplars
-    only by a clearly better graph match. A class's score is its best (smallest) candidate.
+
+def _channels_of(graph: PartGraph, channels: Sequence[str] | None) -> list[str]:
+    """The channels a query is compared by: the graph match and, by default, every descriptor
+    the query carries (equal weights: nothing chosen from data)."""
+    if channels is None:
+        return [GRAPH_CHANNEL, *graph.descriptors]
+    out = list(dict.fromkeys(channels))
+    if not out:
+        raise InvalidInputError("channels: name at least one (graph or a descriptor)")
+    for name in out:
+        if name != GRAPH_CHANNEL and name not in graph.descriptors:
+            known = ", ".join([GRAPH_CHANNEL, *graph.descriptors])
+            raise InvalidInputError(f"channels: unknown channel {name!r} for part graph "
+                                    f"{graph.label or '(unnamed)'} (it has: {known})")
+    return out
+
+
+def _channel_distance(name: str, query: PartGraph, other: PartGraph, alpha: float) -> float:
+    if name == GRAPH_CHANNEL:
+        return match_part_graphs(query, other, alpha).score
+    if name not in query.descriptors or name not in other.descriptors:
+        return float("nan")
+    return descriptor_distance(name, query.descriptors[name], other.descriptors[name])
+
+
+def _median_scale(table: np.ndarray) -> np.ndarray:
+    """Per column, the median of the positive finite values (1 for a column without any).
+
+    A zero distance says nothing about the scale, and a missing descriptor (NaN) neither.
     """
-    names = [n for n in graph.descriptors]
-    rows = []
-    for g, c in zip(exemplars.graphs, exemplars.classes):
-        if c not in classes:
-            continue
-        terms = [match_part_graphs(graph, g, alpha).score]
-        for n in names:
-            terms.append(float(np.abs(graph.descriptors[n] - g.descriptors[n]).sum())
-                         if n in g.descriptors else np.nan)
-        rows.append((c, g.label or "exemplar", terms))
-    if not rows:
-        return {n: (m.score, "prototype") for n, m in proto_match.items()}
-    table = np.array([r[2] for r in rows], dtype=np.float64)
-    # Medians over the positive values only (a zero distance says nothing about the scale);
-    # a column without any stays unscaled.
     med = np.ones(table.shape[1])
     for k in range(table.shape[1]):
         col = table[:, k]
         col = col[np.isfinite(col) & (col > 0)]
         if col.size:
             med[k] = float(np.median(col))
-    fused = np.nansum(table / med, axis=1) + np.isnan(table).sum(axis=1)
-    out = {n: (m.score / med[0] + len(names), "prototype") for n, m in proto_match.items()}
+    return med
+
+
+def _fuse(table: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Fused distance per row of a (candidates, channels) table, and the column scales.
+
+    Each channel's distance is divided by its median over this query's candidates, and the
+    quotients are added: a rank-like fusion that needs no weights or units. A missing value
+    counts as typical (1, the median).
+    """
+    med = _median_scale(table)
+    scaled = table / med
+    return np.where(np.isnan(scaled), 1.0, scaled).sum(axis=1), med
+
+
+def _fused_scores(graph: PartGraph, exemplars: ExemplarSet, proto_match: Mapping[str, _Match],
+                  alpha: float, classes: set[str],
+                  channels: Sequence[str] | None = None) -> dict[str, tuple[float, str]]:
+    """Class scores from exemplars: graph match and whole-shape descriptors, fused (:func:`_fuse`).
+
+    A prototype has no descriptors; its descriptor terms count as typical (1 each, the median),
+    so a prototype beats the exemplars only by a clearly better graph match (and takes part
+    only through the graph channel). A class's score is its best (smallest) candidate.
+    """
+    names = _channels_of(graph, channels)
+    rows = []
+    for g, c in zip(exemplars.graphs, exemplars.classes):
+        if c not in classes:
+            continue
+        rows.append((c, g.label or "exemplar",
+                     [_channel_distance(n, graph, g, alpha) for n in names]))
+    if not rows:
+        return {n: (m.score, "prototype") for n, m in proto_match.items()}
+    fused, med = _fuse(np.array([r[2] for r in rows], dtype=np.float64))
+    if GRAPH_CHANNEL in names:
+        k = names.index(GRAPH_CHANNEL)
+        out = {n: (m.score / med[k] + len(names) - 1, "prototype") for n, m in proto_match.items()}
+    else:
+        out = {n: (float(len(names)), "prototype") for n in proto_match}
     for (c, label, _), value in zip(rows, fused):
         if value < out[c][0]:
             out[c] = (float(value), label)
     return out
+
+
+def channel_distances(exemplars: ExemplarSet, channels: Sequence[str], *, alpha: float = 0.5,
+                      progress: Callable[[int, int], None] | None = None) -> dict[str, np.ndarray]:
+    """Pairwise distances between the exemplars, per channel: ``D[name][i, j]`` is what
+    :func:`recognize` computes for query ``i`` against exemplar ``j`` (so the graph channel is
+    not symmetric). The diagonal is zero. Input of :func:`select_channels`."""
+    n = len(exemplars)
+    out = {c: np.zeros((n, n)) for c in channels}
+    for i, gi in enumerate(exemplars.graphs):
+        for j, gj in enumerate(exemplars.graphs):
+            if i != j:
+                for c in channels:
+                    out[c][i, j] = _channel_distance(c, gi, gj, alpha)
+        if progress is not None:
+            progress(i + 1, n)
+    return out
+
+
+def select_channels(distances: Mapping[str, np.ndarray], classes: Sequence[str],
+                    members: Sequence[int] | None = None,
+                    candidates: Sequence[str] | None = None) -> tuple[tuple[str, ...], float]:
+    """Choose the channels to fuse by leave-one-out accuracy on training exemplars alone.
+
+    Every non-empty subset of ``candidates`` is scored by leave-one-out over ``members`` (each
+    member recognised, as :func:`recognize` would with ``channels=subset``, against the other
+    members by nearest neighbour of the fused distance). Ties go to the larger subset (more
+    channels average out more noise), then to the earlier one in ``candidates`` order. This is
+    the only data-driven choice in recognition; a benchmark must make it without the model it
+    scores (``members`` = the training models: nested cross-validation).
+
+    Parameters
+    ----------
+    distances : mapping of str to (n, n) float
+        From :func:`channel_distances` over a set containing the members.
+    classes : sequence of str
+        Class of each of the n models.
+    members : sequence of int, optional
+        The training models (default: all n).
+    candidates : sequence of str, optional
+        Channels to choose from (default: every key of ``distances``).
+
+    Returns
+    -------
+    channels : tuple of str
+    accuracy : float
+        Their leave-one-out accuracy over the members.
+    """
+    from itertools import combinations
+
+    cands = list(candidates if candidates is not None else distances)
+    idx = np.arange(len(classes)) if members is None else np.asarray(members, dtype=np.int64)
+    if idx.size < 2 or not cands:
+        raise InvalidInputError("select_channels needs at least two members and one channel")
+    y = np.asarray(classes, dtype=object)[idx]
+    m = idx.size
+    # scaled[c][a, b]: channel c's distance of member a to member b over a's median to the other
+    # members (the median recognize would use with the members minus a as exemplars).
+    scaled = np.empty((len(cands), m, m))
+    for k, c in enumerate(cands):
+        sub = np.asarray(distances[c], dtype=np.float64)[np.ix_(idx, idx)]
+        for a in range(m):
+            row = np.delete(sub[a], a)
+            med = _median_scale(row[:, None])[0]
+            r = sub[a] / med
+            scaled[k, a] = np.where(np.isnan(r), 1.0, r)
+        scaled[k][np.arange(m), np.arange(m)] = np.inf
+    best: tuple[tuple[float, int, int], tuple[int, ...]] | None = None
+    order = 0
+    for r in range(len(cands), 0, -1):
+        for sub in combinations(range(len(cands)), r):
+            total = scaled[list(sub)].sum(axis=0)
+            acc = float(np.mean(y[total.argmin(axis=1)] == y))
+            key = (acc, r, -order)
+            order += 1
+            if best is None or key > best[0]:
+                best = (key, sub)
+    assert best is not None
+    return tuple(cands[k] for k in best[1]), best[0][0]
 
 
 def recognize(
@@ -530,6 +704,7 @@ def recognize(
     alpha: float = 0.5,
     exemplars: ExemplarSet | str | None = "builtin",
     override: Mapping[str, Any] | None = None,
+    channels: Sequence[str] | None = None,
 ) -> Recognition:
     """Recognise the class of a segmented object and tag its parts.
 
@@ -551,6 +726,10 @@ def recognize(
         ``{"class": name}`` forces the class; ``{"parts": {"arm1": 4, ...}}`` puts prototype part
         ``arm1`` on object part 4 (swapping with whichever part held it) — how a user resolves a
         symmetric ambiguity such as which arm is the left one. Recorded in the result.
+    channels : sequence of str, optional
+        What exemplar ranking fuses: ``"graph"`` (the match score) and descriptor names of
+        :attr:`PartGraph.descriptors`. Default: the graph and every descriptor of the query, at
+        equal weight. :func:`select_channels` chooses a subset from training exemplars.
 
     Returns
     -------
@@ -563,7 +742,6 @@ def recognize(
         prototype part or object part.
     """
     start = time.perf_counter()
-    graph = segmentation if isinstance(segmentation, PartGraph) else part_graph(segmentation)
     onto = ontology if ontology is not None else default_ontology()
     if not 0.0 <= float(alpha) <= 1.0:
         raise InvalidInputError(f"alpha must be in [0, 1], got {alpha!r}")
@@ -571,6 +749,13 @@ def recognize(
         if exemplars != "builtin":
             raise InvalidInputError(f"exemplars must be an ExemplarSet, 'builtin' or None; got {exemplars!r}")
         exemplars = builtin_exemplars()
+    if isinstance(segmentation, PartGraph):
+        graph = segmentation
+    else:
+        # Descriptors cost about a second; only exemplars that carry some can use them (the
+        # built-in exemplars carry none).
+        wanted = exemplars is not None and any(g.descriptors for g in exemplars.graphs)
+        graph = part_graph(segmentation, descriptors=wanted)
     override = dict(override or {})
     unknown = sorted(set(override) - {"class", "parts"})
     if unknown:
@@ -578,7 +763,7 @@ def recognize(
     proto_match = {name: match_part_graphs(graph, proto, alpha) for name, proto in onto.items()}
     best: dict[str, tuple[float, str]] = {n: (m.score, "prototype") for n, m in proto_match.items()}
     if exemplars is not None and len(exemplars):
-        best = _fused_scores(graph, exemplars, proto_match, alpha, set(onto))
+        best = _fused_scores(graph, exemplars, proto_match, alpha, set(onto), channels)
     scores = []
     for name, proto in onto.items():
         mt = proto_match[name]

@@ -26,6 +26,7 @@ import json
 import statistics
 import sys
 import time
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -39,7 +40,14 @@ EVERYDAY_CLASSES: tuple[str, ...] = tuple(
     c for c in CLASSES if c not in ("armadillo", "bust", "mech", "bearing", "spring"))
 
 
-_CACHE_VERSION = 2  # bump when PartGraph's content changes (2: shape descriptors)
+MODES: tuple[str, ...] = ("prototype", "exemplar", "exemplar_all", "exemplar_nested")
+"""Benchmark rows: prototypes only; exemplars fused with the first session's channels
+(:data:`V1_CHANNELS`); with every channel at equal weight; with channels chosen by nested
+leave-one-out."""
+
+V1_CHANNELS: tuple[str, ...] = ("graph", "mu_hist", "d2")
+
+_CACHE_VERSION = 3  # bump when PartGraph's content changes (2: shape descriptors, 3: intrinsic)
 
 
 def _sha1(path: Path) -> str:
@@ -138,16 +146,28 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
     onto = default_ontology()
     truth = {i: class_of(i) for i in wanted}
 
-    from partgrasp.recognition import ExemplarSet, recognize
+    from partgrasp.recognition import (
+        GRAPH_CHANNEL,
+        ExemplarSet,
+        channel_distances,
+        recognize,
+        select_channels,
+    )
 
     everyday = onto.subset(EVERYDAY_CLASSES)
     everything = ExemplarSet(tuple(graphs[i] for i in wanted), tuple(truth[i] for i in wanted))
-    results: dict[str, dict[str, Any]] = {"prototype": {}, "exemplar": {}}
+    channels = [GRAPH_CHANNEL, *graphs[wanted[0]].descriptors]
+    if progress:
+        print(f"pairwise distances over {len(channels)} channels ...", file=sys.stderr, flush=True)
+    dist = channel_distances(everything, channels, alpha=alpha)
+    results: dict[str, dict[str, Any]] = {m: {} for m in MODES}
     predictions: dict[str, dict[str, dict[str, str]]] = {
         m: {"all": {}, "everyday": {}} for m in results}
-    recog_seconds = {}
+    chosen: dict[str, dict[str, list[str]]] = {"all": {}, "everyday": {}}
+    recog_seconds, recog_ex_seconds = {}, {}
     for k, i in enumerate(wanted):
-        # Leave one out: model i is never its own exemplar.
+        # Leave one out: model i is never its own exemplar, and the nested choice of channels
+        # sees only the other models (select_channels' own leave-one-out runs among them).
         others = everything.without(i)
         for subset, ontology in (("all", onto), ("everyday", everyday)):
             if truth[i] not in ontology:
@@ -158,53 +178,86 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
             if subset == "all":
                 recog_seconds[i] = time.perf_counter() - t
             predictions["exemplar"][subset][i] = recognize(
-                graphs[i], ontology, alpha=alpha, exemplars=others).object_class
+                graphs[i], ontology, alpha=alpha, exemplars=others,
+                channels=V1_CHANNELS).object_class
+            t = time.perf_counter()
+            predictions["exemplar_all"][subset][i] = recognize(
+                graphs[i], ontology, alpha=alpha, exemplars=others, channels=channels).object_class
+            if subset == "all":
+                recog_ex_seconds[i] = time.perf_counter() - t
+            members = [j for j, m in enumerate(wanted) if m != i and truth[m] in ontology]
+            pick, _ = select_channels(dist, [truth[m] for m in wanted], members, channels)
+            chosen[subset][i] = list(pick)
+            predictions["exemplar_nested"][subset][i] = recognize(
+                graphs[i], ontology, alpha=alpha, exemplars=others, channels=pick).object_class
         if progress:
-            print(f"[{k + 1}/{len(wanted)}] recognised {i}: prototype "
-                  f"{predictions['prototype']['all'][i]}, exemplar "
-                  f"{predictions['exemplar']['all'][i]} (truth {truth[i]})",
+            print(f"[{k + 1}/{len(wanted)}] recognised {i} (truth {truth[i]}): "
+                  + ", ".join(f"{m} {predictions[m]['all'][i]}" for m in MODES),
                   file=sys.stderr, flush=True)
     for subset, classes in (("all", CLASSES), ("everyday", EVERYDAY_CLASSES)):
         for mode in results:
             results[mode][subset] = _accuracy(
                 {i: truth[i] for i in predictions[mode][subset]}, predictions[mode][subset],
                 classes)
+    choices = {s: Counter(" + ".join(c) for c in chosen[s].values()).most_common()
+               for s in chosen}
     return {
         "benchmark": "recognition",
         "data": str(data_dir),
-        "settings": {"alpha": alpha, "n_models": len(wanted),
+        "settings": {"alpha": alpha, "n_models": len(wanted), "channels": channels,
+                     "v1_channels": list(V1_CHANNELS),
                      "prototype_fitting": "ontology files: anatomy + partgrasp's procedural "
                                           "objects; no benchmark model",
-                     "exemplar_fitting": "leave one out: the other models of the folder"},
+                     "exemplar_fitting": "leave one out: the other models of the folder",
+                     "nested_fitting": "channels chosen per scored model by leave-one-out "
+                                       "over the other models only (select_channels)"},
         "results": results,
         "predictions": predictions,
+        "channels_chosen": chosen,
+        "channel_choices": choices,
         "timing": {
             "segmentation_median_s": statistics.median(seg_seconds.values()),
             "recognition_20_prototypes_median_s": statistics.median(recog_seconds.values()),
+            "recognition_all_channels_99_exemplars_median_s":
+                statistics.median(recog_ex_seconds.values()),
         },
     }
 
 
+_MODE_TITLES = {"prototype": "prototype", "exemplar": "exemplar v1 (graph, mu, d2; LOO)",
+                "exemplar_all": "exemplar, all channels (LOO)",
+                "exemplar_nested": "exemplar, nested channel choice (LOO)"}
+
+
 def to_markdown(result: Mapping[str, Any]) -> str:
-    """Accuracy tables (per class, both modes, both subsets) and the confusion matrices."""
+    """Accuracy tables (per class, every mode, both subsets) and the confusion matrices."""
     res = result["results"]
+    modes = [m for m in MODES if m in res]
     lines = [f"# Recognition on {result['data']} ({result['settings']['n_models']} models)", ""]
-    lines.append("| class | prototype | exemplar (leave one out) |")
-    lines.append("|---|---|---|")
+    lines.append("| class | " + " | ".join(_MODE_TITLES[m] for m in modes) + " |")
+    lines.append("|---" * (len(modes) + 1) + "|")
     for c in CLASSES:
         if c in res["prototype"]["all"]["per_class"]:
-            lines.append(f"| {c} | {res['prototype']['all']['per_class'][c]:.2f} | "
-                         f"{res['exemplar']['all']['per_class'][c]:.2f} |")
+            lines.append(f"| {c} | " + " | ".join(f"{res[m]['all']['per_class'][c]:.2f}"
+                                                   for m in modes) + " |")
     for subset, name in (("all", "overall, 20 classes"), ("everyday", "overall, 15 everyday")):
-        lines.append(f"| **{name}** | **{res['prototype'][subset]['overall']:.3f}** | "
-                     f"**{res['exemplar'][subset]['overall']:.3f}** |")
+        lines.append(f"| **{name}** | " + " | ".join(f"**{res[m][subset]['overall']:.3f}**"
+                                                    for m in modes) + " |")
     t = result["timing"]
     lines += ["", f"Median segmentation {t['segmentation_median_s']:.2f} s; recognition against "
-              f"20 prototypes {t['recognition_20_prototypes_median_s']:.3f} s (median).", ""]
-    for mode in ("prototype", "exemplar"):
+              f"20 prototypes {t['recognition_20_prototypes_median_s']:.3f} s (median)"
+              + (f", with every channel against the other models "
+                 f"{t['recognition_all_channels_99_exemplars_median_s']:.3f} s"
+                 if "recognition_all_channels_99_exemplars_median_s" in t else "") + ".", ""]
+    if "channel_choices" in result:
+        lines += ["Channels chosen by the nested leave-one-out (20 classes; models choosing "
+                  "it):", ""]
+        lines += [f"- {n} x {c}" for c, n in result["channel_choices"]["all"]]
+        lines.append("")
+    for mode in modes:
         conf = res[mode]["all"]["confusion"]
         cols = list(next(iter(conf.values())).keys()) if conf else []
-        lines += [f"## Confusion ({mode}, 20 classes; rows = truth)", "",
+        lines += [f"## Confusion ({_MODE_TITLES[mode]}, 20 classes; rows = truth)", "",
                   "| | " + " | ".join(c[:4] for c in cols) + " |",
                   "|---" * (len(cols) + 1) + "|"]
         for c, row in conf.items():

@@ -1,0 +1,134 @@
+"""Whole-shape descriptors (partgrasp.descriptors) and the nested channel choice of recognition."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from partgrasp.descriptors import (
+    DESCRIPTOR_NAMES,
+    compute_descriptors,
+    cotangent_laplacian,
+    descriptor_distance,
+    global_scalars,
+    spectral_descriptors,
+)
+from partgrasp.errors import InvalidInputError
+from partgrasp.objects import make_object
+from partgrasp.recognition import (
+    ExemplarSet,
+    PartGraph,
+    channel_distances,
+    recognize,
+    select_channels,
+)
+
+
+def _rotation(seed: int) -> np.ndarray:
+    q, _ = np.linalg.qr(np.random.default_rng(seed).normal(size=(3, 3)))
+    return q * np.sign(np.linalg.det(q))
+
+
+def test_descriptors_are_invariant_to_pose_and_scale() -> None:
+    mesh = make_object("plier", seed=3).to_mesh()
+    v, f = mesh.vertices, mesh.faces
+    moved = 3.7 * v @ _rotation(1).T + np.array([5.0, -2.0, 1.0])
+    a, b = compute_descriptors(v, f), compute_descriptors(moved, f)
+    assert set(a) == set(DESCRIPTOR_NAMES)
+    for name in DESCRIPTOR_NAMES:
+        assert descriptor_distance(name, a[name], b[name]) < 1e-6, name
+    for name in ("g2", "g2_area", "ecc_hist", "gps_d2"):
+        assert a[name].sum() == pytest.approx(1.0)
+    assert a["hks_hist"].sum() == pytest.approx(4.0)  # four time scales, one histogram each
+
+
+def test_shape_dna_of_a_sphere_follows_its_spectrum() -> None:
+    """On the unit-area sphere λ = l(l+1)·4π with multiplicity 2l+1, so λ_i / (4π i) is
+    2, 1, 2/3 for l = 1 and 6/4 ... 6/8 for l = 2 (Reuter et al. 2006 use the same check)."""
+    tm = trimesh.creation.icosphere(subdivisions=4)
+    dna = spectral_descriptors(np.asarray(tm.vertices), np.asarray(tm.faces), k=8)["shape_dna"]
+    expected = np.array([2 / i for i in (1, 2, 3)] + [6 / i for i in (4, 5, 6, 7, 8)])
+    np.testing.assert_allclose(dna, expected, rtol=0.02)
+
+
+def test_cotangent_laplacian_kills_constants_and_is_symmetric() -> None:
+    tm = trimesh.creation.icosphere(subdivisions=2)
+    L, mass = cotangent_laplacian(np.asarray(tm.vertices), np.asarray(tm.faces))
+    np.testing.assert_allclose(L @ np.ones(L.shape[0]), 0.0, atol=1e-10)
+    assert abs(L - L.T).max() < 1e-12
+    assert mass.sum() == pytest.approx(tm.area)
+
+
+def test_genus_comes_from_the_euler_characteristic() -> None:
+    torus = make_object("torus").to_mesh()
+    sphere = make_object("sphere").to_mesh()
+    assert global_scalars(torus.vertices, torus.faces)[0] == 1.0
+    assert global_scalars(sphere.vertices, sphere.faces)[0] == 0.0
+
+
+# -- the nested choice of channels ----------------------------------------------------------
+def _synthetic(n_classes: int = 4, per_class: int = 4, seed: int = 0):
+    """Distances of a channel that separates the classes, one that is anti-informative and one
+    that is noise."""
+    rng = np.random.default_rng(seed)
+    y = np.repeat(np.arange(n_classes), per_class)
+    same = y[:, None] == y[None, :]
+    good = np.where(same, 0.1, 1.0) + rng.uniform(0, 0.05, same.shape)
+    bad = np.where(same, 1.0, 0.1) + rng.uniform(0, 0.05, same.shape)
+    noise = rng.uniform(0.5, 1.5, same.shape)
+    for m in (good, bad, noise):
+        np.fill_diagonal(m, 0.0)
+    return {"bad": bad, "good": good, "noise": noise}, [f"c{k}" for k in y]
+
+
+def test_select_channels_keeps_what_separates_the_classes() -> None:
+    dist, classes = _synthetic()
+    chosen, acc = select_channels(dist, classes)
+    assert "good" in chosen and "bad" not in chosen
+    assert acc == 1.0
+    only_bad, acc_bad = select_channels(dist, classes, candidates=["bad"])
+    assert only_bad == ("bad",) and acc_bad == 0.0
+
+
+def test_select_channels_never_looks_at_a_held_out_model() -> None:
+    """Nested cross-validation: the choice made without model q cannot depend on q's data."""
+    dist, classes = _synthetic(seed=1)
+    q = 5
+    members = [i for i in range(len(classes)) if i != q]
+    ref = select_channels(dist, classes, members)
+    garbled = {k: v.copy() for k, v in dist.items()}
+    rng = np.random.default_rng(9)
+    for v in garbled.values():
+        v[q, :] = rng.uniform(0, 5, v.shape[1])
+        v[:, q] = rng.uniform(0, 5, v.shape[0])
+    assert select_channels(garbled, classes, members) == ref
+    with pytest.raises(InvalidInputError, match="at least two members"):
+        select_channels(dist, classes, [0])
+
+
+def _graph(label: str, desc: dict[str, np.ndarray]) -> PartGraph:
+    a = np.array([[0.0, 1.0], [1.0, 0.0]])
+    return PartGraph(a, [[0.6, 1.2, 0.2], [0.4, 3.0, 0.6]], 0, label, desc)
+
+
+def test_recognize_fuses_the_channels_it_is_given(tmp_path: Path) -> None:
+    """Same graphs everywhere: only the descriptor channel can tell the classes apart, and
+    channel_distances gives what recognize compares."""
+    ex = ExemplarSet(
+        (_graph("a1", {"h": np.array([1.0, 0.0])}), _graph("a2", {"h": np.array([0.9, 0.1])}),
+         _graph("b1", {"h": np.array([0.0, 1.0])}), _graph("b2", {"h": np.array([0.1, 0.9])})),
+        ("table", "table", "plier", "plier"))
+    query = _graph("q", {"h": np.array([0.2, 0.8])})
+    rec = recognize(query, exemplars=ex, channels=["h"])
+    assert rec.object_class == "plier" and rec.ranking[0].via == "b2"
+    assert recognize(query, exemplars=ex).object_class == "plier"  # default: graph + h
+    d = channel_distances(ex, ["graph", "h"])
+    assert d["h"][0, 2] == pytest.approx(2.0) and d["h"][2, 0] == pytest.approx(2.0)
+    assert np.all(np.diag(d["graph"]) == 0.0)
+    with pytest.raises(InvalidInputError, match="unknown channel 'nope'"):
+        recognize(query, exemplars=ex, channels=["nope"])
+    with pytest.raises(InvalidInputError, match="at least one"):
+        recognize(query, exemplars=ex, channels=[])
