@@ -2,8 +2,10 @@
 
 Each built-in object (seed 9, which the built-in exemplars were not built from) is segmented once;
 then recognition is timed --repeats times against the prototypes alone and against prototypes plus
-the built-in exemplars (30 procedural part graphs). Medians per object and overall; the load
-average is recorded because the machine is shared. Accuracy on SHREC'07 is
+the built-in exemplars (30 procedural part graphs). The whole-shape descriptors that exemplar
+sets with descriptors use (``intrinsic_descriptors``: geodesic, spectral, SDF) are timed once per
+object too; they are part of building the part graph, not of matching. Medians per object and
+overall; the load average is recorded because the machine is shared. Accuracy on SHREC'07 is
 ``partgrasp bench recognition --data DIR`` instead.
 
     python benchmarks/bench_recognition.py [--repeats 5] [--seed 9]
@@ -20,7 +22,12 @@ import time
 import partgrasp
 from partgrasp.objects import make_object
 from partgrasp.ontology import default_ontology
-from partgrasp.recognition import builtin_exemplars, part_graph, recognize
+from partgrasp.recognition import (
+    builtin_exemplars,
+    intrinsic_descriptors,
+    part_graph,
+    recognize,
+)
 
 OBJECTS = ("cup", "table", "chair", "plier", "fourleg", "human")
 
@@ -31,10 +38,14 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=9)
     args = ap.parse_args()
     onto, ex = default_ontology(), builtin_exemplars()
-    rows, proto_all, ex_all = [], [], []
+    rows, proto_all, ex_all, desc_all = [], [], [], []
     for name in OBJECTS:
         obj = make_object(name, seed=args.seed)
-        graph = part_graph(partgrasp.segment(obj.to_mesh()))
+        seg = partgrasp.segment(obj.to_mesh())
+        graph = part_graph(seg, descriptors=False)
+        t = time.perf_counter()
+        intrinsic_descriptors(seg.mesh)
+        desc_all.append(time.perf_counter() - t)
         tp, te = [], []
         for _ in range(args.repeats):
             t = time.perf_counter()
@@ -48,12 +59,14 @@ def main() -> None:
         rows.append({"object": name, "parts": graph.n_parts, "class_prototypes": rp.object_class,
                      "class_with_exemplars": re.object_class,
                      "prototypes_median_s": statistics.median(tp),
-                     "with_exemplars_median_s": statistics.median(te)})
+                     "with_exemplars_median_s": statistics.median(te),
+                     "intrinsic_descriptors_s": desc_all[-1]})
     print(json.dumps({
         "benchmark": "recognition_speed", "load_average": os.getloadavg(),
         "n_prototypes": len(onto), "n_exemplars": len(ex), "objects": rows,
         "prototypes_median_s": statistics.median(proto_all),
         "with_exemplars_median_s": statistics.median(ex_all),
+        "intrinsic_descriptors_median_s": statistics.median(desc_all),
         "paper_s": 0.8,
     }, indent=2))
 

@@ -311,29 +311,40 @@ class ExemplarSet:
     ----------
     graphs : tuple of PartGraph
     classes : tuple of str
+    channels : tuple of str, optional
+        The channels :func:`recognize` fuses with this set when the caller names none (chosen
+        on the set itself by :func:`select_channels`); None: the graph and every descriptor.
     """
 
     graphs: tuple[PartGraph, ...]
     classes: tuple[str, ...]
+    channels: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         if len(self.graphs) != len(self.classes):
             raise InvalidInputError("ExemplarSet needs one class per graph")
+        if self.channels is not None:
+            object.__setattr__(self, "channels", tuple(str(c) for c in self.channels))
 
     def without(self, label: str) -> ExemplarSet:
         """The set minus every exemplar whose label is ``label`` (hold one model out)."""
         keep = [i for i, g in enumerate(self.graphs) if g.label != label]
-        return ExemplarSet(tuple(self.graphs[i] for i in keep), tuple(self.classes[i] for i in keep))
+        return ExemplarSet(tuple(self.graphs[i] for i in keep),
+                           tuple(self.classes[i] for i in keep), self.channels)
 
     def __add__(self, other: ExemplarSet) -> ExemplarSet:
-        return ExemplarSet(self.graphs + other.graphs, self.classes + other.classes)
+        channels = self.channels if self.channels == other.channels else None
+        return ExemplarSet(self.graphs + other.graphs, self.classes + other.classes, channels)
 
     def __len__(self) -> int:
         return len(self.graphs)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"format": "partgrasp-exemplars", "version": 1,
-                "exemplars": [{"class": c, **g.to_dict()} for g, c in zip(self.graphs, self.classes)]}
+        d: dict[str, Any] = {"format": "partgrasp-exemplars", "version": 1}
+        if self.channels is not None:
+            d["channels"] = list(self.channels)
+        d["exemplars"] = [{"class": c, **g.to_dict()} for g, c in zip(self.graphs, self.classes)]
+        return d
 
     def save(self, path: str | Path) -> Path:
         """Write the set as JSON (atomically)."""
@@ -360,7 +371,11 @@ class ExemplarSet:
                 raise InvalidInputError(f"{where}: needs a string 'class'")
             graphs.append(PartGraph.from_dict(e, where))
             classes.append(e["class"])
-        return cls(tuple(graphs), tuple(classes))
+        channels = data.get("channels")
+        if channels is not None and (not isinstance(channels, list)
+                                     or not all(isinstance(c, str) for c in channels)):
+            raise InvalidInputError(f"{path.name}: channels must be a list of names")
+        return cls(tuple(graphs), tuple(classes), None if channels is None else tuple(channels))
 
 
 def builtin_exemplars() -> ExemplarSet:
@@ -728,8 +743,9 @@ def recognize(
         symmetric ambiguity such as which arm is the left one. Recorded in the result.
     channels : sequence of str, optional
         What exemplar ranking fuses: ``"graph"`` (the match score) and descriptor names of
-        :attr:`PartGraph.descriptors`. Default: the graph and every descriptor of the query, at
-        equal weight. :func:`select_channels` chooses a subset from training exemplars.
+        :attr:`PartGraph.descriptors`. Default: the exemplar set's own ``channels`` if it has
+        them, else the graph and every descriptor of the query, at equal weight.
+        :func:`select_channels` chooses a subset from training exemplars.
 
     Returns
     -------
@@ -763,7 +779,8 @@ def recognize(
     proto_match = {name: match_part_graphs(graph, proto, alpha) for name, proto in onto.items()}
     best: dict[str, tuple[float, str]] = {n: (m.score, "prototype") for n, m in proto_match.items()}
     if exemplars is not None and len(exemplars):
-        best = _fused_scores(graph, exemplars, proto_match, alpha, set(onto), channels)
+        best = _fused_scores(graph, exemplars, proto_match, alpha, set(onto),
+                             channels if channels is not None else exemplars.channels)
     scores = []
     for name, proto in onto.items():
         mt = proto_match[name]

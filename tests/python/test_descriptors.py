@@ -33,7 +33,7 @@ def _rotation(seed: int) -> np.ndarray:
 
 
 def test_descriptors_are_invariant_to_pose_and_scale() -> None:
-    mesh = make_object("plier", seed=3).to_mesh()
+    mesh = make_object("plier", seed=3, resolution=16).to_mesh()
     v, f = mesh.vertices, mesh.faces
     moved = 3.7 * v @ _rotation(1).T + np.array([5.0, -2.0, 1.0])
     a, b = compute_descriptors(v, f), compute_descriptors(moved, f)
@@ -128,7 +128,36 @@ def test_recognize_fuses_the_channels_it_is_given(tmp_path: Path) -> None:
     d = channel_distances(ex, ["graph", "h"])
     assert d["h"][0, 2] == pytest.approx(2.0) and d["h"][2, 0] == pytest.approx(2.0)
     assert np.all(np.diag(d["graph"]) == 0.0)
+    chosen = ExemplarSet(ex.graphs, ex.classes, ("h",)).save(tmp_path / "ex.json")
+    back = ExemplarSet.load(chosen)
+    assert back.channels == ("h",) and back.without("a1").channels == ("h",)
+    assert recognize(query, exemplars=back).ranking[0].via == "b2"
     with pytest.raises(InvalidInputError, match="unknown channel 'nope'"):
         recognize(query, exemplars=ex, channels=["nope"])
     with pytest.raises(InvalidInputError, match="at least one"):
         recognize(query, exemplars=ex, channels=[])
+
+
+@pytest.mark.slow
+def test_recognition_benchmark_on_a_folder_of_builtin_objects(tmp_path: Path) -> None:
+    """The benchmark's rows on a SHREC-like folder of procedural objects (ids of their classes):
+    every mode scores every model, and the nested choice is recorded per model."""
+    from partgrasp.benchmarks.recognition import MODES, run_recognition_benchmark, to_markdown
+
+    (tmp_path / "off").mkdir()
+    layout = {"table": 141, "plier": 201, "cup": 21}
+    for name, first in layout.items():
+        for k in range(2):
+            mesh = make_object(name, seed=k, resolution=16).to_mesh()
+            trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(
+                tmp_path / "off" / f"{first + k}.off")
+    result = run_recognition_benchmark(tmp_path, cache=tmp_path / "cache", progress=False)
+    for mode in MODES:
+        assert result["results"][mode]["all"]["n_models"] == 6
+        assert 0.0 <= result["results"][mode]["all"]["overall"] <= 1.0
+    chosen = result["channels_chosen"]["all"]
+    assert set(chosen) == {str(first + k) for first in layout.values() for k in range(2)}
+    assert all(set(c) <= set(result["settings"]["channels"]) for c in chosen.values())
+    assert "nested channel choice" in to_markdown(result)
+    again = run_recognition_benchmark(tmp_path, cache=tmp_path / "cache", progress=False)
+    assert again["predictions"] == result["predictions"]  # cached graphs, deterministic

@@ -1,6 +1,6 @@
 """Recognition accuracy on a folder laid out like SHREC'07 (paper §III-A, Table of §V-A).
 
-Every model ``off/<id>.off`` is segmented (default settings) and recognised two ways:
+Every model ``off/<id>.off`` is segmented (default settings) and recognised four ways:
 
 ``prototype``
     Against the ontology's predefined prototypes only. Nothing is fitted to the benchmark's models:
@@ -9,8 +9,17 @@ Every model ``off/<id>.off`` is segmented (default settings) and recognised two 
 ``exemplar``
     Against the prototypes plus the *other* models of the folder as exemplars (leave one out): a
     model is never scored with exemplars built from itself, so the figure is an estimate on
-    unseen models. The exemplars are fitted data (the folder's own models); the fusion of graph
-    match and shape histograms has no weights to fit (:func:`partgrasp.recognition.recognize`).
+    unseen models. The exemplars are fitted data (the folder's own models). Fused channels: the
+    graph match, the μ histogram and D2 (:data:`V1_CHANNELS`, the first session's row, kept for
+    comparison).
+``exemplar_all``
+    The same with every channel (graph match and every descriptor of
+    :mod:`partgrasp.descriptors` and :func:`partgrasp.recognition.intrinsic_descriptors`) at
+    equal weight after median scaling: no weight or choice is fitted to any data.
+``exemplar_nested``
+    The same, but fusing only the channels :func:`partgrasp.recognition.select_channels`
+    chooses by leave-one-out *among the other models* (nested cross-validation: the scored model
+    takes no part in the choice made for it). The choice is recorded per model.
 
 Accuracy is reported per class and overall, with the confusion matrix, for all 20 classes and
 for the 15 everyday classes (armadillo, bust, mech, bearing and spring removed from both the
@@ -103,7 +112,8 @@ def _accuracy(truth: Mapping[str, str], pred: Mapping[str, str], classes: Sequen
 
 def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] | None = None,
                               alpha: float = 0.5, cache: str | Path | None = None,
-                              progress: bool = True) -> dict[str, Any]:
+                              progress: bool = True,
+                              save_exemplars: str | Path | None = None) -> dict[str, Any]:
     """Segment, recognise and score every model of ``data_dir`` (see the module docstring).
 
     Parameters
@@ -118,12 +128,16 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
         Folder for segmented part graphs, reused when the mesh's SHA-1 matches.
     progress : bool
         Progress on stderr.
+    save_exemplars : path, optional
+        Write every model as an exemplar set (:class:`partgrasp.recognition.ExemplarSet`) with
+        the channels :func:`partgrasp.recognition.select_channels` picks on all of them.
 
     Returns
     -------
     dict
         JSON-able: settings, per-model predictions and timings, and the accuracy tables
-        (``results[mode][subset]`` for mode prototype / exemplar and subset all / everyday).
+        (``results[mode][subset]`` for mode in :data:`MODES` and subset all / everyday), the
+        channels the nested choice picked for each model, and timings.
     """
     from partgrasp.ontology import default_ontology
     data_dir = Path(data_dir)
@@ -199,6 +213,9 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
             results[mode][subset] = _accuracy(
                 {i: truth[i] for i in predictions[mode][subset]}, predictions[mode][subset],
                 classes)
+    if save_exemplars:
+        pick, _ = select_channels(dist, [truth[m] for m in wanted], None, channels)
+        ExemplarSet(everything.graphs, everything.classes, pick).save(save_exemplars)
     choices = {s: Counter(" + ".join(c) for c in chosen[s].values()).most_common()
                for s in chosen}
     return {
@@ -273,6 +290,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--alpha", type=float, default=0.5, help="geometric weight (default 0.5)")
     p.add_argument("--cache", help="folder to keep segmented part graphs in between runs")
     p.add_argument("--json", help="write the full result as JSON to this path")
+    p.add_argument("--save-exemplars", metavar="PATH",
+                   help="also write every model's part graph and descriptors as an exemplar set "
+                        "for `partgrasp recognize --exemplars`, with the channels chosen by "
+                        "leave-one-out on all of them (derived data of the folder's models: "
+                        "keep it where their licence allows)")
     p.add_argument("--markdown", help="write the tables as markdown to this path")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
@@ -282,7 +304,8 @@ def cli_main(args: argparse.Namespace) -> int:
 
     result = run_recognition_benchmark(args.data, ids=parse_ids(args.ids) if args.ids else None,
                                        alpha=args.alpha, cache=args.cache,
-                                       progress=not args.quiet)
+                                       progress=not args.quiet,
+                                       save_exemplars=args.save_exemplars)
     text = to_markdown(result)
     if args.json:
         atomic_write_json(args.json, result)
