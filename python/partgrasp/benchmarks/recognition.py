@@ -1,6 +1,6 @@
 """Recognition accuracy on a folder laid out like SHREC'07 (paper §III-A, Table of §V-A).
 
-Every model ``off/<id>.off`` is segmented (default settings) and recognised two ways:
+Every model ``off/<id>.off`` is segmented (default settings) and recognised four ways:
 
 ``prototype``
     Against the ontology's predefined prototypes only. Nothing is fitted to the benchmark's models:
@@ -9,8 +9,17 @@ Every model ``off/<id>.off`` is segmented (default settings) and recognised two 
 ``exemplar``
     Against the prototypes plus the *other* models of the folder as exemplars (leave one out): a
     model is never scored with exemplars built from itself, so the figure is an estimate on
-    unseen models. The exemplars are fitted data (the folder's own models); the fusion of graph
-    match and shape histograms has no weights to fit (:func:`partgrasp.recognition.recognize`).
+    unseen models. The exemplars are fitted data (the folder's own models). Fused channels: the
+    graph match, the μ histogram and D2 (:data:`V1_CHANNELS`, the first session's row, kept for
+    comparison).
+``exemplar_all``
+    The same with every channel (graph match and every descriptor of
+    :mod:`partgrasp.descriptors` and :func:`partgrasp.recognition.intrinsic_descriptors`) at
+    equal weight after median scaling: no weight or choice is fitted to any data.
+``exemplar_nested``
+    The same, but fusing only the channels :func:`partgrasp.recognition.select_channels`
+    chooses by leave-one-out *among the other models* (nested cross-validation: the scored model
+    takes no part in the choice made for it). The choice is recorded per model.
 
 Accuracy is reported per class and overall, with the confusion matrix, for all 20 classes and
 for the 15 everyday classes (armadillo, bust, mech, bearing and spring removed from both the
@@ -26,6 +35,7 @@ import json
 import statistics
 import sys
 import time
+from collections import Counter
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -39,7 +49,14 @@ EVERYDAY_CLASSES: tuple[str, ...] = tuple(
     c for c in CLASSES if c not in ("armadillo", "bust", "mech", "bearing", "spring"))
 
 
-_CACHE_VERSION = 2  # bump when PartGraph's content changes (2: shape descriptors)
+MODES: tuple[str, ...] = ("prototype", "exemplar", "exemplar_all", "exemplar_nested")
+"""Benchmark rows: prototypes only; exemplars fused with the first session's channels
+(:data:`V1_CHANNELS`); with every channel at equal weight; with channels chosen by nested
+leave-one-out."""
+
+V1_CHANNELS: tuple[str, ...] = ("graph", "mu_hist", "d2")
+
+_CACHE_VERSION = 3  # bump when PartGraph's content changes (2: shape descriptors, 3: intrinsic)
 
 
 def _sha1(path: Path) -> str:
@@ -95,7 +112,8 @@ def _accuracy(truth: Mapping[str, str], pred: Mapping[str, str], classes: Sequen
 
 def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] | None = None,
                               alpha: float = 0.5, cache: str | Path | None = None,
-                              progress: bool = True) -> dict[str, Any]:
+                              progress: bool = True,
+                              save_exemplars: str | Path | None = None) -> dict[str, Any]:
     """Segment, recognise and score every model of ``data_dir`` (see the module docstring).
 
     Parameters
@@ -110,12 +128,16 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
         Folder for segmented part graphs, reused when the mesh's SHA-1 matches.
     progress : bool
         Progress on stderr.
+    save_exemplars : path, optional
+        Write every model as an exemplar set (:class:`partgrasp.recognition.ExemplarSet`) with
+        the channels :func:`partgrasp.recognition.select_channels` picks on all of them.
 
     Returns
     -------
     dict
         JSON-able: settings, per-model predictions and timings, and the accuracy tables
-        (``results[mode][subset]`` for mode prototype / exemplar and subset all / everyday).
+        (``results[mode][subset]`` for mode in :data:`MODES` and subset all / everyday), the
+        channels the nested choice picked for each model, and timings.
     """
     from partgrasp.ontology import default_ontology
     data_dir = Path(data_dir)
@@ -138,16 +160,28 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
     onto = default_ontology()
     truth = {i: class_of(i) for i in wanted}
 
-    from partgrasp.recognition import ExemplarSet, recognize
+    from partgrasp.recognition import (
+        GRAPH_CHANNEL,
+        ExemplarSet,
+        channel_distances,
+        recognize,
+        select_channels,
+    )
 
     everyday = onto.subset(EVERYDAY_CLASSES)
     everything = ExemplarSet(tuple(graphs[i] for i in wanted), tuple(truth[i] for i in wanted))
-    results: dict[str, dict[str, Any]] = {"prototype": {}, "exemplar": {}}
+    channels = [GRAPH_CHANNEL, *graphs[wanted[0]].descriptors]
+    if progress:
+        print(f"pairwise distances over {len(channels)} channels ...", file=sys.stderr, flush=True)
+    dist = channel_distances(everything, channels, alpha=alpha)
+    results: dict[str, dict[str, Any]] = {m: {} for m in MODES}
     predictions: dict[str, dict[str, dict[str, str]]] = {
         m: {"all": {}, "everyday": {}} for m in results}
-    recog_seconds = {}
+    chosen: dict[str, dict[str, list[str]]] = {"all": {}, "everyday": {}}
+    recog_seconds, recog_ex_seconds = {}, {}
     for k, i in enumerate(wanted):
-        # Leave one out: model i is never its own exemplar.
+        # Leave one out: model i is never its own exemplar, and the nested choice of channels
+        # sees only the other models (select_channels' own leave-one-out runs among them).
         others = everything.without(i)
         for subset, ontology in (("all", onto), ("everyday", everyday)):
             if truth[i] not in ontology:
@@ -158,53 +192,89 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
             if subset == "all":
                 recog_seconds[i] = time.perf_counter() - t
             predictions["exemplar"][subset][i] = recognize(
-                graphs[i], ontology, alpha=alpha, exemplars=others).object_class
+                graphs[i], ontology, alpha=alpha, exemplars=others,
+                channels=V1_CHANNELS).object_class
+            t = time.perf_counter()
+            predictions["exemplar_all"][subset][i] = recognize(
+                graphs[i], ontology, alpha=alpha, exemplars=others, channels=channels).object_class
+            if subset == "all":
+                recog_ex_seconds[i] = time.perf_counter() - t
+            members = [j for j, m in enumerate(wanted) if m != i and truth[m] in ontology]
+            pick, _ = select_channels(dist, [truth[m] for m in wanted], members, channels)
+            chosen[subset][i] = list(pick)
+            predictions["exemplar_nested"][subset][i] = recognize(
+                graphs[i], ontology, alpha=alpha, exemplars=others, channels=pick).object_class
         if progress:
-            print(f"[{k + 1}/{len(wanted)}] recognised {i}: prototype "
-                  f"{predictions['prototype']['all'][i]}, exemplar "
-                  f"{predictions['exemplar']['all'][i]} (truth {truth[i]})",
+            print(f"[{k + 1}/{len(wanted)}] recognised {i} (truth {truth[i]}): "
+                  + ", ".join(f"{m} {predictions[m]['all'][i]}" for m in MODES),
                   file=sys.stderr, flush=True)
     for subset, classes in (("all", CLASSES), ("everyday", EVERYDAY_CLASSES)):
         for mode in results:
             results[mode][subset] = _accuracy(
                 {i: truth[i] for i in predictions[mode][subset]}, predictions[mode][subset],
                 classes)
+    if save_exemplars:
+        pick, _ = select_channels(dist, [truth[m] for m in wanted], None, channels)
+        ExemplarSet(everything.graphs, everything.classes, pick).save(save_exemplars)
+    choices = {s: Counter(" + ".join(c) for c in chosen[s].values()).most_common()
+               for s in chosen}
     return {
         "benchmark": "recognition",
         "data": str(data_dir),
-        "settings": {"alpha": alpha, "n_models": len(wanted),
+        "settings": {"alpha": alpha, "n_models": len(wanted), "channels": channels,
+                     "v1_channels": list(V1_CHANNELS),
                      "prototype_fitting": "ontology files: anatomy + partgrasp's procedural "
                                           "objects; no benchmark model",
-                     "exemplar_fitting": "leave one out: the other models of the folder"},
+                     "exemplar_fitting": "leave one out: the other models of the folder",
+                     "nested_fitting": "channels chosen per scored model by leave-one-out "
+                                       "over the other models only (select_channels)"},
         "results": results,
         "predictions": predictions,
+        "channels_chosen": chosen,
+        "channel_choices": choices,
         "timing": {
             "segmentation_median_s": statistics.median(seg_seconds.values()),
             "recognition_20_prototypes_median_s": statistics.median(recog_seconds.values()),
+            "recognition_all_channels_99_exemplars_median_s":
+                statistics.median(recog_ex_seconds.values()),
         },
     }
 
 
+_MODE_TITLES = {"prototype": "prototype", "exemplar": "exemplar v1 (graph, mu, d2; LOO)",
+                "exemplar_all": "exemplar, all channels (LOO)",
+                "exemplar_nested": "exemplar, nested channel choice (LOO)"}
+
+
 def to_markdown(result: Mapping[str, Any]) -> str:
-    """Accuracy tables (per class, both modes, both subsets) and the confusion matrices."""
+    """Accuracy tables (per class, every mode, both subsets) and the confusion matrices."""
     res = result["results"]
+    modes = [m for m in MODES if m in res]
     lines = [f"# Recognition on {result['data']} ({result['settings']['n_models']} models)", ""]
-    lines.append("| class | prototype | exemplar (leave one out) |")
-    lines.append("|---|---|---|")
+    lines.append("| class | " + " | ".join(_MODE_TITLES[m] for m in modes) + " |")
+    lines.append("|---" * (len(modes) + 1) + "|")
     for c in CLASSES:
         if c in res["prototype"]["all"]["per_class"]:
-            lines.append(f"| {c} | {res['prototype']['all']['per_class'][c]:.2f} | "
-                         f"{res['exemplar']['all']['per_class'][c]:.2f} |")
+            lines.append(f"| {c} | " + " | ".join(f"{res[m]['all']['per_class'][c]:.2f}"
+                                                   for m in modes) + " |")
     for subset, name in (("all", "overall, 20 classes"), ("everyday", "overall, 15 everyday")):
-        lines.append(f"| **{name}** | **{res['prototype'][subset]['overall']:.3f}** | "
-                     f"**{res['exemplar'][subset]['overall']:.3f}** |")
+        lines.append(f"| **{name}** | " + " | ".join(f"**{res[m][subset]['overall']:.3f}**"
+                                                    for m in modes) + " |")
     t = result["timing"]
     lines += ["", f"Median segmentation {t['segmentation_median_s']:.2f} s; recognition against "
-              f"20 prototypes {t['recognition_20_prototypes_median_s']:.3f} s (median).", ""]
-    for mode in ("prototype", "exemplar"):
+              f"20 prototypes {t['recognition_20_prototypes_median_s']:.3f} s (median)"
+              + (f", with every channel against the other models "
+                 f"{t['recognition_all_channels_99_exemplars_median_s']:.3f} s"
+                 if "recognition_all_channels_99_exemplars_median_s" in t else "") + ".", ""]
+    if "channel_choices" in result:
+        lines += ["Channels chosen by the nested leave-one-out (20 classes; models choosing "
+                  "it):", ""]
+        lines += [f"- {n} x {c}" for c, n in result["channel_choices"]["all"]]
+        lines.append("")
+    for mode in modes:
         conf = res[mode]["all"]["confusion"]
         cols = list(next(iter(conf.values())).keys()) if conf else []
-        lines += [f"## Confusion ({mode}, 20 classes; rows = truth)", "",
+        lines += [f"## Confusion ({_MODE_TITLES[mode]}, 20 classes; rows = truth)", "",
                   "| | " + " | ".join(c[:4] for c in cols) + " |",
                   "|---" * (len(cols) + 1) + "|"]
         for c, row in conf.items():
@@ -220,6 +290,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--alpha", type=float, default=0.5, help="geometric weight (default 0.5)")
     p.add_argument("--cache", help="folder to keep segmented part graphs in between runs")
     p.add_argument("--json", help="write the full result as JSON to this path")
+    p.add_argument("--save-exemplars", metavar="PATH",
+                   help="also write every model's part graph and descriptors as an exemplar set "
+                        "for `partgrasp recognize --exemplars`, with the channels chosen by "
+                        "leave-one-out on all of them (derived data of the folder's models: "
+                        "keep it where their licence allows)")
     p.add_argument("--markdown", help="write the tables as markdown to this path")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
@@ -229,7 +304,8 @@ def cli_main(args: argparse.Namespace) -> int:
 
     result = run_recognition_benchmark(args.data, ids=parse_ids(args.ids) if args.ids else None,
                                        alpha=args.alpha, cache=args.cache,
-                                       progress=not args.quiet)
+                                       progress=not args.quiet,
+                                       save_exemplars=args.save_exemplars)
     text = to_markdown(result)
     if args.json:
         atomic_write_json(args.json, result)
