@@ -227,7 +227,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
                             baseline=not args.no_baseline)
     for name, st in report.stages.items():
         secs = f"{st['seconds']:.2f} s" if "seconds" in st else ""
-        print(f"{name:14s} {st['status']:8s} {secs} {st.get('reason', '')}".rstrip())
+        print(f"{name:14s} {st['status']:8s} {secs} {st.get('reason') or ''}".rstrip())
     print(f"report: {out / 'report.md'} (machine-readable: {out / 'report.json'})")
     return 0
 

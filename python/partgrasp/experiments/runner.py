@@ -195,7 +195,7 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
     from partgrasp.demo.actions_io import save_actions
     from partgrasp.demo.recognize_actions import recognize_actions
     from partgrasp.demo.recording import load_recording
-    from partgrasp.demo.replay import replay
+    from partgrasp.demo.replay import ReplayOptions, replay
     from partgrasp.demo.scene import DemoScene
     from partgrasp.demo.synth import SynthOptions, synthesize
     from partgrasp.task import learn_tpg
@@ -204,6 +204,7 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
     labels = [s.label for s in script.steps]
     sequences, names, per_demo = [], [], []
     mismatches: list[str] = []
+    demo_pictures: list[str] = []
     seconds = {"synthesis": 0.0, "replay": 0.0, "recognition": 0.0, "tpg": 0.0}
     for k, demo in enumerate(cfg.demonstrations):
         seed = demo.seed if demo.seed is not None else cfg.seed + k + 1
@@ -218,7 +219,9 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
             name = demo.recording.name  # type: ignore[union-attr]
         t_syn = time.perf_counter() - t
         t = time.perf_counter()
-        result = replay(stream, DemoScene.from_script(this))
+        # Recording frames (for the pictures) costs a copy of the poses every 5th step.
+        result = replay(stream, DemoScene.from_script(this),
+                        ReplayOptions(record_every=5) if pictures_on else None)
         t_rep = time.perf_counter() - t
         t = time.perf_counter()
         actions = recognize_actions(result, labels)
@@ -230,6 +233,17 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
                      source=f"{cfg.name} demonstration {k + 1} ({name}, seed {seed})")
         sequences.append(actions)
         names.append(name)
+        if pictures_on:
+            from partgrasp.demo.frames import render_replay
+
+            # The paper's Figs. 5 and 7, top rows: key moments of each action, and the replay
+            # as an animation.
+            pics = render_replay(result, frames_dir=report.out_dir / f"demo{k + 1}_frames",
+                                 gif=report.out_dir / f"demo{k + 1}_{name}.gif",
+                                 labels=[s.label for s in this.steps], per_action=3)
+            demo_pictures += [str(f.relative_to(report.out_dir)) for f in pics.frames]
+            if pics.gif is not None:
+                demo_pictures.append(pics.gif.name)
         if demo.order is not None:
             mismatches += _check_demonstration(cfg, list(demo.order), actions, k + 1)
         per_demo.append({"name": name, "seed": seed, "duration_s": stream.duration,
@@ -259,6 +273,7 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
     report.stages["demonstration"] = {
         "status": "done", "seconds": sum(seconds.values()), "phase_seconds": seconds,
         "demonstrations": per_demo, "tpg_edges": [list(e) for e in edges],
+        "pictures": demo_pictures,
         "linear_extensions": tpg.count_linear_extensions(),
     }
 
@@ -301,15 +316,7 @@ def _robot_scene(cfg: ExperimentConfig, report: ExperimentReport) -> Any:
     return Scene(objects=objects, obstacles=obstacles, goals=goals, source=cfg.source)
 
 
-def _interest(cfg: ExperimentConfig) -> dict[str, set[str]]:
-    """The demonstrated part tags of every object the task moves."""
-    interest: dict[str, set[str]] = {}
-    for st in cfg.steps:
-        interest.setdefault(st.object, set()).add(st.part)
-    return interest
-
-
-def _block_counts(gmap: Any, part_tags: list[str]) -> dict[str, int]:
+def _block_counts(gmap: Any, part_tags: tuple[str, ...]) -> dict[str, int]:
     """Grasps per part tag of a map (the baseline's grasps are grouped by the part they touch)."""
     counts: dict[str, int] = {}
     for pid, blk in gmap.blocks.items():
@@ -318,7 +325,19 @@ def _block_counts(gmap: Any, part_tags: list[str]) -> dict[str, int]:
     return counts
 
 
-def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, progress: Progress,
+def _sources(cfg: ExperimentConfig, baseline: bool) -> dict[str, Any]:
+    from partgrasp.planner import GraspMapSource
+
+    out = {"part_based": GraspMapSource("part_based", per_part=cfg.grasps_per_part,
+                                        seed=cfg.seed)}
+    if baseline:
+        for n in cfg.baseline_sizes:
+            if n > 0:
+                out[f"baseline_{n}"] = GraspMapSource("baseline", cap=n, seed=cfg.seed)
+    return out
+
+
+def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, scene: Any, progress: Progress,
                 baseline: bool, pictures_on: bool) -> dict[str, dict[str, Any]]:
     """Grasp maps of every object the task moves, per approach (§IV-B).
 
@@ -327,60 +346,33 @@ def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, progress: Progr
     OpenRAVE-style generator capped at N grasps per object, its grasps grouped by the part they
     touch, so the planner sees what it would have to work with.
     """
-    from partgrasp.graspmap import (
-        BaselineOptions,
-        PartBasedOptions,
-        compute_baseline_grasp_map,
-        compute_grasp_map,
-        render_grasp_map,
-    )
+    from partgrasp.graspmap import render_grasp_map
+    from partgrasp.planner import scene_grasp_maps
 
-    interest = _interest(cfg)
-    approaches = ["part_based"]
-    if baseline:
-        approaches += [f"baseline_{n}" for n in cfg.baseline_sizes if n > 0]
-    all_maps: dict[str, dict[str, Any]] = {}
     stage: dict[str, Any] = {"status": "done", "per_part": cfg.grasps_per_part,
                              "baseline_sizes": [n for n in cfg.baseline_sizes if n > 0]
                              if baseline else [], "approaches": {}}
+    all_maps: dict[str, dict[str, Any]] = {}
     pictures = []
-    for approach in approaches:
-        maps, per_object = {}, {}
-        t0 = time.perf_counter()
-        for name, tags in interest.items():
-            po = report.objects["robot", name]
-            part_tags = [p.tag or "" for p in po.recognition.parts]
-            t = time.perf_counter()
-            if approach == "part_based":
-                gmap = compute_grasp_map(po.mesh, po.segmentation.face_labels, sorted(tags),
-                                         part_tags=part_tags,
-                                         options=PartBasedOptions(per_part=cfg.grasps_per_part),
-                                         seed=cfg.seed)
-            else:
-                cap = int(approach.split("_")[1])
-                gmap = compute_baseline_grasp_map(po.mesh, po.segmentation.face_labels,
-                                                  part_tags=part_tags,
-                                                  options=BaselineOptions(max_grasps=cap),
-                                                  seed=cfg.seed)
-            dt = time.perf_counter() - t
-            maps[name] = gmap
-            counts = _block_counts(gmap, part_tags)
-            per_object[name] = {
-                "parts": sorted(tags), "grasps": len(gmap), "seconds": dt,
-                "on_demonstrated_parts": {tag: counts.get(tag, 0) for tag in sorted(tags)},
-                "per_tag": counts,
-                "per_part_id": {str(k): len(b) for k, b in sorted(gmap.blocks.items())},
-            }
-            on = ", ".join(f"{tag} {counts.get(tag, 0)}" for tag in sorted(tags))
-            progress(f"grasp map ({approach}): {name}: {len(gmap)} grasps ({on}), {dt:.1f} s")
+    for approach, source in _sources(cfg, baseline).items():
+        maps, info = scene_grasp_maps(scene, report.tpg, source,
+                                      progress=lambda m: progress(m))
+        per_object = {}
+        for name, gmap in maps.items():
+            obj = scene.object(name)
+            tags = sorted({st.part for st in cfg.steps if st.object == name})
+            counts = _block_counts(gmap, obj.part_tags)
+            per_object[name] = dict(info[name], parts=tags,
+                                    on_demonstrated_parts={t: counts.get(t, 0) for t in tags},
+                                    per_tag=counts, total=len(gmap))
             if pictures_on and len(gmap):
                 png = report.out_dir / f"graspmap_{approach}_{name}.png"
-                render_grasp_map(po.mesh, po.segmentation.face_labels, gmap, png)
+                render_grasp_map(report.objects["robot", name].mesh, obj.face_parts, gmap, png)
                 pictures.append(png.name)
         all_maps[approach] = maps
         stage["approaches"][approach] = {
-            "seconds": sum(o["seconds"] for o in per_object.values()),
-            "wall_seconds_with_pictures": time.perf_counter() - t0, "objects": per_object}
+            "grasp_maps": source.describe(),
+            "seconds": sum(o["seconds"] for o in per_object.values()), "objects": per_object}
     stage["seconds"] = stage["approaches"]["part_based"]["seconds"]
     stage["objects"] = stage["approaches"]["part_based"]["objects"]
     stage["pictures"] = pictures
@@ -388,41 +380,45 @@ def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, progress: Progr
     return all_maps
 
 
-def _plan(cfg: ExperimentConfig, report: ExperimentReport, all_maps: dict[str, dict[str, Any]],
-          progress: Progress, pictures_on: bool) -> None:
+def _plan(cfg: ExperimentConfig, report: ExperimentReport, scene: Any,
+          all_maps: dict[str, dict[str, Any]], progress: Progress, pictures_on: bool,
+          baseline: bool) -> None:
     """The manipulation planner on the robot scene with the learned TPG (§IV-C), per approach."""
     from partgrasp._io import atomic_write_json
-    from partgrasp.planner import PlanRequest, plan_task
+    from partgrasp.planner import PlanRequest, plan_experiment
 
-    scene = _robot_scene(cfg, report)
     stage: dict[str, Any] = {"approaches": {}}
+    sources = _sources(cfg, baseline)
     for approach, maps in all_maps.items():
-        t = time.perf_counter()
-        result = plan_task(scene, report.tpg, maps,
-                           PlanRequest(seed=cfg.seed, time_limit=cfg.time_limit * len(cfg.steps)))
-        dt = time.perf_counter() - t
+        row = plan_experiment(scene, report.tpg, sources[approach],
+                              PlanRequest(seed=cfg.seed,
+                                          time_limit=cfg.time_limit * len(cfg.steps)),
+                              maps=maps)
+        result = row.result
         suffix = "" if approach == "part_based" else f"_{approach}"
-        atomic_write_json(report.out_dir / f"plan{suffix}.json", result.to_dict())
+        atomic_write_json(report.out_dir / f"plan{suffix}.json",
+                          dict(result.to_dict(), failed_action=row.failed_action,
+                               reason=row.reason))
         if pictures_on and result.steps and approach == "part_based":
             from partgrasp.planner.render import render_strip
 
             render_strip(report.out_dir / "plan.png", scene, result)
+        dt = row.timings["planning"]
         progress(f"planning ({approach}): {result.status} ({' '.join(result.sequence)}) in "
-                 f"{dt:.2f} s" + ("" if result.success else f": {result.message}"))
+                 f"{dt:.2f} s" + ("" if result.success else
+                                  f": action {row.failed_action}: {row.reason}"))
+        d = row.to_dict()
         stage["approaches"][approach] = {
             # A failed plan is an outcome of the experiment, reported, not an error.
             "status": "done" if result.success else f"failed ({result.status})",
-            "seconds": dt, "plan_status": result.status, "sequence": list(result.sequence),
-            "message": result.message, "dense_check_ok": result.dense_check_ok,
-            "steps": {s.label: {"part_tag": s.part_tag, "part": s.part,
-                                "grasp": s.grasp_index, "attempts": s.attempts}
-                      for s in result.steps},
-            "failures": len(result.failures),
-            "timings": dict(result.timings),
+            "seconds": dt, "plan_status": result.status,
+            **{k: d[k] for k in ("sequence", "message", "failed_action", "reason",
+                                 "dense_check_ok", "steps", "failed_attempts",
+                                 "failures_by_sequence", "timings")},
         }
     pb = stage["approaches"]["part_based"]
     stage.update({k: pb[k] for k in ("status", "seconds", "plan_status", "sequence", "message",
-                                     "dense_check_ok")})
+                                     "failed_action", "reason", "dense_check_ok")})
     stage["steps"] = {k: v["part_tag"] for k, v in pb["steps"].items()}
     report.stages["planning"] = stage
 
@@ -465,8 +461,9 @@ def run_experiment(cfg: ExperimentConfig, out_dir: str | Path,
     _perceive(cfg, report, say, pictures)
     _demonstrate(cfg, report, say, pictures)
     if report.stages["demonstration"]["status"] == "done":
-        maps = _grasp_maps(cfg, report, say, baseline, pictures)
-        _plan(cfg, report, maps, say, pictures)
+        scene = _robot_scene(cfg, report)
+        maps = _grasp_maps(cfg, report, scene, say, baseline, pictures)
+        _plan(cfg, report, scene, maps, say, pictures, baseline)
     else:
         for stage in ("grasp_maps", "planning"):
             report.stages[stage] = {"status": "skipped",
@@ -513,7 +510,9 @@ def phase_table(report: ExperimentReport) -> dict[str, Any]:
             "grasp_maps_s": None if gm is None else gm["seconds"],
             "planning_s": planning,
             "plan_status": None if pl is None else pl["plan_status"],
-            "plan_message": None if pl is None else pl["message"],
+            "plan_message": None if pl is None else (
+                pl["message"] if pl["plan_status"] == "success"
+                else f"action {pl['failed_action']}: {pl['reason']}"),
         }
     total = None
     if all(st.get(k, {}).get("status") not in (None, "skipped")
@@ -591,11 +590,11 @@ def to_markdown(report: ExperimentReport) -> str:
         for a, g in gm.items():
             for name, o in g["objects"].items():
                 on = ", ".join(f"{t}: {n}" for t, n in o["on_demonstrated_parts"].items())
-                lines.append(f"| {a.replace('_', ' ')} | {name} | {o['grasps']} | {on} | "
+                lines.append(f"| {a.replace('_', ' ')} | {name} | {o['total']} | {on} | "
                              f"{o['seconds']:.2f} |")
     lines += ["", "## Stages", "", "| stage | status | seconds |", "|---|---|---|"]
     for name, st in report.stages.items():
         secs = f"{st['seconds']:.2f}" if "seconds" in st else "-"
-        lines.append(f"| {name} | {st['status']}{': ' + st['reason'] if 'reason' in st else ''} "
-                     f"| {secs} |")
+        reason = f": {st['reason']}" if st.get("reason") else ""
+        lines.append(f"| {name} | {st['status']}{reason} | {secs} |")
     return "\n".join(lines) + "\n"
