@@ -56,6 +56,14 @@ class GraspMapSource:
         Algorithm 1's trial budget per part (None: the grasp-map module's default).
     seed : int
         Seed of the grasp sampling.
+    support_aware : bool
+        Keep only grasps whose hand (closed, and open at the pregrasp) stays above the floor
+        with the object where it stands, and, for an object an action turns over, also where it
+        rests upside down: the maps are made in the robot's environment, as OpenRAVE's grasp
+        generator works with the floor present. ``oversample`` times the nominal number is
+        generated (for both approaches alike) and the first that pass are kept.
+    oversample : int
+        Candidates generated per kept grasp when ``support_aware``.
     """
 
     kind: str = "part_based"
@@ -63,13 +71,15 @@ class GraspMapSource:
     cap: int = 90
     max_trials_per_part: int | None = None
     seed: int = 0
+    support_aware: bool = True
+    oversample: int = 3
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise InvalidInputError(
                 f"GraspMapSource.kind must be one of {', '.join(KINDS)}, got {self.kind!r}"
             )
-        for name in ("per_part", "cap"):
+        for name in ("per_part", "cap", "oversample"):
             v = getattr(self, name)
             if not isinstance(v, int) or v < 1:
                 raise InvalidInputError(f"GraspMapSource.{name} must be a positive integer")
@@ -80,9 +90,10 @@ class GraspMapSource:
         return f"baseline, {self.cap} grasps per object"
 
     def _key(self) -> str:
+        sa = f"-f{self.oversample}" if self.support_aware else ""
         if self.kind == "part_based":
-            return f"pb{self.per_part}-t{self.max_trials_per_part}-s{self.seed}"
-        return f"bl{self.cap}-s{self.seed}"
+            return f"pb{self.per_part}-t{self.max_trials_per_part}-s{self.seed}{sa}"
+        return f"bl{self.cap}-s{self.seed}{sa}"
 
 
 @dataclass(eq=False)
@@ -140,6 +151,74 @@ class ExperimentPlan:
         }
 
 
+# A hand box corner this close to the floor counts as touching it (the planner's collision
+# checks then reject the grasp anyway; 3 mm keeps the filter from passing grazing grasps).
+_FLOOR_MARGIN = 0.003
+
+
+def _turned_pose(obj: SceneObject) -> np.ndarray:
+    """The object's pose upside down (180 degrees about its x axis) resting on the floor."""
+    X = obj.X_WO.copy()
+    X[:3, :3] = X[:3, :3] @ np.diag([1.0, -1.0, -1.0])
+    V = obj.vertices @ X[:3, :3].T
+    X[2, 3] = -float(V[:, 2].min())
+    return X
+
+
+def _above_floor(block: Any, poses: list[np.ndarray]) -> np.ndarray:
+    """(n,) bool: the closed hand and the open hand at the pregrasp clear the floor in every pose."""
+    from partgrasp.hand import collision_boxes
+
+    ok = np.ones(len(block), dtype=bool)
+    for i in range(len(block)):
+        X_OH = np.asarray(block.X_OH[i])
+        X_pre = X_OH.copy()
+        X_pre[:3, 3] -= float(block.standoff[i]) * X_OH[:3, 2]
+        hands = [(X_OH, collision_boxes(block.joints[i], block.distal[i])),
+                 (X_pre, collision_boxes(block.joints_pre[i]))]
+        for X_WO in poses:
+            for X, boxes in hands:
+                X_WH = X_WO @ X
+                z = min(float((b.corners() @ X_WH[:3, :3].T + X_WH[:3, 3])[:, 2].min())
+                        for b in boxes)
+                if z < _FLOOR_MARGIN:
+                    ok[i] = False
+                    break
+            if not ok[i]:
+                break
+    return ok
+
+
+def _support_filter(gmap: Any, obj: SceneObject, turned: bool, keep: int,
+                    per_block: bool) -> Any:
+    """``gmap`` with the grasps the floor allows, the first ``keep`` per block (or in all)."""
+    from partgrasp.graspmap import GraspBlock
+
+    poses = [obj.X_WO] + ([_turned_pose(obj)] if turned else [])
+    passing = {pid: np.flatnonzero(_above_floor(blk, poses))
+               for pid, blk in sorted(gmap.blocks.items())}
+    total = sum(len(i) for i in passing.values())
+    blocks = {}
+    for pid, idx in passing.items():
+        blk = gmap.blocks[pid]
+        # Per part for the part-based map; for the baseline's per-object cap each part keeps its
+        # share of the passing grasps (blocks no longer hold the generation order).
+        n = keep if per_block else (int(np.floor(keep * len(idx) / total)) if total > keep
+                                    else len(idx))
+        idx = idx[:n]
+        blocks[pid] = GraspBlock(blk.part, blk.tag,
+                                 **{f: getattr(blk, f)[idx] for f in _block_fields()})
+    out = type(gmap)(gmap.object_hash, gmap.part_tags, blocks, gmap.method, dict(gmap.stats))
+    out.stats["support_filter"] = {"kept": len(out), "generated": len(gmap)}
+    return out
+
+
+def _block_fields() -> tuple[str, ...]:
+    from partgrasp.graspmap import _ARRAY_FIELDS
+
+    return tuple(_ARRAY_FIELDS)
+
+
 def _parts_of_interest(obj: SceneObject, tags: set[str]) -> list[int]:
     """Part ids carrying any of ``tags`` (an action's part and its equivalence class)."""
     ids = sorted({p for t in tags for p in obj.parts_tagged(t)})
@@ -192,8 +271,11 @@ def scene_grasp_maps(
     say = progress or (lambda msg: None)
     tpg = as_task_graph(tpg)
     interest: dict[str, set[str]] = {}
+    turned: set[str] = set()
     for a in tpg.actions:
         interest.setdefault(a.object, set()).update({str(a.part), str(a.part_class)})
+        if a.turned:
+            turned.add(a.object)
     cache = None if cache_dir is None else Path(cache_dir)
     if cache is not None:
         cache.mkdir(parents=True, exist_ok=True)
@@ -213,20 +295,27 @@ def scene_grasp_maps(
                 raise InvalidInputError(
                     f"{name}: no part tagged {', '.join(sorted(tags))} (tags: {obj.part_tags})"
                 )
-            opts = PartBasedOptions(per_part=source.per_part)
+            n = source.per_part * (source.oversample if source.support_aware else 1)
+            opts = PartBasedOptions(per_part=n)
             if source.max_trials_per_part is not None:
                 opts = PartBasedOptions(
-                    per_part=source.per_part, max_trials_per_part=source.max_trials_per_part
+                    per_part=n, max_trials_per_part=source.max_trials_per_part
                 )
             gmap = compute_grasp_map(
                 mesh, obj.face_parts, parts, part_tags=obj.part_tags, options=opts,
                 seed=source.seed,
             )
         else:
+            n = source.cap * (source.oversample if source.support_aware else 1)
             gmap = compute_baseline_grasp_map(
                 mesh, obj.face_parts, part_tags=obj.part_tags,
-                options=BaselineOptions(max_grasps=source.cap), seed=source.seed,
+                options=BaselineOptions(max_grasps=n), seed=source.seed,
             )
+        if source.support_aware and not cached:
+            gmap = _support_filter(
+                gmap, obj, name in turned,
+                source.per_part if source.kind == "part_based" else source.cap,
+                per_block=source.kind == "part_based")
         if path is not None and not cached:
             gmap.save(path)
         dt = time.perf_counter() - t
