@@ -2,8 +2,11 @@
 
 Sizes: the paper's 2,011, 8,653 and ~20K vertices (one SHREC'07 model decimated or subdivided to
 each; a built-in object when the data set is absent) and every development model under --data.
-Each configuration runs --repeat times; medians are reported, per stage, for the default
-(undecimated up to 8,000 vertices) and for --analysis-vertices given on the command line.
+Each configuration runs --repeat times; medians are reported, per stage, in wall seconds and in
+CPU seconds of the process (the one-core cost: the pipeline is single-threaded, and CPU time is
+what a busy shared machine does not inflate), for the default (no decimation below 30,000
+vertices) and for --analysis-vertices given on the command line. The 10K row says whether the
+target (under 0.5 s of one core, decimation included) is met.
 
 The paper (Intel 2.16 GHz): 11.8 s for 2,011 vertices, 243 s for 8,653, about 5 min for 20K.
 
@@ -27,7 +30,9 @@ from partgrasp.objects import make_object
 from partgrasp.segmentation import segment
 
 DEFAULT_DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "shrec07-dev"
-PAPER_SECONDS = {2011: 11.8, 8653: 243.0, 20000: 300.0}
+PAPER_SECONDS = {2011: 11.8, 8653: 243.0, 10000: None, 20000: 300.0}
+#: The target: under 0.5 s of one core for a 10K-vertex mesh, decimation included.
+TARGET = {"vertices": 10000, "cpu_s": 0.5}
 
 
 def _sized(base: Mesh, n: int) -> Mesh:
@@ -49,6 +54,8 @@ def _run(mesh: Mesh, repeat: int, **kw) -> dict:
         "vertices": mesh.n_vertices,
         "n_parts": runs[0].n_parts,
         "median_s": {k: statistics.median(r.timings[k] for r in runs) for k in stages},
+        # CPU seconds of this process per stage: the one-core cost, robust on a busy machine.
+        "median_cpu_s": {k: statistics.median(r.cpu_timings[k] for r in runs) for k in stages},
         "params": {k: runs[0].params[k] for k in ("analysis_vertices", "analysis_vertices_used",
                                                    "n_bases", "levels", "geodesic")},
     }
@@ -72,10 +79,16 @@ def main(argv: list[str] | None = None) -> int:
         row = {"target_vertices": n, "paper_s": PAPER_SECONDS[n],
                "default": _run(mesh, args.repeat),
                "decimated": _run(mesh, args.repeat, analysis_vertices=args.analysis_vertices)}
-        row["speedup_vs_paper_default"] = PAPER_SECONDS[n] / row["default"]["median_s"]["total"]
+        if PAPER_SECONDS[n]:
+            row["speedup_vs_paper_default"] = (PAPER_SECONDS[n]
+                                               / row["default"]["median_cpu_s"]["total"])
+        if n == TARGET["vertices"]:
+            row["target_cpu_s"] = TARGET["cpu_s"]
+            row["target_met"] = row["default"]["median_cpu_s"]["total"] < TARGET["cpu_s"]
         sized.append(row)
-        print(f"{mesh.n_vertices} vertices: {row['default']['median_s']['total']:.2f} s "
-              f"(decimated {row['decimated']['median_s']['total']:.2f} s)", file=sys.stderr)
+        print(f"{mesh.n_vertices} vertices: {row['default']['median_cpu_s']['total']:.2f} s CPU, "
+              f"{row['default']['median_s']['total']:.2f} s wall "
+              f"(decimated {row['decimated']['median_cpu_s']['total']:.2f} s CPU)", file=sys.stderr)
 
     dev = []
     paths = sorted(off.glob("*.off"), key=lambda p: int(p.stem)) if off.is_dir() else []
@@ -85,15 +98,15 @@ def main(argv: list[str] | None = None) -> int:
         mesh = load_mesh(p)
         dev.append({"model": p.stem, **_run(mesh, 1)})
         print(f"[{i + 1}/{len(paths)}] {p.stem}: {dev[-1]['median_s']['total']:.2f} s", file=sys.stderr)
-    totals = np.array([d["median_s"]["total"] for d in dev]) if dev else np.array([])
+    totals = np.array([d["median_cpu_s"]["total"] for d in dev]) if dev else np.array([])
     out = {
         "benchmark": "segmentation_speed",
         "partgrasp": __version__,
         "repeat": args.repeat,
         "sizes": sized,
         "dev_models": len(dev),
-        "dev_median_total_s": float(np.median(totals)) if dev else None,
-        "dev_max_total_s": float(totals.max()) if dev else None,
+        "dev_median_total_cpu_s": float(np.median(totals)) if dev else None,
+        "dev_max_total_cpu_s": float(totals.max()) if dev else None,
         "dev": dev,
         "wall_s": time.perf_counter() - t0,
     }

@@ -48,7 +48,11 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("concavity_threshold", &PartOptions::concavity_threshold)
       .def_readwrite("concavity_window", &PartOptions::concavity_window)
       .def_readwrite("concavity_along_levels", &PartOptions::concavity_along_levels)
-      .def_readwrite("concavity_radius", &PartOptions::concavity_radius);
+      .def_readwrite("concavity_radius", &PartOptions::concavity_radius)
+      .def_readwrite("thin_wall_share", &PartOptions::thin_wall_share)
+      .def_readwrite("thin_wall_thickness", &PartOptions::thin_wall_thickness)
+      .def_readwrite("merge_starts_part", &PartOptions::merge_starts_part)
+      .def_readwrite("concavity_to_narrowest", &PartOptions::concavity_to_narrowest);
 
   py::class_<Part>(m, "Part", "A part: Reeb nodes between critical nodes.")
       .def_readonly("nodes", &Part::nodes)
@@ -74,7 +78,8 @@ void bind_reeb(py::module_& m) {
       .def_readonly("parts", &PartSegmentation::parts)
       .def_readonly("edges", &PartSegmentation::edges)
       .def_readonly("merged_small_parts", &PartSegmentation::merged_small_parts)
-      .def_readonly("merged_flat_junctions", &PartSegmentation::merged_flat_junctions);
+      .def_readonly("merged_flat_junctions", &PartSegmentation::merged_flat_junctions)
+      .def_readonly("merged_thin_walls", &PartSegmentation::merged_thin_walls);
 
   m.def("segment_parts", &segment_parts, py::arg("vertices"), py::arg("faces"), py::arg("graph"),
         py::arg("options"), py::call_guard<py::gil_scoped_release>(),

@@ -15,8 +15,10 @@ The pipeline of :func:`segment`:
    isolines, so labels are exact per face and per vertex;
 6. the merge filter (Berretti, Del Bimbo, Pala 2009): nodes join the part below them where the
    level-set cardinality does not change or where one continuation dominates (girth ratio),
-   branches of comparable girth start parts, loops of comparable branches close into one part,
-   and parts under ``min_part_area`` are absorbed by their neighbour.
+   branches of comparable girth start parts (and so do merges of comparable branches, where a
+   loop closes), parts under ``min_part_area`` are absorbed by their neighbour, the two sides of
+   one thin wall (a cup's inside and outside, which μ's level sets split at the rim) become one
+   part, and junctions without a concave crease (minima rule) are erased.
 
 Examples
 --------
@@ -157,7 +159,10 @@ class Segmentation:
     part_edges : tuple of PartEdgeInfo
     reeb : ReebGraphInfo
     timings : dict of str to float
-        Seconds per stage: validate, decimate, mu, transfer, reeb, merge, total.
+        Wall-clock seconds per stage: validate, decimate, mu, transfer, reeb, merge, total.
+    cpu_timings : dict of str to float
+        The same stages in CPU seconds of the calling process (``time.process_time``): the
+        one-core cost, which a busy machine does not inflate the way it inflates wall time.
     params : dict
         Every parameter used (for reports and reproducibility).
     """
@@ -171,6 +176,7 @@ class Segmentation:
     reeb: ReebGraphInfo
     timings: dict[str, float] = field(default_factory=dict)
     params: dict[str, Any] = field(default_factory=dict)
+    cpu_timings: dict[str, float] = field(default_factory=dict)
 
     @property
     def n_parts(self) -> int:
@@ -222,10 +228,32 @@ class Segmentation:
                 "n_edges": int(self.reeb.edges.shape[0]),
             },
             "timings": dict(self.timings),
+            "cpu_timings": dict(self.cpu_timings),
             "params": dict(self.params),
             "face_labels": self.face_labels.tolist(),
             "vertex_labels": self.vertex_labels.tolist(),
         }
+
+
+class _Clock:
+    """Wall and CPU seconds per stage (CPU: ``time.process_time``, the one-core cost)."""
+
+    def __init__(self) -> None:
+        self.wall: dict[str, float] = {}
+        self.cpu: dict[str, float] = {}
+        self._t0 = (time.perf_counter(), time.process_time())
+        self._t = self._t0
+
+    def lap(self, stage: str) -> None:
+        now = (time.perf_counter(), time.process_time())
+        self.wall[stage] = now[0] - self._t[0]
+        self.cpu[stage] = now[1] - self._t[1]
+        self._t = now
+
+    def total(self) -> None:
+        now = (time.perf_counter(), time.process_time())
+        self.wall["total"] = now[0] - self._t0[0]
+        self.cpu["total"] = now[1] - self._t0[1]
 
 
 def _transfer(source: np.ndarray, values: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -256,6 +284,10 @@ def segment(
     concavity_window: int = 3,
     concavity_along_levels: bool = False,
     concavity_radius: float = 0.08,
+    thin_wall_share: float = 0.5,
+    thin_wall_thickness: float = 0.06,
+    merge_starts_part: bool = False,
+    concavity_to_narrowest: bool = False,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -274,12 +306,13 @@ def segment(
         Decimation costs accuracy and exact pose invariance of μ (measured: mean |Δμ| 3.5–5 %
         between two poses of a built-in object decimated to 3,000 vertices, against 0.15–0.3 %
         undecimated), so the default decimates only large meshes.
-    geodesic : {"fast_marching", "heat", "dijkstra"}
-        Geodesic distance method. Fast marching gives the more accurate μ (max |Δμ| 0.023 vs
-        0.068 for heat against exact geodesics on SHREC'07 model 1, benchmarks/bench_geodesic.py),
-        but with the merge filter's current thresholds it loses the built-in cup's handle into the
-        body, whereas heat recovers 30 of the 32 ground-truth parts of the built-in objects
-        (28 with fast marching); heat stays the default until the filter is retuned.
+    geodesic : {"heat", "fast_marching", "dijkstra"}
+        Geodesic distance method. Fast marching gives the more accurate μ (benchmarks/
+        bench_mu_accuracy.py: within 1.2% of the μ of exact polyhedral geodesics on a 10K-vertex
+        sphere) and costs less (no factorisation), but with the merge filter's thresholds, which
+        were tuned on heat's smoother μ, it scores worse on the SHREC'07 development set (1−RI
+        0.209-0.212 against 0.204) and fails the SHREC human property test; heat stays the default
+        until the filter is retuned for it.
     sampling : {"farthest_point", "area_uniform"}
         How base vertices are spread.
     min_part_area : float
@@ -299,6 +332,21 @@ def segment(
         SHREC'07 development set (95 models) 0.08 gave 1−RI 0.204 / GCE 0.174 / LCE 0.121 /
         CD 0.293 against 0.220 / 0.182 / 0.127 / 0.299 for the window (chosen among 6 variants
         on that same set: the figures are tuned, not held out).
+    thin_wall_share : float
+        Adjacent parts at least this share of whose area lies across a thin wall from the other
+        (within ``thin_wall_thickness``, through the material, normals opposed) are merged: the
+        inside and outside of a cup or vase, which μ's level sets split at the rim. 0 disables.
+    thin_wall_thickness : float
+        Thickest wall the rule considers, as a fraction of the bounding-box diagonal.
+    merge_starts_part : bool
+        Where comparable branches merge again (a loop closing: the far attachment of a handle),
+        start a new part instead of joining them all; junctions without a crease are then erased
+        by the concavity criterion, those with one (handle meets body) kept. Off by default: with
+        ``concavity_to_narrowest`` it keeps the expected parts of 46 of the 60 built-in objects
+        (seeds 0-9 of six objects) against 41, but fails the SHREC human property test.
+    concavity_to_narrowest : bool
+        Give each concave crease to the narrowest junction within ``concavity_radius`` (the
+        protrusion whose base it rings) rather than the nearest one. Off by default (see above).
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -324,27 +372,22 @@ def segment(
     if 0 < analysis_vertices < 4:
         raise InvalidInputError("segment: analysis_vertices must be 0 or at least 4")
     say = progress or (lambda _msg: None)
-    timings: dict[str, float] = {}
-    t_all = time.perf_counter()
+    clock = _Clock()
 
     say("validate")
-    t = time.perf_counter()
     validate(mesh).raise_if_invalid()
-    timings["validate"] = time.perf_counter() - t
+    clock.lap("validate")
 
     work = mesh
-    t = time.perf_counter()
     if analysis_vertices and mesh.n_vertices > analysis_vertices:
         say(f"decimate {mesh.n_vertices} -> {analysis_vertices} vertices")
         work = simplify(mesh, vertices=analysis_vertices).mesh
-    timings["decimate"] = time.perf_counter() - t
+    clock.lap("decimate")
 
     say(f"integral geodesic ({n_bases} bases, {geodesic})")
-    t = time.perf_counter()
     ig = integral_geodesic(work, n_bases=n_bases, sampling=sampling, method=geodesic, seed=seed)
-    timings["mu"] = time.perf_counter() - t
+    clock.lap("mu")
 
-    t = time.perf_counter()
     raw = ig.mu_raw
     spread = float((raw.max() - raw.min()) / max(raw.mean(), 1e-300))
     flat = spread < FLAT_MU_SPREAD
@@ -356,15 +399,13 @@ def segment(
         mu = np.zeros(mesh.n_vertices)
     else:
         mu = (mu - mu.min()) / (mu.max() - mu.min())
-    timings["transfer"] = time.perf_counter() - t
+    clock.lap("transfer")
 
     say(f"Reeb graph at {levels} levels")
-    t = time.perf_counter()
     graph = _cr.build_reeb_graph(mesh.vertices, mesh.faces, mu, int(levels))
-    timings["reeb"] = time.perf_counter() - t
+    clock.lap("reeb")
 
     say("merge filter")
-    t = time.perf_counter()
     opts = _cr.PartOptions()
     opts.min_part_area = float(min_part_area)
     opts.dominance_ratio = float(dominance_ratio)
@@ -372,8 +413,12 @@ def segment(
     opts.concavity_window = int(concavity_window)
     opts.concavity_along_levels = bool(concavity_along_levels)
     opts.concavity_radius = float(concavity_radius)
+    opts.thin_wall_share = float(thin_wall_share)
+    opts.thin_wall_thickness = float(thin_wall_thickness)
+    opts.merge_starts_part = bool(merge_starts_part)
+    opts.concavity_to_narrowest = bool(concavity_to_narrowest)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
-    timings["merge"] = time.perf_counter() - t
+    clock.lap("merge")
 
     face_labels = np.asarray(seg.face_part, dtype=np.int64)
     vertex_labels = np.asarray(seg.vertex_part, dtype=np.int64)
@@ -411,7 +456,8 @@ def segment(
         face_node=frozen(graph.face_node, np.int64),
         node_part=frozen(seg.node_part, np.int64),
     )
-    timings["total"] = time.perf_counter() - t_all
+    clock.lap("output")
+    clock.total()
     params = {
         "levels": int(levels), "n_bases": int(n_bases), "analysis_vertices": int(analysis_vertices),
         "analysis_vertices_used": work.n_vertices, "geodesic": geodesic, "sampling": sampling,
@@ -420,6 +466,11 @@ def segment(
         "concavity_along_levels": bool(concavity_along_levels),
         "concavity_radius": float(concavity_radius),
         "merged_flat_junctions": int(seg.merged_flat_junctions),
+        "thin_wall_share": float(thin_wall_share),
+        "thin_wall_thickness": float(thin_wall_thickness),
+        "merged_thin_walls": int(seg.merged_thin_walls),
+        "merge_starts_part": bool(merge_starts_part),
+        "concavity_to_narrowest": bool(concavity_to_narrowest),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
     }
@@ -431,6 +482,7 @@ def segment(
         parts=parts,
         part_edges=edges,
         reeb=reeb,
-        timings=timings,
+        timings=clock.wall,
         params=params,
+        cpu_timings=clock.cpu,
     )

@@ -52,6 +52,75 @@ def test_cup_handle_is_its_own_part_and_closes_a_loop():
     assert seg.cycle_rank == 1  # genus 1 survives as a loop of the part graph
 
 
+# Tags whose ground-truth parts must come out as distinct parts (each covering most of its area).
+_EXPECTED = {
+    "table": ("top", "leg"),
+    "cup": ("body", "handle"),
+    "chair": ("seat", "back", "leg"),
+    "plier": ("handle", "jaw"),
+    "fourleg": ("body", "leg", "head", "tail"),
+    "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
+}
+# Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
+# shows up): a fourleg's hind legs and tail come out as one part, table legs merge into the top,
+# a cup's body splits into strips, a chair's back or a plier's jaw junction is judged creaseless,
+# a human's arms merge with the torso.
+_KNOWN_FAILURES = {
+    "table": {1, 5, 7}, "cup": {6, 9}, "chair": {7, 8}, "plier": {2, 4},
+    "fourleg": {0, 1, 2, 3, 7, 8, 9}, "human": {2, 4, 6},
+}
+
+
+def _seed_cases():
+    for name in _EXPECTED:
+        for seed in range(10):
+            marks = [pytest.mark.slow] if seed else []
+            if seed in _KNOWN_FAILURES[name]:
+                marks.append(pytest.mark.xfail(reason=f"known defect: {name} seed {seed}",
+                                               strict=True))
+            yield pytest.param(name, seed, marks=marks, id=f"{name}-{seed}")
+
+
+@pytest.mark.parametrize(("name", "seed"), list(_seed_cases()))
+def test_builtin_objects_keep_their_parts(name, seed):
+    obj = make_object(name, seed=seed)
+    mesh = obj.to_mesh()
+    seg = segment(mesh)
+    area = mesh.face_areas()
+    labels = []
+    for gt, tag in enumerate(obj.part_tags):
+        if tag not in _EXPECTED[name]:
+            continue
+        label, share = _majority(seg.face_labels, obj.face_parts == gt, area)
+        assert share > 0.5, f"{tag} (part {gt}): only {share:.0%} of its area in one part"
+        labels.append(label)
+    assert len(set(labels)) == len(labels), f"expected parts share a label: {labels}"
+    if name == "table":
+        assert seg.n_parts == 5
+    if name == "cup":  # body + handle, and the handle's loop
+        assert seg.n_parts == 2 and seg.cycle_rank == 1
+
+
+def test_cup_inside_and_outside_are_one_part():
+    obj = make_object("cup")
+    mesh = obj.to_mesh()
+    area = mesh.face_areas()
+    body = obj.face_parts == _gt_parts(obj, "body")[0]
+    # Without the thin-wall rule μ's level sets split the body at the rim into inside and outside.
+    split = segment(mesh, thin_wall_share=0.0)
+    assert _majority(split.face_labels, body, area)[1] < 0.9
+    seg = segment(mesh)
+    assert _majority(seg.face_labels, body, area)[1] > 0.99
+    assert seg.params["merged_thin_walls"] >= 1
+
+
+def test_cpu_timings_per_stage():
+    seg = segment(make_object("torus").to_mesh())
+    assert set(seg.cpu_timings) == set(seg.timings)
+    assert all(v >= 0.0 for v in seg.cpu_timings.values())
+    assert seg.cpu_timings["total"] >= seg.cpu_timings["mu"]
+
+
 def test_sphere_is_one_part():
     obj = make_object("sphere")
     seg = segment(obj.to_mesh())
@@ -151,6 +220,7 @@ def test_two_components_are_a_clear_error():
         ({"analysis_vertices": 2}, "analysis_vertices must be 0 or at least 4"),
         ({"min_part_area": 2.0}, "min_part_area"),
         ({"dominance_ratio": 0.5}, "dominance_ratio"),
+        ({"thin_wall_share": 2.0}, "thin_wall_share"),
     ],
 )
 def test_bad_parameters(kwargs, match):

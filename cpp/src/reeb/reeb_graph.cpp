@@ -265,6 +265,67 @@ struct Neighbour {
   double length;
 };
 
+// For every vertex, the nearest vertex on the far side of the wall it belongs to, or -1: a vertex
+// u within `thickness` of v that lies behind v (inside the solid, (u - v)·n_v < 0) and faces the
+// other way (n_u·n_v < -0.5, i.e. within 60° of anti-parallel). This is a vertex-sampled shape
+// diameter (Shapira, Shamir, Cohen-Or 2008): only points across the material qualify, so an arm
+// beside a torso (across air: u in front of v) never does. Grid hashing with the thickness as cell.
+std::vector<Index> opposite_vertices(const std::vector<Point>& pts,
+                                     const std::vector<std::array<Index, 3>>& tris,
+                                     double thickness) {
+  const std::size_t n = pts.size();
+  std::vector<Index> opp(n, -1);
+  if (!(thickness > 0)) return opp;
+  std::vector<Point> normal(n, Point{0, 0, 0});
+  for (const auto& t : tris) {
+    // Area-weighted vertex normals: the unnormalised face normal is twice the face area.
+    const auto c = md::cross(md::sub(pts[t[1]], pts[t[0]]), md::sub(pts[t[2]], pts[t[0]]));
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j) normal[t[k]][j] += c[j];
+  }
+  for (auto& nv : normal) {
+    const double l = md::norm(nv);
+    if (l > 0)
+      for (auto& x : nv) x /= l;
+  }
+  using Key = std::array<std::int64_t, 3>;
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return static_cast<std::size_t>(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+    }
+  };
+  auto cell = [&](const Point& p) {
+    return Key{static_cast<std::int64_t>(std::floor(p[0] / thickness)),
+               static_cast<std::int64_t>(std::floor(p[1] / thickness)),
+               static_cast<std::int64_t>(std::floor(p[2] / thickness))};
+  };
+  std::unordered_map<Key, std::vector<Index>, KeyHash> grid;
+  for (std::size_t v = 0; v < n; ++v) grid[cell(pts[v])].push_back(static_cast<Index>(v));
+  const double t2 = thickness * thickness;
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto key = cell(pts[v]);
+    const auto& nv = normal[v];
+    double best = t2;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find({key[0] + dx, key[1] + dy, key[2] + dz});
+          if (it == grid.end()) continue;
+          for (Index u : it->second) {
+            const auto d = md::sub(pts[u], pts[v]);
+            const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            if (d2 >= best) continue;
+            const auto& nu = normal[u];
+            if (nu[0] * nv[0] + nu[1] * nv[1] + nu[2] * nv[2] >= -0.5) continue;
+            if (d[0] * nv[0] + d[1] * nv[1] + d[2] * nv[2] >= 0) continue;
+            best = d2;
+            opp[v] = u;
+          }
+        }
+  }
+  return opp;
+}
+
 }  // namespace
 
 PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
@@ -275,6 +336,11 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   if (!(options.concavity_threshold >= 0) || options.concavity_window < 0 ||
       !(options.concavity_radius >= 0))
     throw InvalidInputError("segment_parts: concavity_threshold, concavity_window and concavity_radius must be >= 0");
+  if (!(options.thin_wall_share >= 0 && options.thin_wall_share <= 1) ||
+      !(options.thin_wall_thickness >= 0))
+    throw InvalidInputError(cat("segment_parts: thin_wall_share must lie in [0, 1] and "
+                                "thin_wall_thickness be >= 0, got ", options.thin_wall_share, " and ",
+                                options.thin_wall_thickness));
   if (!(options.dominance_ratio >= 1))
     throw InvalidInputError(cat("segment_parts: dominance_ratio must be >= 1, got ",
                                 options.dominance_ratio));
@@ -377,6 +443,19 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     });
     diag = md::bbox_diagonal(pts);
   }
+  // Thin walls: the vertex across the wall from each vertex, and the barycentric vertex areas.
+  std::vector<Index> opposite;
+  std::vector<double> vertex_area;
+  if (options.thin_wall_share > 0 && options.thin_wall_thickness > 0) {
+    const auto pts = md::to_points(vertices);
+    const auto tris = md::to_triangles(faces);
+    opposite = opposite_vertices(pts, tris, options.thin_wall_thickness * md::bbox_diagonal(pts));
+    vertex_area.assign(pts.size(), 0.0);
+    for (const auto& t : tris) {
+      const double a = md::face_area(pts, t) / 3.0;
+      for (int k = 0; k < 3; ++k) vertex_area[t[k]] += a;
+    }
+  }
   // Concavity of the nodes within `concavity_window` levels of `start`, inside start's part, on
   // one side of the junction (dir -1: downwards, +1: upwards), found by a walk along Reeb edges.
   auto window_concavity = [&](Index start, const std::vector<Index>& lab, int dir) {
@@ -429,7 +508,9 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     for (std::size_t c = 0; c < crease_mid.size(); ++c) {
       const auto& p = crease_mid[c];
       const auto key = cell(p[0], p[1], p[2]);
-      double best = radius * radius;
+      const double r2 = radius * radius;
+      double best = r2;
+      double best_girth = INFINITY;
       Index arg = -1;
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
@@ -441,7 +522,15 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
               const double ddy = graph.isoline_points(i, 1) - p[1];
               const double ddz = graph.isoline_points(i, 2) - p[2];
               const double d2 = ddx * ddx + ddy * ddy + ddz * ddz;
-              if (d2 < best) {
+              if (d2 >= r2) continue;
+              // Narrowest mode: the crease belongs to the thinnest junction within reach (the
+              // protrusion it rings: a leg's hip, not the wide isoline across the body beside
+              // it), the nearer one among equals; otherwise simply the nearest.
+              const double girth = options.concavity_to_narrowest
+                                       ? graph.edges[graph.isoline_edge(i)].boundary_length
+                                       : 0.0;
+              if (girth < best_girth || (girth == best_girth && d2 < best)) {
+                best_girth = girth;
                 best = d2;
                 arg = i;
               }
@@ -482,7 +571,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       // a handle) into one part.
       if (downs[0].length >= options.dominance_ratio * downs[1].length) {
         uf.unite(nd, downs[0].node);
-      } else {
+      } else if (!options.merge_starts_part) {
         for (const auto& d : downs) uf.unite(nd, d.node);
       }
     }
@@ -506,6 +595,37 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     for (Index p = 0; p < P; ++p)
       if (area[p] < options.min_part_area * total_area && (victim < 0 || area[p] < area[victim]))
         victim = p;
+    if (victim < 0 && !opposite.empty()) {
+      // No small part left: two adjacent parts that are the two sides of one thin wall (the
+      // inside and the outside of a cup, split where μ's level sets run over the rim) are one
+      // part. Score of a pair: the area of the vertices of either part whose opposite lies in the
+      // other, over the pair's area; the highest pair at or above the threshold merges first.
+      std::map<std::pair<Index, Index>, double> across;
+      for (std::size_t v = 0; v < opposite.size(); ++v) {
+        if (opposite[v] < 0) continue;
+        const Index a = label[graph.vertex_node(static_cast<Index>(v))];
+        const Index b = label[graph.vertex_node(opposite[v])];
+        if (a != b) across[{std::min(a, b), std::max(a, b)}] += vertex_area[v];
+      }
+      double best_share = options.thin_wall_share;
+      const ReebEdge* best = nullptr;
+      for (const auto& e : graph.edges) {
+        const Index a = label[resolve(e.lower)], b = label[resolve(e.upper)];
+        if (a == b) continue;
+        const auto it = across.find({std::min(a, b), std::max(a, b)});
+        if (it == across.end()) continue;
+        const double share = it->second / (area[a] + area[b]);
+        if (share >= best_share) {
+          best_share = share;
+          best = &e;
+        }
+      }
+      if (best) {
+        forced.emplace_back(best->lower, best->upper);
+        ++out.merged_thin_walls;
+        continue;
+      }
+    }
     if (victim < 0) {
       // No small part left: look for the flattest junction. A boundary that no concave crease
       // runs along is not a part boundary (minima rule, Hoffman & Richards 1984): the level set

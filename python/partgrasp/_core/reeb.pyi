@@ -86,6 +86,8 @@ class PartOptions:
     Merge-filter options.
     """
     concavity_along_levels: bool
+    concavity_to_narrowest: bool
+    merge_starts_part: bool
     def __init__(self) -> None:
         ...
     @property
@@ -117,6 +119,18 @@ class PartOptions:
         ...
     @min_part_area.setter
     def min_part_area(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def thin_wall_share(self) -> float:
+        ...
+    @thin_wall_share.setter
+    def thin_wall_share(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def thin_wall_thickness(self) -> float:
+        ...
+    @thin_wall_thickness.setter
+    def thin_wall_thickness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class Part:
     """
@@ -180,6 +194,9 @@ class PartSegmentation:
         ...
     @property
     def merged_small_parts(self) -> int:
+        ...
+    @property
+    def merged_thin_walls(self) -> int:
         ...
     @property
     def node_part(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:

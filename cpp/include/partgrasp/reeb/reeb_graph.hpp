@@ -88,6 +88,21 @@ struct PartOptions {
   /// Weight each concave edge by how well it runs along the level sets (|sin| of its angle to
   /// the gradient), so creases crossing a junction count less than creases following it.
   bool concavity_along_levels = false;
+  /// Two adjacent parts are merged when at least this share of their area lies within
+  /// `thin_wall_thickness` of the other part across the material (vertex normals anti-parallel
+  /// within 60°): the two sides of one thin wall, such as a cup's inside and outside, which μ's
+  /// level sets separate at the rim. 0 disables the rule.
+  double thin_wall_share = 0.5;
+  /// With `concavity_radius` > 0: give each crease to the narrowest junction (shortest isoline)
+  /// within the radius instead of the nearest, so that the crease around a protrusion's base
+  /// counts for the protrusion's own junction and not for a wide junction that passes close by.
+  bool concavity_to_narrowest = false;
+  /// At a merge of comparable branches (a loop closing), start a new part instead of joining
+  /// every branch into one; the concavity criterion then erases the junctions without a crease
+  /// (the middle of a handle) and keeps those with one (where a handle meets a body).
+  bool merge_starts_part = false;
+  /// Largest wall thickness the rule considers, as a fraction of the bounding-box diagonal.
+  double thin_wall_thickness = 0.06;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
@@ -121,6 +136,7 @@ struct PartSegmentation {
   std::vector<PartEdge> edges;
   Index merged_small_parts = 0;  ///< how many parts the small-region filter absorbed
   Index merged_flat_junctions = 0;  ///< how many junctions the concavity criterion removed
+  Index merged_thin_walls = 0;  ///< how many junctions the thin-wall rule removed
 };
 
 /// @brief Runs the merge filter on a Reeb graph built from the same mesh and function.

@@ -1,0 +1,179 @@
+"""Accuracy of the integral geodesic function μ against exact geodesics, as JSON on stdout.
+
+The segmentation target: μ within 2% of the value exact geodesics give, at 10K vertices. The error
+measures, per mesh and per geodesic method (each with the pipeline's 32 farthest-point bases):
+
+``rel_max`` / ``rel_mean``
+    max and mean over vertices of |μ_raw(v) − μ*_raw(v)| / μ*_raw(v), μ_raw = Σ_b g(v, b)·area(b)
+    the unnormalised function (pointwise relative error).
+``norm_max`` / ``norm_mean``
+    max and mean of |μ(v) − μ*(v)| for μ normalised to [0, 1] (what the Reeb graph quantises: one
+    of the 24 default bands is 0.042 wide). Not defined on the sphere, whose μ* is constant.
+
+References μ*:
+
+``exact_same_definition``
+    The same definition (32 geodesic farthest-point bases, Voronoi-cell areas) computed with exact
+    polyhedral geodesics (MMP, Mitchell-Mount-Papadimitriou, from the optional ``pygeodesic``
+    package): the error of the geodesic solver alone.
+``exact_integral``
+    The integral μ*(v) = ∫_S g(v, p) dS(p) itself: on the unit sphere exactly 2π² for every v
+    (great circles); elsewhere MMP distances from --ref-bases farthest-point bases (the quadrature
+    error of that reference is reported as ``reference_convergence``: its distance to the same
+    reference with half as many bases).
+
+    python benchmarks/bench_mu_accuracy.py [--data DIR] [--ref-bases 128] [--quick]
+
+Runs for minutes (one MMP solve costs about 0.4 s of CPU at 10K vertices); CPU seconds are
+reported beside the figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from partgrasp import __version__
+from partgrasp.geodesic import integral_geodesic, vertex_areas
+from partgrasp.mesh import Mesh, load_mesh, simplify
+
+DEFAULT_DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "shrec07-dev"
+METHODS = ("fast_marching", "heat", "dijkstra")
+
+
+def _mmp():
+    try:
+        import pygeodesic.geodesic as pg
+    except ImportError:
+        return None
+    return pg
+
+
+def _exact_fps(mesh: Mesh, k: int, first: int, pg) -> tuple[np.ndarray, np.ndarray]:
+    """k geodesic farthest-point bases from `first` with exact (MMP) distances: (bases, (n, k) d)."""
+    algo = pg.PyGeodesicAlgorithmExact(mesh.vertices, mesh.faces.astype(np.int32))
+    n = mesh.n_vertices
+    dist = np.empty((n, k))
+    bases = np.empty(k, dtype=np.int64)
+    nearest = np.full(n, np.inf)
+    b = first
+    for j in range(k):
+        d, _ = algo.geodesicDistances(np.array([b], dtype=np.int32), None)
+        dist[:, j] = d
+        bases[j] = b
+        nearest = np.minimum(nearest, d)
+        masked = nearest.copy()
+        masked[bases[: j + 1]] = -np.inf
+        b = int(np.argmax(masked))
+    return bases, dist
+
+
+def _mu_from(dist: np.ndarray, area: np.ndarray) -> np.ndarray:
+    """μ_raw from (n, k) distances to k bases, with each base's Voronoi-cell area as weight."""
+    cell = np.argmin(dist, axis=1)
+    weights = np.bincount(cell, weights=area, minlength=dist.shape[1])
+    return dist @ weights
+
+
+def _errors(mu_raw: np.ndarray, ref_raw: np.ndarray, normalised: bool) -> dict:
+    rel = np.abs(mu_raw - ref_raw) / ref_raw
+    out = {"rel_max": float(rel.max()), "rel_mean": float(rel.mean())}
+    if normalised:
+        a = (mu_raw - mu_raw.min()) / (mu_raw.max() - mu_raw.min())
+        b = (ref_raw - ref_raw.min()) / (ref_raw.max() - ref_raw.min())
+        out["norm_max"] = float(np.abs(a - b).max())
+        out["norm_mean"] = float(np.abs(a - b).mean())
+    return out
+
+
+def _sized(base: Mesh, n: int) -> Mesh:
+    import trimesh
+
+    m = base
+    while m.n_vertices < n:
+        v, f = trimesh.remesh.subdivide_loop(m.vertices, m.faces, iterations=1)
+        m = Mesh(v, f, source=base.source)
+    if m.n_vertices > n:
+        m = simplify(m, vertices=n).mesh
+    return Mesh(m.vertices, m.faces, source=f"{base.source} @ {m.n_vertices}")
+
+
+def _meshes(data: Path, quick: bool) -> list[tuple[Mesh, bool]]:
+    import trimesh
+
+    from partgrasp.objects import make_object
+
+    level = 4 if quick else 5
+    sphere = trimesh.creation.icosphere(subdivisions=level, radius=1.0)
+    out = [(Mesh(sphere.vertices, sphere.faces, source=f"icosphere({level})"), True)]
+    size = 2500 if quick else 10000
+    off = data / "off" / "1.off"
+    if off.is_file():
+        out.append((_sized(load_mesh(off), size), False))
+    out.append((_sized(make_object("table").to_mesh(), size), False))
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--data", type=Path, default=DEFAULT_DATA)
+    ap.add_argument("--bases", type=int, default=32, help="bases of the μ under test (32)")
+    ap.add_argument("--ref-bases", type=int, default=128, help="bases of the integral reference")
+    ap.add_argument("--quick", action="store_true", help="2.5K-vertex meshes, 64 reference bases")
+    args = ap.parse_args(argv)
+    ref_bases = 64 if args.quick else args.ref_bases
+    pg = _mmp()
+    rows = []
+    t0 = time.perf_counter()
+    for mesh, is_sphere in _meshes(args.data, args.quick):
+        area = vertex_areas(mesh)
+        row: dict = {"mesh": mesh.source, "vertices": mesh.n_vertices, "methods": {}}
+        results = {}
+        for method in METHODS:
+            c = time.process_time()
+            ig = integral_geodesic(mesh, n_bases=args.bases, method=method)
+            results[method] = ig
+            row["methods"][method] = {"cpu_s": time.process_time() - c}
+        exact_same = exact_int = None
+        if pg is not None:
+            c = time.process_time()
+            first = int(results["fast_marching"].bases[0])  # the pipeline's start vertex
+            bases, dist = _exact_fps(mesh, max(ref_bases, args.bases), first, pg)
+            row["mmp_cpu_s"] = time.process_time() - c
+            exact_same = _mu_from(dist[:, : args.bases], area)
+            if not is_sphere:
+                exact_int = _mu_from(dist, area)
+                half = _mu_from(dist[:, : max(1, dist.shape[1] // 2)], area)
+                row["reference_convergence"] = _errors(half, exact_int, True)
+                row["reference_bases"] = int(dist.shape[1])
+        if is_sphere:
+            # ∫ over the unit sphere of the great-circle distance from any point: 2π ∫ θ sin θ dθ.
+            exact_int = np.full(mesh.n_vertices, 2 * math.pi ** 2)
+            row["reference"] = "2π² (great circles on the unit sphere)"
+        for method, ig in results.items():
+            mu_raw = np.asarray(ig.mu_raw)
+            entry = row["methods"][method]
+            if exact_same is not None:
+                entry["exact_same_definition"] = _errors(mu_raw, exact_same, not is_sphere)
+            if exact_int is not None:
+                entry["exact_integral"] = _errors(mu_raw, exact_int, not is_sphere)
+        rows.append(row)
+        fm = row["methods"]["fast_marching"]
+        print(f"{mesh.source}: fast marching {json.dumps({k: v for k, v in fm.items()})}",
+              file=sys.stderr)
+    json.dump({"benchmark": "mu_accuracy", "partgrasp": __version__,
+               "exact_geodesics": "pygeodesic (MMP)" if pg is not None else None,
+               "bases": args.bases, "meshes": rows, "wall_s": time.perf_counter() - t0},
+              sys.stdout, indent=2)
+    print()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
