@@ -94,3 +94,21 @@ def test_experiment_2_tpg(experiment_2):
     (_, _, first), (_, _, second) = experiment_2
     tpg = TaskPrecedenceGraph.from_demonstration(first).add_demonstration(second)
     assert tpg.named_edges() == {("A2", "B2"), ("C2", "D2")}
+
+
+# More synthesizer seeds than the fixtures' (benchmarks/bench_demo_robustness.py measures 0-19):
+# both demonstrations of an experiment with one seed give exactly the paper's actions and TPG.
+# Experiment 1's TPG with seed 0 was wrong before the force-closure onset and the release on
+# opening (session 3's measurement).
+@pytest.mark.slow
+@pytest.mark.parametrize(("experiment", "seed"), [(1, 0), (2, 0)])
+def test_more_seeds_give_exactly_the_paper_actions_and_tpg(experiment, seed):
+    expected = EXPERIMENT_1 if experiment == 1 else EXPERIMENT_2
+    orders = ("A1B1C1", "C1A1B1") if experiment == 1 else ("A2B2C2D2", "C2D2A2B2")
+    demos = [_demo(experiment, order, seed)[2] for order in orders]
+    for actions in demos:
+        assert {a.key for a in actions} == expected
+        assert len(actions) == len(expected)
+    tpg = TaskPrecedenceGraph.from_demonstration(demos[0]).add_demonstration(demos[1])
+    want = {("A1", "B1")} if experiment == 1 else {("A2", "B2"), ("C2", "D2")}
+    assert tpg.named_edges() == want

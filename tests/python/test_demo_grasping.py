@@ -69,6 +69,9 @@ def test_contacts_on_one_face_only_never_hold():
     opp = [[0.0, -HALF[1], 0.0], [0.0, HALF[1], 0.0]]
     assert not _q([INDEX, L["index_1"]], opp, [[0, -1, 0], [0, 1, 0]]).force_closure
     assert not _q([INDEX], opp[:1], [[0, -1, 0]]).force_closure
+    # Palm and thumb alone, even opposing, are no grasp: a finger must take part.
+    assert not _q([PALM, THUMB], opp, [[0, -1, 0], [0, 1, 0]]).force_closure
+    assert _q([PALM, INDEX], opp, [[0, -1, 0], [0, 1, 0]]).force_closure
 
 
 def test_replay_options_are_validated():

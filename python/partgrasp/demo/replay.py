@@ -318,8 +318,10 @@ def hold_quality(links: np.ndarray, positions: np.ndarray, normals: np.ndarray,
     adaptive contact geometry", 2007). Without torsion two opposing fingertips (a pinch) could
     never be force closure: nothing would resist a twist about the line joining them.
 
-    At least two different digits (the palm counts as one) must touch, so a single finger
-    lying across an edge does not hold.
+    At least two different digits (the palm counts as one) must touch, one of them a finger
+    (index to little): a single finger lying across an edge does not hold, and neither does a
+    palm resting on a table top with the thumb against a leg before the fingers have closed
+    (palm and thumb alone are no grasp a person makes to lift something).
 
     Parameters
     ----------
@@ -361,7 +363,7 @@ def hold_quality(links: np.ndarray, positions: np.ndarray, normals: np.ndarray,
     normals = np.asarray(normals, dtype=np.float64)
     digit = finger_of_link[links]
     n_digits = int(np.unique(digit).size)
-    if n_digits < 2:
+    if n_digits < 2 or not np.any(digit >= 2):  # digits: 0 palm, 1 thumb, 2.. fingers
         return HoldQuality(False, 0.0, 0.0, len(links), n_digits)
     keep = np.concatenate([np.flatnonzero(links == li)[_spread_subset(positions[links == li],
                                                                          per_link)]
