@@ -101,9 +101,6 @@ part = "PART"
 relation = "on_ground"
 [[demonstrations]]
 order = ["A"]
-# Seed 1 (the default) currently grasps this table by its top: its few contacts vote top 6 to
-# leg 2 (a demonstration-robustness defect noted in issue 7); seed 2 grasps a leg.
-seed = 2
 [[robot.objects]]
 name = "table"
 kind = "table"

@@ -38,3 +38,18 @@ def test_cpp_errors_arrive_as_project_exceptions(cube):
         cm.simplify_mesh(cube.vertices, cube.faces, opts)
     assert isinstance(info.value, ValueError)
     assert isinstance(info.value, partgrasp.PartgraspError)
+
+
+def test_atomic_writes_get_the_usual_file_mode(tmp_path):
+    import os
+    import stat
+
+    from partgrasp._io import atomic_write_text
+
+    umask = os.umask(0o022)
+    try:
+        path = atomic_write_text(tmp_path / "r.md", "x")
+    finally:
+        os.umask(umask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o644
+    assert path.read_text() == "x" and list(tmp_path.iterdir()) == [path]

@@ -201,7 +201,6 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
     from partgrasp.task import learn_tpg
 
     script = task_script(cfg)
-    labels = [s.label for s in script.steps]
     sequences, names, per_demo = [], [], []
     mismatches: list[str] = []
     demo_pictures: list[str] = []
@@ -224,7 +223,7 @@ def _demonstrate(cfg: ExperimentConfig, report: ExperimentReport, progress: Prog
                         ReplayOptions(record_every=5) if pictures_on else None)
         t_rep = time.perf_counter() - t
         t = time.perf_counter()
-        actions = recognize_actions(result, labels)
+        actions = recognize_actions(result, [s.label for s in this.steps])
         t_rec = time.perf_counter() - t
         seconds["synthesis"] += t_syn
         seconds["replay"] += t_rep

@@ -198,14 +198,18 @@ def _support_filter(gmap: Any, obj: SceneObject, turned: bool, keep: int,
     passing = {pid: np.flatnonzero(_above_floor(blk, poses))
                for pid, blk in sorted(gmap.blocks.items())}
     total = sum(len(i) for i in passing.values())
+    quota = {pid: len(idx) for pid, idx in passing.items()}
+    if not per_block and total > keep:
+        # The baseline's per-object cap: each part keeps its share of the passing grasps
+        # (blocks no longer hold the generation order), largest remainders rounding up.
+        share = {pid: keep * n / total for pid, n in quota.items()}
+        quota = {pid: int(np.floor(v)) for pid, v in share.items()}
+        for pid in sorted(share, key=lambda p: quota[p] - share[p])[: keep - sum(quota.values())]:
+            quota[pid] += 1
     blocks = {}
     for pid, idx in passing.items():
         blk = gmap.blocks[pid]
-        # Per part for the part-based map; for the baseline's per-object cap each part keeps its
-        # share of the passing grasps (blocks no longer hold the generation order).
-        n = keep if per_block else (int(np.floor(keep * len(idx) / total)) if total > keep
-                                    else len(idx))
-        idx = idx[:n]
+        idx = idx[: keep if per_block else quota[pid]]
         blocks[pid] = GraspBlock(blk.part, blk.tag,
                                  **{f: getattr(blk, f)[idx] for f in _block_fields()})
     out = type(gmap)(gmap.object_hash, gmap.part_tags, blocks, gmap.method, dict(gmap.stats))
