@@ -57,7 +57,7 @@ class GraspMapSource:
     seed : int
         Seed of the grasp sampling.
     support_aware : bool
-        Keep only grasps whose hand (closed, and open at the pregrasp) stays above the floor
+        Keep only grasps whose closed hand stays above the floor
         with the object where it stands, and, for an object an action turns over, also where it
         rests upside down: the maps are made in the robot's environment, as OpenRAVE's grasp
         generator works with the floor present. ``oversample`` times the nominal number is
@@ -152,8 +152,8 @@ class ExperimentPlan:
 
 
 # A hand box corner this close to the floor counts as touching it (the planner's collision
-# checks then reject the grasp anyway; 3 mm keeps the filter from passing grazing grasps).
-_FLOOR_MARGIN = 0.003
+# checks reject touching; 1 mm keeps the filter from passing grazing grasps).
+_FLOOR_MARGIN = 0.001
 
 
 def _turned_pose(obj: SceneObject) -> np.ndarray:
@@ -166,16 +166,17 @@ def _turned_pose(obj: SceneObject) -> np.ndarray:
 
 
 def _above_floor(block: Any, poses: list[np.ndarray]) -> np.ndarray:
-    """(n,) bool: the closed hand and the open hand at the pregrasp clear the floor in every pose."""
+    """(n,) bool: the closed hand at the grasp clears the floor in every pose.
+
+    The open hand at the pregrasp is not tested: the planner backs a colliding pregrasp off
+    along the approach line with shorter standoffs, so only the grasp itself is a hard limit.
+    """
     from partgrasp.hand import collision_boxes
 
     ok = np.ones(len(block), dtype=bool)
     for i in range(len(block)):
         X_OH = np.asarray(block.X_OH[i])
-        X_pre = X_OH.copy()
-        X_pre[:3, 3] -= float(block.standoff[i]) * X_OH[:3, 2]
-        hands = [(X_OH, collision_boxes(block.joints[i], block.distal[i])),
-                 (X_pre, collision_boxes(block.joints_pre[i]))]
+        hands = [(X_OH, collision_boxes(block.joints[i], block.distal[i]))]
         for X_WO in poses:
             for X, boxes in hands:
                 X_WH = X_WO @ X
