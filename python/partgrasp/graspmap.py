@@ -250,6 +250,12 @@ class GraspBlock:
                           np.zeros(0), np.zeros(0), np.zeros(0, np.int64), np.zeros(0),
                           np.zeros(0, np.int64))
 
+    def take(self, idx: ArrayLike) -> GraspBlock:
+        """The grasps at ``idx`` (indices or a boolean mask), in that order."""
+        sel = np.asarray(idx)
+        return GraspBlock(self.part, self.tag,
+                          **{name: getattr(self, name)[sel] for name in _ARRAY_FIELDS})
+
     @staticmethod
     def concatenate(blocks: Sequence[GraspBlock], part: Any, tag: str = "") -> GraspBlock:
         """One block of all grasps of `blocks`, re-sorted best first."""

@@ -74,60 +74,15 @@ from scipy import sparse
 from scipy.optimize import linear_sum_assignment
 
 from partgrasp.errors import InvalidInputError
-from partgrasp.matching import MatchResult
+from partgrasp.matching import MatchResult, _as_adjacency, _pad, _read_only
+
+# The input checks (_as_adjacency, _pad, _read_only) are the package's own: they are not what
+# the oracle is for.
 
 __all__ = ["match_graphs"]
 
-# Relative asymmetry tolerated in an adjacency matrix (it is then symmetrised): weights computed in
-# floating point (areas, lengths) are symmetric only up to rounding.
-_SYMMETRY_RTOL = 1e-9
-
-
 # --------------------------------------------------------------------------------------------
 # Validation
-
-
-def _as_adjacency(x: ArrayLike, name: str) -> np.ndarray:
-    """A validated, symmetrised float64 copy of an adjacency matrix.
-
-    Parameters
-    ----------
-    x : (n, n) array_like or scipy sparse matrix
-        Symmetric, non-negative, finite weights; n ≥ 1.
-    name : str
-        The argument's name, used in error messages.
-
-    Returns
-    -------
-    (n, n) float64 ndarray
-    """
-    if sparse.issparse(x):
-        x = x.toarray()  # part graphs have a few dozen nodes: dense algebra is the fast path
-    try:
-        a = np.array(x, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise InvalidInputError(f"{name} must be a square matrix of numbers: {exc}") from None
-    if a.ndim != 2 or a.shape[0] != a.shape[1]:
-        raise InvalidInputError(f"{name} must be a square (n, n) matrix, got shape {a.shape}")
-    if a.shape[0] == 0:
-        raise InvalidInputError(f"{name} is empty: a graph needs at least one node")
-    bad = ~np.isfinite(a)
-    if bad.any():
-        i, j = (int(k) for k in np.argwhere(bad)[0])
-        raise InvalidInputError(f"{name} must be finite; {name}[{i}, {j}] is {a[i, j]}")
-    if (a < 0).any():
-        i, j = (int(k) for k in np.argwhere(a < 0)[0])
-        raise InvalidInputError(
-            f"{name} must be non-negative (edge weights); {name}[{i}, {j}] is {a[i, j]}"
-        )
-    asym = np.abs(a - a.T)
-    if asym.max() > _SYMMETRY_RTOL * max(1.0, float(a.max())):
-        i, j = (int(k) for k in np.unravel_index(int(np.argmax(asym)), a.shape))
-        raise InvalidInputError(
-            f"{name} must be symmetric (an undirected graph); "
-            f"{name}[{i}, {j}] = {a[i, j]} but {name}[{j}, {i}] = {a[j, i]}"
-        )
-    return 0.5 * (a + a.T)
 
 
 def _as_cost(c: ArrayLike, n: int, m: int) -> np.ndarray:
@@ -169,22 +124,6 @@ def _positive(value: float, name: str, *, integer: bool = False) -> None:
     if isinstance(value, bool) or not ok or not value > 0 or not math.isfinite(value):
         kind = "a positive integer" if integer else "a positive number"
         raise InvalidInputError(f"{name} must be {kind}, got {value!r}")
-
-
-def _pad(a: np.ndarray, size: int) -> np.ndarray:
-    """`a` with zero rows and columns appended up to (size, size): isolated dummy nodes."""
-    out = np.zeros((size, size))
-    out[: a.shape[0], : a.shape[1]] = a
-    return out
-
-
-def _read_only(a: np.ndarray) -> np.ndarray:
-    a.flags.writeable = False
-    return a
-
-
-# --------------------------------------------------------------------------------------------
-# The relaxed problem
 
 
 class _Problem:

@@ -337,7 +337,7 @@ def _sources(cfg: ExperimentConfig, baseline: bool) -> dict[str, Any]:
 
 
 def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, scene: Any, progress: Progress,
-                baseline: bool, pictures_on: bool) -> dict[str, dict[str, Any]]:
+                sources: dict[str, Any], pictures_on: bool) -> dict[str, dict[str, Any]]:
     """Grasp maps of every object the task moves, per approach (§IV-B).
 
     ``part_based``: Algorithm 1 on every part carrying a demonstrated tag (a tag stands for
@@ -349,13 +349,12 @@ def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, scene: Any, pro
     from partgrasp.planner import scene_grasp_maps
 
     stage: dict[str, Any] = {"status": "done", "per_part": cfg.grasps_per_part,
-                             "baseline_sizes": [n for n in cfg.baseline_sizes if n > 0]
-                             if baseline else [], "approaches": {}}
+                             "baseline_sizes": [s.cap for s in sources.values()
+                                                if s.kind == "baseline"], "approaches": {}}
     all_maps: dict[str, dict[str, Any]] = {}
     pictures = []
-    for approach, source in _sources(cfg, baseline).items():
-        maps, info = scene_grasp_maps(scene, report.tpg, source,
-                                      progress=lambda m: progress(m))
+    for approach, source in sources.items():
+        maps, info = scene_grasp_maps(scene, report.tpg, source, progress=progress)
         per_object = {}
         for name, gmap in maps.items():
             obj = scene.object(name)
@@ -380,14 +379,13 @@ def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, scene: Any, pro
 
 
 def _plan(cfg: ExperimentConfig, report: ExperimentReport, scene: Any,
-          all_maps: dict[str, dict[str, Any]], progress: Progress, pictures_on: bool,
-          baseline: bool) -> None:
+          all_maps: dict[str, dict[str, Any]], sources: dict[str, Any], progress: Progress,
+          pictures_on: bool) -> None:
     """The manipulation planner on the robot scene with the learned TPG (§IV-C), per approach."""
     from partgrasp._io import atomic_write_json
     from partgrasp.planner import PlanRequest, plan_experiment
 
     stage: dict[str, Any] = {"approaches": {}}
-    sources = _sources(cfg, baseline)
     for approach, maps in all_maps.items():
         row = plan_experiment(scene, report.tpg, sources[approach],
                               PlanRequest(seed=cfg.seed,
@@ -461,8 +459,9 @@ def run_experiment(cfg: ExperimentConfig, out_dir: str | Path,
     _demonstrate(cfg, report, say, pictures)
     if report.stages["demonstration"]["status"] == "done":
         scene = _robot_scene(cfg, report)
-        maps = _grasp_maps(cfg, report, scene, say, baseline, pictures)
-        _plan(cfg, report, scene, maps, say, pictures, baseline)
+        sources = _sources(cfg, baseline)
+        maps = _grasp_maps(cfg, report, scene, say, sources, pictures)
+        _plan(cfg, report, scene, maps, sources, say, pictures)
     else:
         for stage in ("grasp_maps", "planning"):
             report.stages[stage] = {"status": "skipped",

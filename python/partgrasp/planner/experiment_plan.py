@@ -19,6 +19,7 @@ why, seconds per phase.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import os
 import time
@@ -175,17 +176,12 @@ def _above_floor(block: Any, poses: list[np.ndarray]) -> np.ndarray:
 
     ok = np.ones(len(block), dtype=bool)
     for i in range(len(block)):
-        X_OH = np.asarray(block.X_OH[i])
-        hands = [(X_OH, collision_boxes(block.joints[i], block.distal[i]))]
+        corners_H = np.concatenate(
+            [b.corners() for b in collision_boxes(block.joints[i], block.distal[i])])
         for X_WO in poses:
-            for X, boxes in hands:
-                X_WH = X_WO @ X
-                z = min(float((b.corners() @ X_WH[:3, :3].T + X_WH[:3, 3])[:, 2].min())
-                        for b in boxes)
-                if z < _FLOOR_MARGIN:
-                    ok[i] = False
-                    break
-            if not ok[i]:
+            X_WH = X_WO @ np.asarray(block.X_OH[i])
+            if float((corners_H @ X_WH[2, :3] + X_WH[2, 3]).min()) < _FLOOR_MARGIN:
+                ok[i] = False
                 break
     return ok
 
@@ -193,8 +189,6 @@ def _above_floor(block: Any, poses: list[np.ndarray]) -> np.ndarray:
 def _support_filter(gmap: Any, obj: SceneObject, turned: bool, keep: int,
                     per_block: bool) -> Any:
     """``gmap`` with the grasps the floor allows, the first ``keep`` per block (or in all)."""
-    from partgrasp.graspmap import GraspBlock
-
     poses = [obj.X_WO] + ([_turned_pose(obj)] if turned else [])
     passing = {pid: np.flatnonzero(_above_floor(blk, poses))
                for pid, blk in sorted(gmap.blocks.items())}
@@ -205,23 +199,14 @@ def _support_filter(gmap: Any, obj: SceneObject, turned: bool, keep: int,
         # (blocks no longer hold the generation order), largest remainders rounding up.
         share = {pid: keep * n / total for pid, n in quota.items()}
         quota = {pid: int(np.floor(v)) for pid, v in share.items()}
-        for pid in sorted(share, key=lambda p: quota[p] - share[p])[: keep - sum(quota.values())]:
+        short = keep - sum(quota.values())
+        for pid in sorted(share, key=lambda p: quota[p] - share[p])[:short]:
             quota[pid] += 1
-    blocks = {}
-    for pid, idx in passing.items():
-        blk = gmap.blocks[pid]
-        idx = idx[: keep if per_block else quota[pid]]
-        blocks[pid] = GraspBlock(blk.part, blk.tag,
-                                 **{f: getattr(blk, f)[idx] for f in _block_fields()})
-    out = type(gmap)(gmap.object_hash, gmap.part_tags, blocks, gmap.method, dict(gmap.stats))
-    out.stats["support_filter"] = {"kept": len(out), "generated": len(gmap)}
-    return out
-
-
-def _block_fields() -> tuple[str, ...]:
-    from partgrasp.graspmap import _ARRAY_FIELDS
-
-    return tuple(_ARRAY_FIELDS)
+    blocks = {pid: gmap.blocks[pid].take(idx[: keep if per_block else quota[pid]])
+              for pid, idx in passing.items()}
+    stats = dict(gmap.stats, support_filter={"kept": sum(len(b) for b in blocks.values()),
+                                             "generated": len(gmap)})
+    return dataclasses.replace(gmap, blocks=blocks, stats=stats)
 
 
 def _parts_of_interest(obj: SceneObject, tags: set[str]) -> list[int]:
