@@ -114,6 +114,21 @@ class PartSampler:
         self.labels: np.ndarray = frozen(labels[face].astype(np.int64), np.int64)
         self._tree = cKDTree(points)
 
+    def distance(self, points: ArrayLike) -> np.ndarray:
+        """Distance of each point to its nearest sample of X (same frame as the mesh).
+
+        Parameters
+        ----------
+        points : (c, 3) float
+
+        Returns
+        -------
+        (c,) float
+        """
+        pts = as_vertices(points, "points")
+        d, _ = self._tree.query(pts, k=1)
+        return np.asarray(d, dtype=np.float64)
+
     def vote(self, contacts: ArrayLike) -> PartVote:
         """Apply eq. (1)–(2) to contact points given in the mesh's frame.
 

@@ -186,6 +186,30 @@ struct Scene::Impl {
     static_cast<Impl*>(data)->near(g1, g2);
   }
 
+  // Broad-phase pass before the contacts: a resting (auto-disabled) body whose bounding box
+  // overlaps a moving or kinematic body's is woken first. ODE itself would wake it only while
+  // stepping the island, after its own resting contacts (with the floor, say) were skipped, and
+  // it would fall freely for one substep.
+  bool woke_any = false;
+  static void wake_callback(void* data, dGeomID g1, dGeomID g2) {
+    auto* s = static_cast<Impl*>(data);
+    dBodyID b1 = dGeomGetBody(g1), b2 = dGeomGetBody(g2);
+    if (!b1 || !b2) return;
+    const bool on1 = dBodyIsEnabled(b1) != 0, on2 = dBodyIsEnabled(b2) != 0;
+    if (on1 == on2) return;
+    dBodyEnable(on1 ? b2 : b1);
+    s->woke_any = true;
+  }
+  void wake() {
+    // Waking spreads one contact per pass (a woken cup may touch a resting table); a scene
+    // of n bodies settles within n passes.
+    for (size_t pass = 0; pass <= objects.size(); ++pass) {
+      woke_any = false;
+      dSpaceCollide(space, this, &Impl::wake_callback);
+      if (!woke_any) break;
+    }
+  }
+
   void near(dGeomID g1, dGeomID g2) {
     auto* t1 = static_cast<GeomTag*>(dGeomGetData(g1));
     auto* t2 = static_cast<GeomTag*>(dGeomGetData(g2));
@@ -218,6 +242,12 @@ struct Scene::Impl {
     dBodyID b1 = dGeomGetBody(g1), b2 = dGeomGetBody(g2);
     const bool dyn1 = b1 && !dBodyIsKinematic(b1), dyn2 = b2 && !dBodyIsKinematic(b2);
     if (!dyn1 && !dyn2) return;  // static / kinematic pairs cannot respond
+    // Two bodies at rest (auto-disabled, or one at rest on the static world): ODE steps only the
+    // islands of enabled bodies, so their contact joints would be built and never used, and the
+    // trimesh collider is most of a step's cost. wake() has already woken every resting body
+    // near a moving one, so the contacts a woken body needs are all generated.
+    const bool awake1 = b1 && dBodyIsEnabled(b1), awake2 = b2 && dBodyIsEnabled(b2);
+    if (!awake1 && !awake2) return;
     if (b1 && b2 && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return;
     const int n = dCollide(g1, g2, static_cast<int>(buffer.size()), buffer.data(), sizeof(dContactGeom));
     for (int i = 0; i < n; ++i) {
@@ -458,6 +488,7 @@ void Scene::collide(bool with_hand, bool with_dynamics) {
   s.with_dynamics = with_dynamics;
   s.hand_out = &hand_contacts_;
   if (with_hand) hand_contacts_.clear();
+  if (with_dynamics) s.wake();
   dSpaceCollide(s.space, &s, &Impl::near_callback);
 }
 

@@ -25,7 +25,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from partgrasp.demo.actions import AugmentedAction
 from partgrasp.demo.replay import GraspEvent, ReplayResult
@@ -78,8 +77,10 @@ def relation_of(scene: DemoScene, name: str, poses: dict[str, np.ndarray]) -> tu
     for other in scene.objects:
         if other.name == name:
             continue
-        q = _surface_points(scene, other.name, poses[other.name])
-        d, _ = cKDTree(q).query(pts, k=1)
+        # Distances are rigid-invariant: query the other object's own k-d tree (built once per
+        # object) with our samples moved into its frame, instead of a new tree per pose.
+        X_o = poses[other.name]
+        d = other.sampler.distance((pts - X_o[:3, 3]) @ X_o[:3, :3])
         dist[other.name] = float(d.min())
     evidence: dict = {"min_z": min_z, "distance": dist}
     touching = sorted((d, n) for n, d in dist.items() if d < TOUCH_DISTANCE)

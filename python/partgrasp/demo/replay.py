@@ -222,6 +222,10 @@ class ReplayResult:
         return self.duration / self.wall_seconds if self.wall_seconds > 0 else float("inf")
 
 
+_CELL_SPAN = 1 << 15
+_CELL_HALF = _CELL_SPAN // 2
+
+
 def dedupe_contacts(links: np.ndarray, pos: np.ndarray, nrm: np.ndarray,
                     cell: float = 0.004) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One contact per link and ``cell``-sized voxel.
@@ -233,8 +237,17 @@ def dedupe_contacts(links: np.ndarray, pos: np.ndarray, nrm: np.ndarray,
     """
     if len(links) == 0:
         return links, pos, nrm
-    keys = np.concatenate([links[:, None], np.floor(pos / cell).astype(np.int64)], axis=1)
-    _, first = np.unique(keys, axis=0, return_index=True)
+    cells = np.floor(pos / cell).astype(np.int64)
+    if np.abs(cells).max() < _CELL_HALF and links.min() >= 0 and links.max() < _CELL_HALF:
+        # Row-wise np.unique (axis=0) costs a millisecond per call on a handful of contacts;
+        # packing (link, cell) into one int64 gives the same classes and first occurrences.
+        c = cells + _CELL_HALF
+        keys = ((links * _CELL_SPAN + c[:, 0]) * _CELL_SPAN + c[:, 1]) * _CELL_SPAN + c[:, 2]
+        _, first = np.unique(keys, return_index=True)
+    else:
+        # Contacts more than 65 m from the origin (4 mm cells): rows, slowly.
+        rows = np.concatenate([links[:, None], cells], axis=1)
+        _, first = np.unique(rows, axis=0, return_index=True)
     first = np.sort(first)
     return links[first], pos[first], nrm[first]
 
