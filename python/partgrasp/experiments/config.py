@@ -24,6 +24,8 @@ side. TOML, one file::
     params = { height = 0.16 }                # built-in size parameters (optional)
     position = [0.0, 0.16]                    # metres on the floor
     yaw = 0.0                                 # degrees about +z
+    # on = "stand"                            # robot objects: resting on these obstacles'
+                                              # tops instead of the floor (a name or a list)
 
     [[steps]]                                 # the task, one pick-and-place each (A1, B1, ...)
     label = "A1"
@@ -41,6 +43,7 @@ side. TOML, one file::
     [[robot.objects]]                         # the robot's scene: same names, other shapes
     name = "table" ...                        # same keys as demonstration.objects
     [[robot.obstacles]]                       # static boxes
+    name = "pillar"                           # optional (default obstacle<i>), for `on`
     size = [0.1, 0.1, 0.5]
     position = [0.3, 0.4, 0.25]               # centre (x, y, z)
     yaw = 0.0
@@ -113,6 +116,7 @@ class ObjectSpec:
     up: str = "+z"
     height: float | None = None
     object_class: str | None = None
+    on: tuple[str, ...] = ()
 
     @property
     def source(self) -> str:
@@ -122,11 +126,24 @@ class ObjectSpec:
 
 @dataclass(frozen=True)
 class ObstacleSpec:
-    """A static box obstacle of the robot scene."""
+    """A static box obstacle of the robot scene (an object can rest on its top: ``on``)."""
 
     size: tuple[float, float, float]
     position: tuple[float, float, float]
     yaw: float = 0.0
+    name: str = ""
+
+    @property
+    def top(self) -> float:
+        """Height of the box's top face (metres)."""
+        return self.position[2] + 0.5 * self.size[2]
+
+    def covers(self, xy: tuple[float, float]) -> bool:
+        """Whether the point (x, y) lies over the box's top face."""
+        c, s = math.cos(math.radians(self.yaw)), math.sin(math.radians(self.yaw))
+        dx, dy = xy[0] - self.position[0], xy[1] - self.position[1]
+        u, v = c * dx + s * dy, -s * dx + c * dy
+        return abs(u) <= 0.5 * self.size[0] and abs(v) <= 0.5 * self.size[1]
 
 
 @dataclass(frozen=True)
@@ -181,7 +198,7 @@ class ExperimentConfig:
         def obj(o: ObjectSpec) -> dict[str, Any]:
             return {"name": o.name, "source": o.source, "scale": o.scale, "params": dict(o.params),
                     "position": list(o.position), "yaw": o.yaw, "up": o.up, "height": o.height,
-                    "class": o.object_class}
+                    "class": o.object_class, "on": list(o.on)}
 
         return {
             "name": self.name, "description": self.description, "seed": self.seed,
@@ -193,8 +210,8 @@ class ExperimentConfig:
                                 "seed": d.seed}
                                for d in self.demonstrations],
             "robot_objects": [obj(o) for o in self.robot_objects],
-            "obstacles": [{"size": list(b.size), "position": list(b.position), "yaw": b.yaw}
-                          for b in self.obstacles],
+            "obstacles": [{"name": b.name, "size": list(b.size), "position": list(b.position),
+                           "yaw": b.yaw} for b in self.obstacles],
             "robot_goals": {k: list(v) for k, v in self.robot_goals.items()},
             "grasps_per_part": self.grasps_per_part, "baseline_sizes": list(self.baseline_sizes),
             "time_limit": self.time_limit, "segmentation": dict(self.segmentation),
@@ -266,7 +283,7 @@ def _objects(items: Any, key: str, w: _Where, base: Path | None,
         name = _str(d.get("name"), f"{k}.name", w)
         k = f"{k} ({name})"
         _only(d, {"name", "kind", "mesh", "seed", "scale", "params", "position", "yaw", "up",
-                  "height", "class"}, k, w)
+                  "height", "class", "on"}, k, w)
         if ("kind" in d) == ("mesh" in d):
             raise w.fail(k, "give exactly one of 'kind' (a built-in object) or 'mesh' (a file)")
         kind = mesh = None
@@ -305,11 +322,20 @@ def _objects(items: Any, key: str, w: _Where, base: Path | None,
         forced = None
         if "class" in d:
             forced = _str(d["class"], f"{k}.class", w)
+        on: tuple[str, ...] = ()
+        if "on" in d:
+            raw_on = d["on"]
+            if isinstance(raw_on, str):
+                raw_on = [raw_on]
+            if not isinstance(raw_on, list) or not raw_on:
+                raise w.fail(f"{k}.on", "must be an obstacle name or a non-empty list of them, "
+                                        f"got {d['on']!r}")
+            on = tuple(_str(x, f"{k}.on[{j}]", w) for j, x in enumerate(raw_on))
         out.append(ObjectSpec(
             name, kind, mesh, _int(d.get("seed", 0), f"{k}.seed", w),
             _num(d.get("scale", 1.0), f"{k}.scale", w, positive=True), params,
             _vec(d.get("position", [0.0, 0.0]), 2, f"{k}.position", w),  # type: ignore[arg-type]
-            _num(d.get("yaw", 0.0), f"{k}.yaw", w), up, height, forced))
+            _num(d.get("yaw", 0.0), f"{k}.yaw", w), up, height, forced, on))
     names = [o.name for o in out]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
@@ -400,16 +426,39 @@ def _parse(data: Mapping[str, Any], w: _Where, base: Path | None,
     if missing:
         raise w.fail("robot.objects", f"the robot scene lacks the demonstrated object(s) "
                                       f"{', '.join(missing)}")
-    obstacles = []
-    for i, d in enumerate(robot.get("obstacles", [])):
+    obstacles: list[ObstacleSpec] = []
+    raw_obstacles = robot.get("obstacles", [])
+    if not isinstance(raw_obstacles, list):
+        raise w.fail("robot.obstacles", "must be a list of [[robot.obstacles]] tables")
+    for i, d in enumerate(raw_obstacles):
         k = f"robot.obstacles[{i}]"
         d = _table(d, k, w)
-        _only(d, {"size", "position", "yaw"}, k, w)
+        _only(d, {"name", "size", "position", "yaw"}, k, w)
+        oname = _str(d.get("name", f"obstacle{i}"), f"{k}.name", w)
+        if oname in {o.name for o in robot_objects} | {"floor"} | {b.name for b in obstacles}:
+            raise w.fail(f"{k}.name", f"{oname!r} is already the name of an object, an "
+                                      "obstacle or the floor")
         size = _vec(d.get("size"), 3, f"{k}.size", w)
         if min(size) <= 0:
             raise w.fail(f"{k}.size", f"must be positive, got {list(size)}")
         obstacles.append(ObstacleSpec(size, _vec(d.get("position"), 3, f"{k}.position", w),  # type: ignore[arg-type]
-                                      _num(d.get("yaw", 0.0), f"{k}.yaw", w)))
+                                      _num(d.get("yaw", 0.0), f"{k}.yaw", w), oname))
+    by_name = {b.name: b for b in obstacles}
+    for i, o in enumerate(robot_objects):
+        k = f"robot.objects[{i}] ({o.name}).on"
+        for support in o.on:
+            if support not in by_name:
+                raise w.fail(k, f"no obstacle named {support!r} (obstacles: "
+                                f"{', '.join(by_name) or 'none'})")
+        tops = {s: by_name[s].top for s in o.on}
+        if o.on and max(tops.values()) - min(tops.values()) > 1e-9:
+            raise w.fail(k, "the obstacles an object rests on must have their tops at one "
+                            "height, got " + ", ".join(f"{s} {t:.4g} m" for s, t in tops.items()))
+    for i, o in enumerate(demo_objects):
+        if o.on:
+            # The demonstration scene (ODE) has a floor and the objects only.
+            raise w.fail(f"demonstration.objects[{i}] ({o.name}).on", "the demonstration scene "
+                         "has no obstacles: its objects stand on the floor")
     goals = {}
     for label, d in _table(robot.get("goals", {}), "robot.goals", w).items():
         k = f"robot.goals.{label}"

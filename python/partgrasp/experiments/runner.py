@@ -30,8 +30,8 @@ import numpy as np
 from partgrasp.errors import InvalidInputError
 from partgrasp.experiments.config import ExperimentConfig, ObjectSpec
 
-__all__ = ["ExperimentReport", "PerceivedObject", "build_mesh", "phase_table", "run_experiment",
-           "upright_rotation", "without_timings"]
+__all__ = ["REST_CLEARANCE", "ExperimentReport", "PerceivedObject", "build_mesh", "phase_table",
+           "run_experiment", "support_height", "upright_rotation", "without_timings"]
 
 Progress = Callable[[str], None]
 
@@ -303,16 +303,62 @@ def _robot_scene(cfg: ExperimentConfig, report: ExperimentReport) -> Any:
     from partgrasp.planner.scene import Goal, Obstacle, Scene, SceneObject, pose_xyz_yaw
 
     objects = {}
-    for o in cfg.robot_objects:
+    for i, o in enumerate(cfg.robot_objects):
         po = report.objects["robot", o.name]
         tags = tuple(p.tag or "" for p in po.recognition.parts)
+        X_WO = pose_xyz_yaw((o.position[0], o.position[1], 0.0), o.yaw)
+        X_WO[2, 3] = support_height(cfg, i, po.mesh.vertices)
         objects[o.name] = SceneObject(
             o.name, po.mesh.vertices, po.mesh.faces, po.segmentation.face_labels, tags,
-            pose_xyz_yaw((o.position[0], o.position[1], 0.0), o.yaw), o.source)
-    obstacles = [Obstacle(f"obstacle{i}", b.size, pose_xyz_yaw(b.position, b.yaw))
-                 for i, b in enumerate(cfg.obstacles)]
+            X_WO, o.source)
+    obstacles = [Obstacle(b.name, b.size, pose_xyz_yaw(b.position, b.yaw))
+                 for b in cfg.obstacles]
     goals = {label: Goal(position=xy) for label, xy in cfg.robot_goals.items()}
     return Scene(objects=objects, obstacles=obstacles, goals=goals, source=cfg.source)
+
+
+# Gap (metres) between an object resting on obstacles and their tops: the manipulation planner
+# releases what it places this far above its support (PlanRequest.place_clearance), so the
+# object starts as the robot would have left it; touching would need the support's contact
+# allowed while lifting, which only the floor and an action's target get.
+REST_CLEARANCE = 0.003
+
+
+def support_height(cfg: ExperimentConfig, index: int, vertices: np.ndarray) -> float:
+    """Height of robot object ``index``'s frame origin: 0 on the floor, else just above the
+    tops of the obstacles it rests on (``on``), each of which must lie under its footprint.
+
+    Parameters
+    ----------
+    cfg : ExperimentConfig
+    index : int
+        Index into ``cfg.robot_objects``.
+    vertices : (n, 3) float
+        The object's mesh in its own frame (standing on z = 0).
+
+    Raises
+    ------
+    InvalidInputError
+        When a named obstacle is not under the object's lowest surface (it would not carry it).
+    """
+    spec = cfg.robot_objects[index]
+    if not spec.on:
+        return 0.0
+    by_name = {b.name: b for b in cfg.obstacles}
+    c, s = np.cos(np.radians(spec.yaw)), np.sin(np.radians(spec.yaw))
+    R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    V = np.asarray(vertices) @ R.T + np.array([*spec.position, 0.0])
+    # The object's underside: vertices within 2 mm of its lowest point (a plier's flat face, a
+    # cup's foot ring).
+    low = V[V[:, 2] <= V[:, 2].min() + 0.002]
+    for name in spec.on:
+        box = by_name[name]
+        if not any(box.covers((float(x), float(y))) for x, y in low[:, :2]):
+            raise InvalidInputError(
+                f"{cfg.source}: robot.objects[{index}] ({spec.name}).on: obstacle {name!r} is "
+                f"not under the object's underside (the object at {list(spec.position)}, the "
+                f"box's top centred at {list(box.position[:2])}, size {list(box.size[:2])})")
+    return max(by_name[n].top for n in spec.on) + REST_CLEARANCE - float(V[:, 2].min())
 
 
 def _block_counts(gmap: Any, part_tags: tuple[str, ...]) -> dict[str, int]:
