@@ -227,6 +227,8 @@ def goal_poses(
     R = X0[:3, :3].copy()
     if action.turned:
         R = R @ np.diag([1.0, -1.0, -1.0])
+    elif action.relation == "inside":
+        R = _peg_rotation(obj, R, str(action.part), str(action.part_class))
     if goal is not None and goal.yaw is not None:
         yaw0 = np.degrees(np.arctan2(R[1, 0], R[0, 0]))
         base = np.eye(4)
@@ -268,11 +270,52 @@ def goal_poses(
                     # within the target's outline; the object goes over the cells at that height.
                     xy_c, support = _cavity(Vt, tgt.faces)
                     ct = xy_c
+                    # What goes into the hole is centred on it, not the whole outline: a
+                    # plier's spread handles stay above the rim.
+                    below = Vl[:, 2] - Vl[:, 2].min() + support < float(Vt[:, 2].max())
+                    if below.any():
+                        lo_xy = 0.5 * (Vl[below, :2].min(0) + Vl[below, :2].max(0))
                 xy = ct
         X[:2, 3] = np.asarray(xy) - lo_xy
         X[2, 3] = support + clearance - float(Vl[:, 2].min())
         out.append(X)
     return out
+
+
+def _peg_rotation(obj: SceneObject, R: np.ndarray, *tags: str) -> np.ndarray:
+    """(3, 3) orientation of ``obj`` (now at orientation ``R``) stood up for a peg-in-hole.
+
+    Its long (first principal) axis goes vertical, the end away from the grasped part (the parts tagged ``tags``) first, so the
+    held part stays above the hole — as the demonstrator inserts it (demo/synth.py) and as a
+    plier goes jaws first into a cup (paper §V, action B2). The rotation is the shortest one
+    doing that; the goal yaws turn the result about the vertical.
+    """
+    V = np.asarray(obj.vertices)
+    parts = sorted({p for t in tags for p in obj.parts_tagged(t)})
+    faces = np.asarray(obj.faces)[np.isin(obj.face_parts, parts)] if parts else None
+    c = V.mean(axis=0)
+    _, _, axes = np.linalg.svd(V - c, full_matrices=False)
+    e1 = axes[0]
+    if faces is not None and len(faces):
+        d = c - V[np.unique(faces)].mean(axis=0)
+        if float(np.dot(e1, d)) < 0:
+            e1 = -e1
+    return _rotation_taking(R @ e1, np.array([0.0, 0.0, -1.0])) @ R
+
+
+def _rotation_taking(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The shortest rotation (3, 3) taking unit vector ``a`` to unit vector ``b`` (Rodrigues);
+    for opposite vectors a half turn about an axis perpendicular to ``a``."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    v = np.cross(a, b)
+    c = float(np.dot(a, b))
+    if c < -1.0 + 1e-12:
+        k = np.cross(a, np.eye(3)[int(np.argmin(np.abs(a)))])
+        k /= np.linalg.norm(k)
+        return 2.0 * np.outer(k, k) - np.eye(3)
+    K = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+    return np.eye(3) + K + K @ K / (1.0 + c)
 
 
 def _height_map(V: np.ndarray, F: np.ndarray, pts: np.ndarray) -> np.ndarray:
