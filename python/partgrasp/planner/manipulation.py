@@ -235,6 +235,7 @@ def goal_poses(
         base[:3, :3] = R
         R = _rot_z_about(base, goal.yaw - yaw0)[:3, :3]
     out = []
+    cavity = None
     for yaw in yaws:
         X = np.eye(4)
         X[:3, :3] = R
@@ -268,8 +269,10 @@ def goal_poses(
                 else:
                     # inside: the cavity floor is the lowest first surface seen from above
                     # within the target's outline; the object goes over the cells at that height.
-                    xy_c, support = _cavity(Vt, tgt.faces)
-                    ct = xy_c
+                    # The target does not move with the yaw: one height map for all.
+                    if cavity is None:
+                        cavity = _cavity(Vt, tgt.faces)
+                    ct, support = cavity
                     # What goes into the hole is centred on it, not the whole outline: a
                     # plier's spread handles stay above the rim.
                     below = Vl[:, 2] - Vl[:, 2].min() + support < float(Vt[:, 2].max())
@@ -325,10 +328,18 @@ def _height_map(V: np.ndarray, F: np.ndarray, pts: np.ndarray) -> np.ndarray:
     a, b, c = T[:, 0], T[:, 1], T[:, 2]
     det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
     ok = np.abs(det) > 1e-14
-    a, b, c, det = a[ok], b[ok], c[ok], det[ok]
+    a_all, b_all, c_all, det_all = a[ok], b[ok], c[ok], det[ok]
+    t_lo, t_hi = T[ok, :, :2].min(axis=1), T[ok, :, :2].max(axis=1)
     out = np.full(len(pts), np.nan)
     for i0 in range(0, len(pts), 64):
         p = pts[i0 : i0 + 64, None, :]
+        # Only the triangles whose (x, y) box meets this chunk's can hold one of its points:
+        # a chunk of a grid is a strip, so this keeps a small fraction of a fine mesh.
+        lo, hi = p[:, 0].min(axis=0), p[:, 0].max(axis=0)
+        near = np.all((t_hi >= lo) & (t_lo <= hi), axis=1)
+        if not near.any():
+            continue
+        a, b, c, det = a_all[near], b_all[near], c_all[near], det_all[near]
         u = (
             (b[:, 0] - p[..., 0]) * (c[:, 1] - p[..., 1])
             - (c[:, 0] - p[..., 0]) * (b[:, 1] - p[..., 1])
