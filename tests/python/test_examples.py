@@ -39,10 +39,10 @@ def test_example_runs(path, capsys, tmp_path):
         edges, steps = EXPERIMENTS[path.stem]
         assert result["tpg_edges"] == edges
         assert (tmp_path / "report.md").is_file() and (tmp_path / "report.json").is_file()
-        # Issue 8 asks for success with the demonstrated parts: experiment 1 has it; for the
-        # others, until their grasp maps hold grasps the floor allows and the arm reaches, a
+        # Issue 8 asks for success with the demonstrated parts: experiments 1 and 2 have it; for
+        # the obstacles variant, until its grasp maps hold grasps the arm reaches there, a
         # failure must at least name its action.
-        if path.stem == "experiment1" or result["plan_status"] == "success":
+        if path.stem in ("experiment1", "experiment2") or result["plan_status"] == "success":
             assert result["plan_status"] == "success", result
             assert result["steps"] == steps
             assert result["dense_check_ok"]
