@@ -278,6 +278,14 @@ def goal_poses(
                     below = Vl[:, 2] - Vl[:, 2].min() + support < float(Vt[:, 2].max())
                     if below.any():
                         lo_xy = 0.5 * (Vl[below, :2].min(0) + Vl[below, :2].max(0))
+                    # Lowered straight down until it meets the target's surface seen from
+                    # above: on the cavity's floor when it fits, else wedged where the hole
+                    # narrows to its width (a bowl-shaped cup, wide jaws).
+                    pts = Vl[:, :2] - lo_xy + ct
+                    h = _height_map(Vt, np.asarray(tgt.faces), pts)
+                    need = h - (Vl[:, 2] - Vl[:, 2].min())
+                    if np.isfinite(need).any():
+                        support = max(support, float(np.nanmax(need)))
                 xy = ct
         X[:2, 3] = np.asarray(xy) - lo_xy
         X[2, 3] = support + clearance - float(Vl[:, 2].min())
@@ -330,11 +338,14 @@ def _height_map(V: np.ndarray, F: np.ndarray, pts: np.ndarray) -> np.ndarray:
     ok = np.abs(det) > 1e-14
     a_all, b_all, c_all, det_all = a[ok], b[ok], c[ok], det[ok]
     t_lo, t_hi = T[ok, :, :2].min(axis=1), T[ok, :, :2].max(axis=1)
-    out = np.full(len(pts), np.nan)
+    # Chunks of points near each other (sorted by x, then y) meet few triangles.
+    order = np.lexsort((pts[:, 1], pts[:, 0]))
+    sorted_pts = pts[order]
+    out_sorted = np.full(len(pts), np.nan)
     for i0 in range(0, len(pts), 64):
-        p = pts[i0 : i0 + 64, None, :]
+        p = sorted_pts[i0 : i0 + 64, None, :]
         # Only the triangles whose (x, y) box meets this chunk's can hold one of its points:
-        # a chunk of a grid is a strip, so this keeps a small fraction of a fine mesh.
+        # a chunk is a strip, so this keeps a small fraction of a fine mesh.
         lo, hi = p[:, 0].min(axis=0), p[:, 0].max(axis=0)
         near = np.all((t_hi >= lo) & (t_lo <= hi), axis=1)
         if not near.any():
@@ -352,7 +363,9 @@ def _height_map(V: np.ndarray, F: np.ndarray, pts: np.ndarray) -> np.ndarray:
         inside = (u >= 0) & (v >= 0) & (w >= 0)
         z = np.where(inside, u * a[:, 2] + v * b[:, 2] + w * c[:, 2], -np.inf)
         zmax = z.max(axis=1)
-        out[i0 : i0 + 64] = np.where(np.isfinite(zmax), zmax, np.nan)
+        out_sorted[i0 : i0 + 64] = np.where(np.isfinite(zmax), zmax, np.nan)
+    out = np.empty(len(pts))
+    out[order] = out_sorted
     return out
 
 
