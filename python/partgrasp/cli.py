@@ -387,7 +387,8 @@ def _parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="run an experiment config end to end (paper §V)")
     run.add_argument("config", help="a config file, or experiment1, experiment1_obstacles, "
-                                       "experiment2, experiment1_shrec (needs --data)")
+                                       "experiment2, experiment1_shrec, experiment2_shrec "
+                                       "(the *_shrec ones need --data)")
     run.add_argument("--out", help="report folder (default partgrasp-<name>)")
     run.add_argument("--data", help="the folder a config's {data} mesh paths name (a folder laid "
                                     "out like SHREC'07's, for the *_shrec configs)")

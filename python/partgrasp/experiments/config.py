@@ -59,7 +59,8 @@ side. TOML, one file::
 
 Every error names the file and the key (``exp.toml: robot.objects[2] (chair): unknown key
 'colour'``). The built-in configs (`builtin_config`) are ``experiment1``,
-``experiment1_obstacles`` and ``experiment2``.
+``experiment1_obstacles``, ``experiment2`` and, with robot objects from SHREC'07 (``--data``),
+``experiment1_shrec`` and ``experiment2_shrec``.
 """
 
 from __future__ import annotations
@@ -93,7 +94,7 @@ __all__ = [
 ]
 
 BUILTIN_CONFIGS: tuple[str, ...] = ("experiment1", "experiment1_obstacles", "experiment2",
-                                     "experiment1_shrec")
+                                     "experiment1_shrec", "experiment2_shrec")
 FORMAT = "partgrasp-experiment"
 
 
