@@ -137,3 +137,18 @@ def test_the_plier_goes_into_the_cup_jaws_first() -> None:
         assert V[:, 2].min() == pytest.approx(0.0078 + 0.003, abs=0.002)
         # ... inside the cup's wall, touching nothing.
         assert not world.collision.object_collides_at(oid, X)
+
+
+def test_shrec_variant_rests_the_plier_on_its_stand() -> None:
+    from conftest import shrec_path
+    from partgrasp.experiments.runner import REST_CLEARANCE, build_mesh, support_height
+
+    data = shrec_path(201).parents[1]
+    cfg = builtin_config("experiment2_shrec", data)
+    names = [o.name for o in cfg.robot_objects]
+    i = names.index("plier")
+    plier = cfg.robot_objects[i]
+    assert plier.object_class == "plier" and plier.on == ("stand",)
+    V = build_mesh(plier).vertices
+    assert np.ptp(V[:, 2]) == pytest.approx(0.025)
+    assert support_height(cfg, i, V) == pytest.approx(0.12 + REST_CLEARANCE)

@@ -216,8 +216,9 @@ def goal_poses(
 
     ``on_ground``: at the scene goal's (x, y) (else where the object is), resting on the floor.
     ``on_top_of``: centred over the target, on the highest target surface under its footprint.
-    ``inside``: over the target's cavity (the lowest first surface seen from above, from a height
-    map of the target's triangles), resting on its floor.
+    ``inside`` (peg in hole): stood up, long axis vertical with the grasped part on top, over the
+    target's cavity (the lowest first surface seen from above, from a height map of the target's
+    triangles), lowered onto its floor or to where the hole narrows to the object's width.
     ``right_of`` / ``left_of``: beside the target along -y / +y, on the floor. ``turned`` flips
     the object upside down (180° about its x axis) first.
     """
