@@ -1,4 +1,4 @@
-"""Experiment 2's robot scene (issue 8): objects resting on obstacles, the plier pegged into the cup.
+"""Experiment 2's robot scene (issue 8): objects resting on obstacles, the plier pegged in the cup.
 
 The whole run (perception, demonstrations, grasp maps, plan) is the example's test
 (tests/python/test_examples.py); these check the pieces it relies on, in well under a second each.

@@ -501,13 +501,25 @@ def run_experiment(cfg: ExperimentConfig, out_dir: str | Path,
     out.mkdir(parents=True, exist_ok=True)
     say = progress or (lambda _msg: None)
     report = ExperimentReport(cfg, out)
-    _perceive(cfg, report, say, pictures)
-    _demonstrate(cfg, report, say, pictures)
+
+    def timed(stage: str, fn: Callable[..., Any], *args: Any) -> Any:
+        # CPU seconds of this process beside the stages' wall-clock seconds: on a shared
+        # machine the wall clock measures the load as much as the work (pictures included
+        # when drawn).
+        t = time.process_time()
+        value = fn(*args)
+        report.stages[stage]["cpu_seconds"] = time.process_time() - t
+        return value
+
+    timed("perception", _perceive, cfg, report, say, pictures)
+    timed("demonstration", _demonstrate, cfg, report, say, pictures)
     if report.stages["demonstration"]["status"] == "done":
+        t = time.process_time()
         scene = _robot_scene(cfg, report)
         sources = _sources(cfg, baseline)
         maps = _grasp_maps(cfg, report, scene, say, sources, pictures)
-        _plan(cfg, report, scene, maps, sources, say, pictures)
+        report.stages["grasp_maps"]["cpu_seconds"] = time.process_time() - t
+        timed("planning", _plan, cfg, report, scene, maps, sources, say, pictures)
     else:
         for stage in ("grasp_maps", "planning"):
             report.stages[stage] = {"status": "skipped",
@@ -636,9 +648,11 @@ def to_markdown(report: ExperimentReport) -> str:
                 on = ", ".join(f"{t}: {n}" for t, n in o["on_demonstrated_parts"].items())
                 lines.append(f"| {a.replace('_', ' ')} | {name} | {o['total']} | {on} | "
                              f"{o['seconds']:.2f} |")
-    lines += ["", "## Stages", "", "| stage | status | seconds |", "|---|---|---|"]
+    lines += ["", "## Stages", "", "| stage | status | seconds | CPU seconds (all approaches) |",
+              "|---|---|---|---|"]
     for name, st in report.stages.items():
         secs = f"{st['seconds']:.2f}" if "seconds" in st else "-"
+        cpu = f"{st['cpu_seconds']:.2f}" if "cpu_seconds" in st else "-"
         reason = f": {st['reason']}" if st.get("reason") else ""
-        lines.append(f"| {name} | {st['status']}{reason} | {secs} |")
+        lines.append(f"| {name} | {st['status']}{reason} | {secs} | {cpu} |")
     return "\n".join(lines) + "\n"

@@ -297,10 +297,11 @@ def goal_poses(
 def _peg_rotation(obj: SceneObject, R: np.ndarray, *tags: str) -> np.ndarray:
     """(3, 3) orientation of ``obj`` (now at orientation ``R``) stood up for a peg-in-hole.
 
-    Its long (first principal) axis goes vertical, the end away from the grasped part (the parts tagged ``tags``) first, so the
-    held part stays above the hole — as the demonstrator inserts it (demo/synth.py) and as a
-    plier goes jaws first into a cup (paper §V, action B2). The rotation is the shortest one
-    doing that; the goal yaws turn the result about the vertical.
+    Its long (first principal) axis goes vertical, the end away from the grasped part (the
+    parts tagged ``tags``) first, so the held part stays above the hole — as the demonstrator
+    inserts it (demo/synth.py) and as a plier goes jaws first into a cup (paper §V, action B2).
+    The rotation is the shortest one doing that; the goal yaws turn the result about the
+    vertical.
     """
     V = np.asarray(obj.vertices)
     parts = sorted({p for t in tags for p in obj.parts_tagged(t)})
