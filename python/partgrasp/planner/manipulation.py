@@ -216,8 +216,9 @@ def goal_poses(
 
     ``on_ground``: at the scene goal's (x, y) (else where the object is), resting on the floor.
     ``on_top_of``: centred over the target, on the highest target surface under its footprint.
-    ``inside``: over the target's cavity (the lowest first surface seen from above, from a height
-    map of the target's triangles), resting on its floor.
+    ``inside`` (peg in hole): stood up, long axis vertical with the grasped part on top, over the
+    target's cavity (the lowest first surface seen from above, from a height map of the target's
+    triangles), lowered onto its floor or to where the hole narrows to the object's width.
     ``right_of`` / ``left_of``: beside the target along -y / +y, on the floor. ``turned`` flips
     the object upside down (180° about its x axis) first.
     """
@@ -227,12 +228,15 @@ def goal_poses(
     R = X0[:3, :3].copy()
     if action.turned:
         R = R @ np.diag([1.0, -1.0, -1.0])
+    elif action.relation == "inside":
+        R = _peg_rotation(obj, R, str(action.part), str(action.part_class))
     if goal is not None and goal.yaw is not None:
         yaw0 = np.degrees(np.arctan2(R[1, 0], R[0, 0]))
         base = np.eye(4)
         base[:3, :3] = R
         R = _rot_z_about(base, goal.yaw - yaw0)[:3, :3]
     out = []
+    cavity = None
     for yaw in yaws:
         X = np.eye(4)
         X[:3, :3] = R
@@ -266,13 +270,65 @@ def goal_poses(
                 else:
                     # inside: the cavity floor is the lowest first surface seen from above
                     # within the target's outline; the object goes over the cells at that height.
-                    xy_c, support = _cavity(Vt, tgt.faces)
-                    ct = xy_c
+                    # The target does not move with the yaw: one height map for all.
+                    if cavity is None:
+                        cavity = _cavity(Vt, tgt.faces)
+                    ct, support = cavity
+                    # What goes into the hole is centred on it, not the whole outline: a
+                    # plier's spread handles stay above the rim.
+                    below = Vl[:, 2] - Vl[:, 2].min() + support < float(Vt[:, 2].max())
+                    if below.any():
+                        lo_xy = 0.5 * (Vl[below, :2].min(0) + Vl[below, :2].max(0))
+                    # Lowered straight down until it meets the target's surface seen from
+                    # above: on the cavity's floor when it fits, else wedged where the hole
+                    # narrows to its width (a bowl-shaped cup, wide jaws).
+                    pts = Vl[:, :2] - lo_xy + ct
+                    h = _height_map(Vt, np.asarray(tgt.faces), pts)
+                    need = h - (Vl[:, 2] - Vl[:, 2].min())
+                    if np.isfinite(need).any():
+                        support = max(support, float(np.nanmax(need)))
                 xy = ct
         X[:2, 3] = np.asarray(xy) - lo_xy
         X[2, 3] = support + clearance - float(Vl[:, 2].min())
         out.append(X)
     return out
+
+
+def _peg_rotation(obj: SceneObject, R: np.ndarray, *tags: str) -> np.ndarray:
+    """(3, 3) orientation of ``obj`` (now at orientation ``R``) stood up for a peg-in-hole.
+
+    Its long (first principal) axis goes vertical, the end away from the grasped part (the
+    parts tagged ``tags``) first, so the held part stays above the hole — as the demonstrator
+    inserts it (demo/synth.py) and as a plier goes jaws first into a cup (paper §V, action B2).
+    The rotation is the shortest one doing that; the goal yaws turn the result about the
+    vertical.
+    """
+    V = np.asarray(obj.vertices)
+    parts = sorted({p for t in tags for p in obj.parts_tagged(t)})
+    faces = np.asarray(obj.faces)[np.isin(obj.face_parts, parts)] if parts else None
+    c = V.mean(axis=0)
+    _, _, axes = np.linalg.svd(V - c, full_matrices=False)
+    e1 = axes[0]
+    if faces is not None and len(faces):
+        d = c - V[np.unique(faces)].mean(axis=0)
+        if float(np.dot(e1, d)) < 0:
+            e1 = -e1
+    return _rotation_taking(R @ e1, np.array([0.0, 0.0, -1.0])) @ R
+
+
+def _rotation_taking(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The shortest rotation (3, 3) taking unit vector ``a`` to unit vector ``b`` (Rodrigues);
+    for opposite vectors a half turn about an axis perpendicular to ``a``."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    v = np.cross(a, b)
+    c = float(np.dot(a, b))
+    if c < -1.0 + 1e-12:
+        k = np.cross(a, np.eye(3)[int(np.argmin(np.abs(a)))])
+        k /= np.linalg.norm(k)
+        return 2.0 * np.outer(k, k) - np.eye(3)
+    K = np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+    return np.eye(3) + K + K @ K / (1.0 + c)
 
 
 def _height_map(V: np.ndarray, F: np.ndarray, pts: np.ndarray) -> np.ndarray:
@@ -282,10 +338,21 @@ def _height_map(V: np.ndarray, F: np.ndarray, pts: np.ndarray) -> np.ndarray:
     a, b, c = T[:, 0], T[:, 1], T[:, 2]
     det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
     ok = np.abs(det) > 1e-14
-    a, b, c, det = a[ok], b[ok], c[ok], det[ok]
-    out = np.full(len(pts), np.nan)
+    a_all, b_all, c_all, det_all = a[ok], b[ok], c[ok], det[ok]
+    t_lo, t_hi = T[ok, :, :2].min(axis=1), T[ok, :, :2].max(axis=1)
+    # Chunks of points near each other (sorted by x, then y) meet few triangles.
+    order = np.lexsort((pts[:, 1], pts[:, 0]))
+    sorted_pts = pts[order]
+    out_sorted = np.full(len(pts), np.nan)
     for i0 in range(0, len(pts), 64):
-        p = pts[i0 : i0 + 64, None, :]
+        p = sorted_pts[i0 : i0 + 64, None, :]
+        # Only the triangles whose (x, y) box meets this chunk's can hold one of its points:
+        # a chunk is a strip, so this keeps a small fraction of a fine mesh.
+        lo, hi = p[:, 0].min(axis=0), p[:, 0].max(axis=0)
+        near = np.all((t_hi >= lo) & (t_lo <= hi), axis=1)
+        if not near.any():
+            continue
+        a, b, c, det = a_all[near], b_all[near], c_all[near], det_all[near]
         u = (
             (b[:, 0] - p[..., 0]) * (c[:, 1] - p[..., 1])
             - (c[:, 0] - p[..., 0]) * (b[:, 1] - p[..., 1])
@@ -298,7 +365,9 @@ def _height_map(V: np.ndarray, F: np.ndarray, pts: np.ndarray) -> np.ndarray:
         inside = (u >= 0) & (v >= 0) & (w >= 0)
         z = np.where(inside, u * a[:, 2] + v * b[:, 2] + w * c[:, 2], -np.inf)
         zmax = z.max(axis=1)
-        out[i0 : i0 + 64] = np.where(np.isfinite(zmax), zmax, np.nan)
+        out_sorted[i0 : i0 + 64] = np.where(np.isfinite(zmax), zmax, np.nan)
+    out = np.empty(len(pts))
+    out[order] = out_sorted
     return out
 
 
