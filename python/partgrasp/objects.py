@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import manifold3d as m3d
@@ -919,7 +919,27 @@ def make_object(name: str, *, seed: int = 0, resolution: int = 32,
     if name not in _REGISTRY:
         raise ValueError(f"unknown object {name!r}; available: {', '.join(_REGISTRY)}")
     jitter = params.pop("jitter", DEFAULT_JITTER)
-    return _build(name, seed, resolution, jitter, params)
+    try:
+        key = (name, seed, resolution, jitter, tuple(sorted(params.items())))
+        hash(key)
+    except TypeError:
+        key = None  # an unhashable parameter value: _build reports it
+    hit = _BUILT.get(key) if key is not None else None
+    if hit is None:
+        hit = _build(name, seed, resolution, jitter, dict(params))
+        if key is not None:
+            _BUILT[key] = hit
+            while len(_BUILT) > _BUILT_MAX:
+                _BUILT.pop(next(iter(_BUILT)))
+    # The arrays are read-only and shared; the params dict is the caller's own.
+    return replace(hit, params=dict(hit.params))
+
+
+# A run builds the same objects several times (perception, each demonstration's physics scene,
+# the planner's scene): a build is 0.1-0.2 s of boolean operations, a lookup nothing. Objects are
+# immutable (read-only arrays), so sharing them is safe.
+_BUILT: dict = {}
+_BUILT_MAX = 64
 
 
 def cup(*, seed: int = 0, resolution: int = 32, jitter: float = DEFAULT_JITTER,
