@@ -68,7 +68,8 @@ The algorithm runs in the C++ core (cpp/src/matching/path.cpp, with its own line
 solver), with the GIL released; this module converts and checks the arguments' types and builds
 the result. The original pure-Python implementation is kept as the test oracle
 (tests/python/path_reference.py): on random trees and Erdős–Rényi graphs the two return the same
-objective, and the same permutation except where rounding breaks an exact tie differently.
+objective in about 96% of cases (all of them below 13 nodes) and the same permutation unless
+several are equally good; tests/python/test_path_cpp.py explains the differences.
 
 Limitations
 -----------

@@ -161,6 +161,40 @@ TEST(LinearAssignment, MaximizeIsMinimizingTheNegation) {
   }
 }
 
+TEST(LinearAssignment, WarmStartsStayOptimalAlongASequence) {
+  // Frank-Wolfe's use: a sequence of nearby matrices (here with many ties), each solved from the
+  // previous state; and arbitrary states (random duals, any permutation) are valid starts too.
+  std::mt19937_64 rng(9);
+  std::uniform_int_distribution<int> small(0, 3);
+  std::normal_distribution<double> normal;
+  for (Index n = 2; n <= 7; ++n) {
+    Matrix cost(n, n);
+    for (Index i = 0; i < n; ++i)
+      for (Index j = 0; j < n; ++j) cost(i, j) = small(rng);
+    AssignmentState state;
+    for (int step = 0; step < 40; ++step) {
+      cost(step % n, (3 * step) % n) += step % 2 ? 1.0 : -0.5;  // change a few entries
+      const IndexVector warm = linear_assignment_warm(cost, state);
+      expect_injective(warm, n);
+      EXPECT_EQ(assignment_cost(cost, warm), brute_force_min(cost)) << n << " step " << step;
+      EXPECT_EQ(state.col4row, warm);
+      if (step % 10 == 9) {  // a random state
+        for (Index j = 0; j < n; ++j) state.v(j) = 10 * normal(rng);
+        std::vector<Index> pi = random_permutation(n, rng);
+        for (Index i = 0; i < n; ++i) state.col4row(i) = pi[i];
+      }
+    }
+  }
+  AssignmentState bad;
+  bad.v = Eigen::VectorXd::Zero(2);
+  bad.col4row = IndexVector::Zero(2);
+  EXPECT_EQ(error_of([&] { linear_assignment_warm(Matrix::Zero(2, 2), bad); }),
+            "state.col4row must be a permutation and state.v finite; entry 1 is not");
+  AssignmentState fresh;
+  EXPECT_EQ(error_of([&] { linear_assignment_warm(Matrix::Zero(2, 3), fresh); }),
+            "a warm-started assignment needs a square cost, got shape (2, 3)");
+}
+
 TEST(LinearAssignment, EmptyAndInvalidInput) {
   EXPECT_EQ(linear_assignment(Matrix(0, 3)).size(), 0);
   EXPECT_EQ(error_of([] { linear_assignment(Matrix::Zero(3, 2)); }),

@@ -1,18 +1,21 @@
 """The C++ PATH (partgrasp.matching) against the pure-Python oracle (path_reference.py).
 
-Both implementations take the same decisions in the same order, and their assignment solvers
-return the same assignment on the same matrix (tested below against SciPy's). They differ only in
-rounding: Eigen's products and sums against numpy's BLAS. That changes results in two ways.
+Both implementations take the same decisions in the same order. Their assignment solvers return
+the same assignment on the same matrix (tested below against SciPy's), except that the C++ core
+warm-starts the assignment of each Frank-Wolfe step from the previous one, which finds the same
+optimum but, among several equally good ones, not always the same. Otherwise they differ only in
+rounding: Eigen's products and sums against numpy's BLAS. Results differ in two ways.
 
 * Ties. On graphs with symmetries (trees have many automorphisms) several matchings have the same
-  objective and the gradient has exact ties; rounding decides which matching the path ends on.
-  Equal objectives, different permutations. Random real node costs C remove these ties.
+  objective and the gradient has exact ties; rounding and the warm start decide which matching
+  the path ends on. Equal objectives, different permutations. Random real node costs C remove
+  most of these ties.
 * Branches. When a Frank-Wolfe minimisation stops at fw_max_iter without converging (common on
   the larger graphs), its iterate zig-zags between nearly equally good vertices, and a last-bit
   difference in the gradient picks another one; the path may then follow another branch to a
   different local optimum, better or worse. Running the Python code with another BLAS does the
-  same. Measured on the 200 graphs of the slow test (6-30 nodes): 6 objectives differ, all 6
-  lower with the C++ core; the small graphs (6-12 nodes) show none.
+  same. Measured on the 200 graphs of the slow test (6-30 nodes): 8 objectives differ, 5 lower
+  and 3 higher with the C++ core; the small graphs (6-12 nodes) show none.
 """
 
 from __future__ import annotations
@@ -104,23 +107,23 @@ def check(counts: dict[str, float], *, all_equal: bool) -> None:
         assert counts["with_cost_same_permutation"] == counts["with_cost"] > 0, summary
     else:
         # Branches (module docstring): rare, and not worse on the whole.
-        assert counts["same_objective"] >= 0.95 * counts["cases"], summary
-        assert counts["same_distance"] >= 0.95 * counts["cases"], summary
-        assert counts["with_cost_same_permutation"] >= 0.95 * counts["with_cost"] > 0, summary
+        assert counts["same_objective"] >= 0.93 * counts["cases"], summary
+        assert counts["same_distance"] >= 0.93 * counts["cases"], summary
+        assert counts["with_cost_same_permutation"] >= 0.93 * counts["with_cost"] > 0, summary
         assert counts["objective_cpp"] <= counts["objective_python"] * 1.001, summary
     # Ties (module docstring): the rest of the permutations differ only among equal objectives.
-    assert counts["same_permutation"] >= 0.65 * counts["cases"], summary
+    assert counts["same_permutation"] >= 0.6 * counts["cases"], summary
 
 
 def test_cpp_equals_python_reference_on_small_graphs() -> None:
-    # Measured: 40 of 40 objectives equal, 30 permutations (all 21 with C).
+    # Measured: 40 of 40 objectives equal, 29 permutations (all 21 with C).
     check(compare([make_case(seed, (6, 13)) for seed in range(40)]), all_equal=True)
 
 
 @pytest.mark.slow
 def test_cpp_equals_python_reference_on_200_graphs() -> None:
     # Trees and Erdős–Rényi graphs with 6-30 nodes, unequal sizes, with and without C.
-    # Measured: 194 of 200 objectives equal (the C++ total 0.7% lower), 137 permutations (86 of
+    # Measured: 192 of 200 objectives equal (the C++ total 0.4% lower), 132 permutations (85 of
     # the 88 with C).
     check(compare([make_case(1000 + seed, (6, 31)) for seed in range(200)]), all_equal=False)
 

@@ -8,9 +8,12 @@
 ///
 /// The algorithm, its padding with isolated dummy nodes, the node-cost term (1 − α)F_λ + α⟨C, P⟩,
 /// the adaptive λ steps, the skip test and the concave-descent fallback are documented in the
-/// Python module partgrasp.matching; this is a port of that implementation, computation for
-/// computation (same order of operations where it decides a branch), so that the two return the
-/// same matchings except where rounding breaks an exact tie differently.
+/// Python module partgrasp.matching; this is a port of that implementation, decision for
+/// decision. The two return the same objective except where rounding sends the path down another
+/// branch (rare; tests/python/test_path_cpp.py measures it), and the same matching unless several
+/// are equally good. One deliberate difference: the assignment of each Frank-Wolfe step is
+/// warm-started from the previous step's (same optimum, found faster; among tied optima it may
+/// pick another). The final projection and linear_assignment itself use SciPy's tie rule.
 ///
 /// Only Eigen is used. Part graphs have N ≲ 30 nodes, so everything is dense.
 
@@ -41,6 +44,23 @@ using Matrix = Eigen::MatrixXd;
 /// @return col[i] for every row i.
 /// @throws InvalidInputError for rows > cols or a non-finite cost (the message names the entry).
 IndexVector linear_assignment(const Eigen::Ref<const Matrix>& cost, bool maximize = false);
+
+/// @brief Dual variables and assignment carried from one square assignment to the next.
+struct AssignmentState {
+  Eigen::VectorXd v;     ///< column duals (empty: cold start)
+  IndexVector col4row;   ///< the previous assignment (empty: cold start)
+};
+
+/// @brief linear_assignment (minimising, square) warm-started from `state`, which is updated.
+///
+/// This is what every Frank-Wolfe step of match_graphs does with the previous step's state: the
+/// row duals are reset to u_i = min_j (cost_ij − v_j), which keeps every reduced cost
+/// non-negative whatever v is (so the result is optimal for any state), previous pairs that are
+/// still tight are kept and only the other rows are augmented. The optimum found is the cold
+/// start's when it is unique; among tied optima it may be another.
+/// @throws InvalidInputError for a non-square or non-finite cost, or a state whose col4row is
+/// not a permutation (or whose v is not finite) when both have the cost's size.
+IndexVector linear_assignment_warm(const Eigen::Ref<const Matrix>& cost, AssignmentState& state);
 
 /// @brief Options of match_graphs (the keyword arguments of partgrasp.matching.match_graphs).
 struct PathOptions {
