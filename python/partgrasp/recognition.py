@@ -50,6 +50,7 @@ __all__ = [
     "builtin_exemplars",
     "channel_distances",
     "intrinsic_descriptors",
+    "intrinsic_descriptors_of",
     "PartAnnotation",
     "PartGraph",
     "Recognition",
@@ -200,9 +201,7 @@ def intrinsic_descriptors(mesh: Any, *, seed: int = 0) -> dict[str, np.ndarray]:
     from partgrasp.mesh import simplify
     from partgrasp.descriptors import compute_descriptors
 
-    work = mesh
-    if mesh.n_vertices > DESCRIPTOR_VERTICES:
-        work = simplify(mesh, vertices=DESCRIPTOR_VERTICES).mesh
+    work = _descriptor_copy(mesh)
     out = compute_descriptors(work.vertices, work.faces, seed=seed)
     # Shape diameter function (CGAL, the segmentation baseline's): local thickness, unchanged by
     # bending; CGAL post-processes it to [0, 1] per mesh, so the histogram is scale-free.
@@ -216,6 +215,50 @@ def intrinsic_descriptors(mesh: Any, *, seed: int = 0) -> dict[str, np.ndarray]:
     fa = coarse.face_areas()
     h = np.histogram(np.clip(sdf, 0.0, 1.0), bins=HISTOGRAM_BINS, range=(0.0, 1.0), weights=fa)[0]
     out["sdf_hist"] = h / max(float(h.sum()), 1e-300)
+    return out
+
+
+def _descriptor_copy(mesh: Any) -> Any:
+    from partgrasp.mesh import simplify
+
+    if mesh.n_vertices > DESCRIPTOR_VERTICES:
+        return simplify(mesh, vertices=DESCRIPTOR_VERTICES).mesh
+    return mesh
+
+
+def intrinsic_descriptors_of(mesh: Any, names: Sequence[str], *,
+                             seed: int = 0) -> dict[str, np.ndarray]:
+    """Only the named descriptors of :func:`intrinsic_descriptors`, computed the same way (same
+    decimated copy, same seed): how a cache made before a descriptor existed is completed.
+
+    Raises
+    ------
+    InvalidInputError
+        For a name :func:`intrinsic_descriptors` does not compute.
+    """
+    from partgrasp import descriptors as d
+
+    wanted = list(dict.fromkeys(names))
+    groups: list[tuple[tuple[str, ...], Callable[..., dict[str, np.ndarray]]]] = [
+        (("g2", "g2_area", "ecc_hist"), d.geodesic_descriptors),
+        (("shape_dna", "hks_hist", "gps_d2"), d.spectral_descriptors),
+        (("axial", "axial_profile"), d.axial_descriptors),
+    ]
+    known = {n for g, _ in groups for n in g} | {"scalars", "sdf_hist"}
+    unknown = [n for n in wanted if n not in known]
+    if unknown:
+        raise InvalidInputError(f"intrinsic_descriptors_of: unknown descriptor(s) "
+                                f"{', '.join(unknown)} (known: {', '.join(sorted(known))})")
+    if "sdf_hist" in wanted:
+        return {n: v for n, v in intrinsic_descriptors(mesh, seed=seed).items() if n in wanted}
+    work = _descriptor_copy(mesh)
+    out: dict[str, np.ndarray] = {}
+    for group, fn in groups:
+        if any(n in wanted for n in group):
+            out.update({n: v for n, v in fn(work.vertices, work.faces, seed=seed).items()
+                        if n in wanted})
+    if "scalars" in wanted:
+        out["scalars"] = d.global_scalars(work.vertices, work.faces)
     return out
 
 

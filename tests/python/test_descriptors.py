@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +11,7 @@ import trimesh
 
 from partgrasp.descriptors import (
     DESCRIPTOR_NAMES,
+    axial_descriptors,
     compute_descriptors,
     cotangent_laplacian,
     descriptor_distance,
@@ -22,6 +24,8 @@ from partgrasp.recognition import (
     ExemplarSet,
     PartGraph,
     channel_distances,
+    intrinsic_descriptors,
+    intrinsic_descriptors_of,
     recognize,
     select_channels,
 )
@@ -67,6 +71,47 @@ def test_genus_comes_from_the_euler_characteristic() -> None:
     sphere = make_object("sphere").to_mesh()
     assert global_scalars(torus.vertices, torus.faces)[0] == 1.0
     assert global_scalars(sphere.vertices, sphere.faces)[0] == 0.0
+
+
+def test_axial_share_sees_surfaces_of_revolution() -> None:
+    """A cone and a torus are surfaces of revolution (share 1, whatever their inertia: a cone's
+    is near isotropic, so its principal axes are arbitrary and only the axis fitted to the
+    normals finds it); a cup's handle is the non-symmetric rest; a plier has almost nothing
+    round."""
+    def share(v: np.ndarray, f: np.ndarray) -> float:
+        return float(axial_descriptors(v, f)["axial"][0])
+
+    cone = trimesh.creation.cone(radius=1.0, height=2.0, sections=64)
+    assert share(np.asarray(cone.vertices), np.asarray(cone.faces)) > 0.98
+    torus = make_object("torus", resolution=16).to_mesh()
+    assert share(torus.vertices, torus.faces) > 0.98
+    cup = make_object("cup", resolution=16).to_mesh()
+    assert 0.8 < share(cup.vertices, cup.faces) < 0.995
+    plier = make_object("plier", resolution=16).to_mesh()
+    assert share(plier.vertices, plier.faces) < 0.25
+
+
+def test_axial_profile_has_no_up() -> None:
+    """A cone's radius profile grows one way; upside down it is the same shape."""
+    cone = trimesh.creation.cone(radius=1.0, height=2.0, sections=64)
+    v, f = np.asarray(cone.vertices), np.asarray(cone.faces)
+    a = axial_descriptors(v, f)["axial_profile"]
+    b = axial_descriptors(v * np.array([1.0, -1.0, -1.0]), f)["axial_profile"]
+    assert abs(a[0] - a[-1]) > 0.5  # not flat: the apex end is narrow
+    assert descriptor_distance("axial_profile", a, b) < 0.02
+    assert descriptor_distance("axial_profile", a, a[::-1]) == 0.0
+
+
+@pytest.mark.slow
+def test_intrinsic_descriptors_of_computes_what_the_full_set_would() -> None:
+    mesh = make_object("cup", resolution=16).to_mesh()
+    full = intrinsic_descriptors(mesh)
+    some = intrinsic_descriptors_of(mesh, ["axial", "axial_profile", "scalars"])
+    assert set(some) == {"axial", "axial_profile", "scalars"}
+    for name, value in some.items():
+        np.testing.assert_array_equal(value, full[name])
+    with pytest.raises(InvalidInputError, match="unknown descriptor.*nope"):
+        intrinsic_descriptors_of(mesh, ["nope"])
 
 
 # -- the nested choice of channels ----------------------------------------------------------
@@ -158,6 +203,18 @@ def test_recognition_benchmark_on_a_folder_of_builtin_objects(tmp_path: Path) ->
     chosen = result["channels_chosen"]["all"]
     assert set(chosen) == {str(first + k) for first in layout.values() for k in range(2)}
     assert all(set(c) <= set(result["settings"]["channels"]) for c in chosen.values())
+    assert "axial" not in result["settings"]["channels"]  # the session-3 rows stay as they were
+    assert {"axial", "axial_profile"} <= set(result["settings"]["channels_axial"])
+    assert all(set(c) <= set(result["settings"]["channels_axial"])
+               for c in result["channels_chosen_axial"]["all"].values())
     assert "nested channel choice" in to_markdown(result)
+    # A cache written before the axial descriptors existed is completed, not recomputed.
+    entry = tmp_path / "cache" / "21.json"
+    d = json.loads(entry.read_text())
+    full = d["graph"]["descriptors"].pop("axial")
+    d["graph"]["descriptors"].pop("axial_profile")
+    entry.write_text(json.dumps(d))
     again = run_recognition_benchmark(tmp_path, cache=tmp_path / "cache", progress=False)
     assert again["predictions"] == result["predictions"]  # cached graphs, deterministic
+    np.testing.assert_array_equal(json.loads(entry.read_text())["graph"]["descriptors"]["axial"],
+                                  full)

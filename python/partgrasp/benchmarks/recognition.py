@@ -20,6 +20,11 @@ Every model ``off/<id>.off`` is segmented (default settings) and recognised four
     The same, but fusing only the channels :func:`partgrasp.recognition.select_channels`
     chooses by leave-one-out *among the other models* (nested cross-validation: the scored model
     takes no part in the choice made for it). The choice is recorded per model.
+``exemplar_all_axial``, ``exemplar_nested_axial``
+    The last two rows with the axial descriptors of surfaces of revolution added to the
+    channels (``axial``, ``axial_profile``: :func:`partgrasp.descriptors.axial_descriptors`,
+    session 4). The rows above keep the session-3 channel set (:data:`SESSION3_CHANNELS`), so
+    the figures stay comparable across sessions.
 
 Accuracy is reported per class and overall, with the confusion matrix, for all 20 classes and
 for the 15 everyday classes (armadillo, bust, mech, bearing and spring removed from both the
@@ -49,18 +54,45 @@ EVERYDAY_CLASSES: tuple[str, ...] = tuple(
     c for c in CLASSES if c not in ("armadillo", "bust", "mech", "bearing", "spring"))
 
 
-MODES: tuple[str, ...] = ("prototype", "exemplar", "exemplar_all", "exemplar_nested")
+MODES: tuple[str, ...] = ("prototype", "exemplar", "exemplar_all", "exemplar_nested",
+                          "exemplar_all_axial", "exemplar_nested_axial")
 """Benchmark rows: prototypes only; exemplars fused with the first session's channels
-(:data:`V1_CHANNELS`); with every channel at equal weight; with channels chosen by nested
-leave-one-out."""
+(:data:`V1_CHANNELS`); with every session-3 channel at equal weight; with channels chosen by
+nested leave-one-out; the last two again with the axial channels added."""
 
 V1_CHANNELS: tuple[str, ...] = ("graph", "mu_hist", "d2")
 
+SESSION3_CHANNELS: tuple[str, ...] = (
+    "graph", "mu_hist", "d2", "g2", "g2_area", "ecc_hist", "shape_dna", "hks_hist", "gps_d2",
+    "scalars", "sdf_hist")
+"""The channels of the ``exemplar_all`` and ``exemplar_nested`` rows (fixed in session 3)."""
+
+AXIAL_CHANNELS: tuple[str, ...] = ("axial", "axial_profile")
+"""Added to :data:`SESSION3_CHANNELS` in the ``*_axial`` rows."""
+
 _CACHE_VERSION = 3  # bump when PartGraph's content changes (2: shape descriptors, 3: intrinsic)
+# Version-3 entries written before the axial descriptors existed are completed in place
+# (_add_missing_descriptors): they depend on the mesh alone, so nothing else is recomputed.
 
 
 def _sha1(path: Path) -> str:
     return hashlib.sha1(path.read_bytes()).hexdigest()
+
+
+def _add_missing_descriptors(graph: Any, mesh_path: Path) -> Any:
+    """The cached graph with the intrinsic descriptors it lacks computed from its mesh (the
+    axial ones for caches of session 3), or the graph itself when it has them all."""
+    from partgrasp.descriptors import DESCRIPTOR_NAMES
+    from partgrasp.recognition import PartGraph, intrinsic_descriptors_of
+
+    missing = [n for n in DESCRIPTOR_NAMES if n not in graph.descriptors]
+    if not missing:
+        return graph
+    import partgrasp
+
+    desc = dict(graph.descriptors)
+    desc.update(intrinsic_descriptors_of(partgrasp.load_mesh(mesh_path), missing))
+    return PartGraph(graph.adjacency, graph.attributes, graph.cycle_rank, graph.label, desc)
 
 
 def _part_graphs(data_dir: Path, ids: Sequence[str], cache: Path | None, progress: bool):
@@ -75,8 +107,13 @@ def _part_graphs(data_dir: Path, ids: Sequence[str], cache: Path | None, progres
         if cached and cached.is_file():
             d = json.loads(cached.read_text())
             if d.get("sha1") == digest and d.get("cache_version") == _CACHE_VERSION:
-                graphs[model_id] = PartGraph.from_dict(d["graph"], str(cached))
+                g = PartGraph.from_dict(d["graph"], str(cached))
+                graphs[model_id] = _add_missing_descriptors(g, off)
                 seg_seconds[model_id] = d["seconds"]
+                if graphs[model_id] is not g:
+                    from partgrasp._io import atomic_write_json
+
+                    atomic_write_json(cached, {**d, "graph": graphs[model_id].to_dict()})
                 continue
         t = time.perf_counter()
         g = part_graph(partgrasp.segment(partgrasp.load_mesh(off)))
@@ -170,14 +207,18 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
 
     everyday = onto.subset(EVERYDAY_CLASSES)
     everything = ExemplarSet(tuple(graphs[i] for i in wanted), tuple(truth[i] for i in wanted))
-    channels = [GRAPH_CHANNEL, *graphs[wanted[0]].descriptors]
+    have = [GRAPH_CHANNEL, *graphs[wanted[0]].descriptors]
+    channels = [c for c in SESSION3_CHANNELS if c in have]
+    channels_axial = channels + [c for c in AXIAL_CHANNELS if c in have]
     if progress:
-        print(f"pairwise distances over {len(channels)} channels ...", file=sys.stderr, flush=True)
-    dist = channel_distances(everything, channels, alpha=alpha)
+        print(f"pairwise distances over {len(channels_axial)} channels ...", file=sys.stderr,
+              flush=True)
+    dist = channel_distances(everything, channels_axial, alpha=alpha)
     results: dict[str, dict[str, Any]] = {m: {} for m in MODES}
     predictions: dict[str, dict[str, dict[str, str]]] = {
         m: {"all": {}, "everyday": {}} for m in results}
     chosen: dict[str, dict[str, list[str]]] = {"all": {}, "everyday": {}}
+    chosen_axial: dict[str, dict[str, list[str]]] = {"all": {}, "everyday": {}}
     recog_seconds, recog_ex_seconds = {}, {}
     for k, i in enumerate(wanted):
         # Leave one out: model i is never its own exemplar, and the nested choice of channels
@@ -204,6 +245,13 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
             chosen[subset][i] = list(pick)
             predictions["exemplar_nested"][subset][i] = recognize(
                 graphs[i], ontology, alpha=alpha, exemplars=others, channels=pick).object_class
+            predictions["exemplar_all_axial"][subset][i] = recognize(
+                graphs[i], ontology, alpha=alpha, exemplars=others,
+                channels=channels_axial).object_class
+            pick, _ = select_channels(dist, [truth[m] for m in wanted], members, channels_axial)
+            chosen_axial[subset][i] = list(pick)
+            predictions["exemplar_nested_axial"][subset][i] = recognize(
+                graphs[i], ontology, alpha=alpha, exemplars=others, channels=pick).object_class
         if progress:
             print(f"[{k + 1}/{len(wanted)}] recognised {i} (truth {truth[i]}): "
                   + ", ".join(f"{m} {predictions[m]['all'][i]}" for m in MODES),
@@ -214,24 +262,31 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
                 {i: truth[i] for i in predictions[mode][subset]}, predictions[mode][subset],
                 classes)
     if save_exemplars:
-        pick, _ = select_channels(dist, [truth[m] for m in wanted], None, channels)
+        pick, _ = select_channels(dist, [truth[m] for m in wanted], None, channels_axial)
         ExemplarSet(everything.graphs, everything.classes, pick).save(save_exemplars)
     choices = {s: Counter(" + ".join(c) for c in chosen[s].values()).most_common()
                for s in chosen}
+    choices_axial = {s: Counter(" + ".join(c) for c in chosen_axial[s].values()).most_common()
+                     for s in chosen_axial}
     return {
         "benchmark": "recognition",
         "data": str(data_dir),
         "settings": {"alpha": alpha, "n_models": len(wanted), "channels": channels,
+                     "channels_axial": channels_axial,
                      "v1_channels": list(V1_CHANNELS),
                      "prototype_fitting": "ontology files: anatomy + partgrasp's procedural "
                                           "objects; no benchmark model",
                      "exemplar_fitting": "leave one out: the other models of the folder",
                      "nested_fitting": "channels chosen per scored model by leave-one-out "
-                                       "over the other models only (select_channels)"},
+                                       "over the other models only (select_channels)",
+                     "descriptor_fitting": "none: every descriptor's bins, tolerances and "
+                                           "distances are fixed a priori (partgrasp.descriptors)"},
         "results": results,
         "predictions": predictions,
         "channels_chosen": chosen,
         "channel_choices": choices,
+        "channels_chosen_axial": chosen_axial,
+        "channel_choices_axial": choices_axial,
         "timing": {
             "segmentation_median_s": statistics.median(seg_seconds.values()),
             "recognition_20_prototypes_median_s": statistics.median(recog_seconds.values()),
@@ -243,7 +298,9 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
 
 _MODE_TITLES = {"prototype": "prototype", "exemplar": "exemplar v1 (graph, mu, d2; LOO)",
                 "exemplar_all": "exemplar, all channels (LOO)",
-                "exemplar_nested": "exemplar, nested channel choice (LOO)"}
+                "exemplar_nested": "exemplar, nested channel choice (LOO)",
+                "exemplar_all_axial": "exemplar, all channels + axial (LOO)",
+                "exemplar_nested_axial": "exemplar, nested choice + axial (LOO)"}
 
 
 def to_markdown(result: Mapping[str, Any]) -> str:
@@ -270,6 +327,10 @@ def to_markdown(result: Mapping[str, Any]) -> str:
         lines += ["Channels chosen by the nested leave-one-out (20 classes; models choosing "
                   "it):", ""]
         lines += [f"- {n} x {c}" for c, n in result["channel_choices"]["all"]]
+        lines.append("")
+    if "channel_choices_axial" in result:
+        lines += ["The same with the axial channels among the candidates:", ""]
+        lines += [f"- {n} x {c}" for c, n in result["channel_choices_axial"]["all"]]
         lines.append("")
     for mode in modes:
         conf = res[mode]["all"]["confusion"]
