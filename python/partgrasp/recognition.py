@@ -662,6 +662,13 @@ def _fused_scores(graph: PartGraph, exemplars: ExemplarSet, proto_match: Mapping
             continue
         rows.append((c, g.label or "exemplar",
                      [_channel_distance(n, graph, g, alpha) for n in names]))
+    return _scores_from_rows(names, rows, proto_match)
+
+
+def _scores_from_rows(names: Sequence[str], rows: Sequence[tuple[str, str, Sequence[float]]],
+                      proto_match: Mapping[str, _Match]) -> dict[str, tuple[float, str]]:
+    """The fusion of :func:`_fused_scores` from the exemplars' distances per channel (class,
+    label, one distance per name); a benchmark with the distances at hand calls it directly."""
     if not rows:
         return {n: (m.score, "prototype") for n, m in proto_match.items()}
     fused, med = _fuse(np.array([r[2] for r in rows], dtype=np.float64))

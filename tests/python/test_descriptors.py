@@ -188,6 +188,7 @@ def test_recognition_benchmark_on_a_folder_of_builtin_objects(tmp_path: Path) ->
     """The benchmark's rows on a SHREC-like folder of procedural objects (ids of their classes):
     every mode scores every model, and the nested choice is recorded per model."""
     from partgrasp.benchmarks.recognition import MODES, run_recognition_benchmark, to_markdown
+    from partgrasp.benchmarks.segmentation import class_of
 
     (tmp_path / "off").mkdir()
     layout = {"table": 141, "plier": 201, "cup": 21}
@@ -208,6 +209,17 @@ def test_recognition_benchmark_on_a_folder_of_builtin_objects(tmp_path: Path) ->
     assert all(set(c) <= set(result["settings"]["channels_axial"])
                for c in result["channels_chosen_axial"]["all"].values())
     assert "nested channel choice" in to_markdown(result)
+    # The rows come from the distances computed once; they are what recognize itself says.
+    graphs = [PartGraph.from_dict(json.loads(p.read_text())["graph"])
+              for p in sorted((tmp_path / "cache").glob("*.json"))]
+    for g in graphs:
+        ex = ExemplarSet(tuple(h for h in graphs if h.label != g.label),
+                         tuple(class_of(h.label) for h in graphs if h.label != g.label))
+        for mode, names in (("exemplar_all", result["settings"]["channels"]),
+                            ("exemplar_nested", result["channels_chosen"]["all"][g.label]),
+                            ("exemplar_all_axial", result["settings"]["channels_axial"])):
+            assert (recognize(g, exemplars=ex, channels=names).object_class
+                    == result["predictions"][mode]["all"][g.label]), (mode, g.label)
     # A cache written before the axial descriptors existed is completed, not recomputed.
     entry = tmp_path / "cache" / "21.json"
     d = json.loads(entry.read_text())

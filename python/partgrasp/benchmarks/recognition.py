@@ -200,7 +200,9 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
     from partgrasp.recognition import (
         GRAPH_CHANNEL,
         ExemplarSet,
+        _scores_from_rows,
         channel_distances,
+        match_part_graphs,
         recognize,
         select_channels,
     )
@@ -220,6 +222,15 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
     chosen: dict[str, dict[str, list[str]]] = {"all": {}, "everyday": {}}
     chosen_axial: dict[str, dict[str, list[str]]] = {"all": {}, "everyday": {}}
     recog_seconds, recog_ex_seconds = {}, {}
+    def fused_class(k: int, members: Sequence[int], names: Sequence[str],
+                    proto_match: Mapping[str, Any]) -> str:
+        # What recognize(graphs[i], ontology, exemplars=<members>, channels=names) returns,
+        # from the distances computed once above instead of matching the graphs again (a test
+        # checks the two agree).
+        rows = [(truth[wanted[j]], wanted[j], [dist[n][k, j] for n in names]) for j in members]
+        best = _scores_from_rows(list(names), rows, proto_match)
+        return min(best, key=lambda c: (best[c][0], c))
+
     for k, i in enumerate(wanted):
         # Leave one out: model i is never its own exemplar, and the nested choice of channels
         # sees only the other models (select_channels' own leave-one-out runs among them).
@@ -232,26 +243,22 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
                 graphs[i], ontology, alpha=alpha, exemplars=None).object_class
             if subset == "all":
                 recog_seconds[i] = time.perf_counter() - t
-            predictions["exemplar"][subset][i] = recognize(
-                graphs[i], ontology, alpha=alpha, exemplars=others,
-                channels=V1_CHANNELS).object_class
-            t = time.perf_counter()
-            predictions["exemplar_all"][subset][i] = recognize(
-                graphs[i], ontology, alpha=alpha, exemplars=others, channels=channels).object_class
-            if subset == "all":
+                t = time.perf_counter()
+                recognize(graphs[i], ontology, alpha=alpha, exemplars=others, channels=channels)
                 recog_ex_seconds[i] = time.perf_counter() - t
+            proto_match = {n: match_part_graphs(graphs[i], p, alpha) for n, p in ontology.items()}
             members = [j for j, m in enumerate(wanted) if m != i and truth[m] in ontology]
+            predictions["exemplar"][subset][i] = fused_class(k, members, V1_CHANNELS, proto_match)
+            predictions["exemplar_all"][subset][i] = fused_class(k, members, channels, proto_match)
             pick, _ = select_channels(dist, [truth[m] for m in wanted], members, channels)
             chosen[subset][i] = list(pick)
-            predictions["exemplar_nested"][subset][i] = recognize(
-                graphs[i], ontology, alpha=alpha, exemplars=others, channels=pick).object_class
-            predictions["exemplar_all_axial"][subset][i] = recognize(
-                graphs[i], ontology, alpha=alpha, exemplars=others,
-                channels=channels_axial).object_class
+            predictions["exemplar_nested"][subset][i] = fused_class(k, members, pick, proto_match)
+            predictions["exemplar_all_axial"][subset][i] = fused_class(
+                k, members, channels_axial, proto_match)
             pick, _ = select_channels(dist, [truth[m] for m in wanted], members, channels_axial)
             chosen_axial[subset][i] = list(pick)
-            predictions["exemplar_nested_axial"][subset][i] = recognize(
-                graphs[i], ontology, alpha=alpha, exemplars=others, channels=pick).object_class
+            predictions["exemplar_nested_axial"][subset][i] = fused_class(
+                k, members, pick, proto_match)
         if progress:
             print(f"[{k + 1}/{len(wanted)}] recognised {i} (truth {truth[i]}): "
                   + ", ".join(f"{m} {predictions[m]['all'][i]}" for m in MODES),
