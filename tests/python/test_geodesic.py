@@ -114,6 +114,28 @@ def test_cylinder_with_sliver_sides_against_unrolled_distances():
         assert mean < bound, (method, mean)
 
 
+def test_fast_marching_on_obtuse_triangles_matches_great_circles():
+    # Every face of this sphere has a 120-degree angle (icosphere(4), each face split 1-to-3 at its
+    # centroid, lifted onto the sphere). Vertices are often final, by an edge path, before the
+    # triangle update that reaches them straight across is available; the solver reopens them
+    # (dijkstra.cpp, kReopen). Measured: mean 0.3%, max 1.3% relative error beyond 0.2 rad.
+    tm = trimesh.creation.icosphere(4)
+    v0, f0 = np.asarray(tm.vertices), np.asarray(tm.faces)
+    c = v0[f0].mean(axis=1)
+    c /= np.linalg.norm(c, axis=1, keepdims=True)
+    ci = len(v0) + np.arange(len(f0))
+    v = np.vstack([v0, c])
+    f = np.vstack([np.c_[f0[:, 0], f0[:, 1], ci], np.c_[f0[:, 1], f0[:, 2], ci],
+                   np.c_[f0[:, 2], f0[:, 0], ci]])
+    mesh = Mesh(v, f)
+    solver = DijkstraGeodesicSolver(mesh, triangle_updates=True)
+    for source in (0, 100, 1000):
+        exact = np.arccos(np.clip(v @ v[source], -1.0, 1.0))
+        far = exact > 0.2
+        rel = np.abs(solver.distance(source)[far] - exact[far]) / exact[far]
+        assert rel.mean() < 0.005 and rel.max() < 0.02, (source, rel.mean(), rel.max())
+
+
 # -- properties ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("method", METHODS)
 def test_distances_are_symmetric_and_zero_at_the_source(method, torus):
