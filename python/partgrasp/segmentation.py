@@ -288,6 +288,7 @@ def segment(
     thin_wall_thickness: float = 0.06,
     merge_starts_part: bool = False,
     concavity_to_narrowest: bool = False,
+    merge_follows_continuations: bool = True,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -347,6 +348,11 @@ def segment(
     concavity_to_narrowest : bool
         Give each concave crease to the narrowest junction within ``concavity_radius`` (the
         protrusion whose base it rings) rather than the nearest one. Off by default (see above).
+    merge_follows_continuations : bool
+        At a merge, join only the lower branches the node continues (their only upper neighbour,
+        or the dominant one by ``dominance_ratio``: the test a node with one lower neighbour
+        passes). The thin region where a cup's handle rejoins the body then follows the handle
+        instead of fusing handle and body (cup seed 0 with fast-marching μ).
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -417,6 +423,7 @@ def segment(
     opts.thin_wall_thickness = float(thin_wall_thickness)
     opts.merge_starts_part = bool(merge_starts_part)
     opts.concavity_to_narrowest = bool(concavity_to_narrowest)
+    opts.merge_follows_continuations = bool(merge_follows_continuations)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 
@@ -471,6 +478,7 @@ def segment(
         "merged_thin_walls": int(seg.merged_thin_walls),
         "merge_starts_part": bool(merge_starts_part),
         "concavity_to_narrowest": bool(concavity_to_narrowest),
+        "merge_follows_continuations": bool(merge_follows_continuations),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
     }

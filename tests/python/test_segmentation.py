@@ -101,6 +101,22 @@ def test_builtin_objects_keep_their_parts(name, seed):
         assert seg.n_parts == 2 and seg.cycle_rank == 1
 
 
+def test_a_merge_follows_the_branch_it_continues():
+    # With fast-marching μ the cup's handle rejoins the body through a thin region that is a side
+    # branch of a wide body strip; joining every branch of that merge fused handle and body.
+    obj = make_object("cup")
+    mesh = obj.to_mesh()
+    area = mesh.face_areas()
+    handle = obj.face_parts == _gt_parts(obj, "handle")[0]
+    body = obj.face_parts == _gt_parts(obj, "body")[0]
+    fused = segment(mesh, geodesic="fast_marching", merge_follows_continuations=False)
+    assert fused.n_parts == 1
+    seg = segment(mesh, geodesic="fast_marching")
+    h, share = _majority(seg.face_labels, handle, area)
+    b, _ = _majority(seg.face_labels, body, area)
+    assert share > 0.8 and h != b and seg.cycle_rank == 1
+
+
 def test_cup_inside_and_outside_are_one_part():
     obj = make_object("cup")
     mesh = obj.to_mesh()

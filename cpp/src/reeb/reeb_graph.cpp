@@ -288,6 +288,10 @@ std::vector<Index> opposite_vertices(const std::vector<Point>& pts,
     if (l > 0)
       for (auto& x : nv) x /= l;
   }
+  // Vertices sorted by grid cell (cell side = thickness) into contiguous arrays, so that the
+  // 27-cell neighbourhood of a cell is looked up once for all its vertices and each candidate
+  // cell is streamed from memory (positions and normals side by side). The per-pair tests are the
+  // ones above; the result is the same as scanning every vertex of the 27 cells.
   using Key = std::array<std::int64_t, 3>;
   struct KeyHash {
     std::size_t operator()(const Key& k) const {
@@ -299,29 +303,59 @@ std::vector<Index> opposite_vertices(const std::vector<Point>& pts,
                static_cast<std::int64_t>(std::floor(p[1] / thickness)),
                static_cast<std::int64_t>(std::floor(p[2] / thickness))};
   };
-  std::unordered_map<Key, std::vector<Index>, KeyHash> grid;
-  for (std::size_t v = 0; v < n; ++v) grid[cell(pts[v])].push_back(static_cast<Index>(v));
+  std::vector<std::pair<Key, Index>> keyed(n);
+  for (std::size_t v = 0; v < n; ++v) keyed[v] = {cell(pts[v]), static_cast<Index>(v)};
+  std::sort(keyed.begin(), keyed.end());
+  struct Sample {
+    double p[3], nrm[3];
+    Index id;
+  };
+  std::vector<Sample> sample(n);
+  std::vector<std::size_t> cell_start;
+  std::vector<Key> cell_key;
+  std::unordered_map<Key, std::size_t, KeyHash> cell_of;
+  cell_of.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Index v = keyed[i].second;
+    sample[i] = {{pts[v][0], pts[v][1], pts[v][2]},
+                 {normal[v][0], normal[v][1], normal[v][2]}, v};
+    if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+      cell_of.emplace(keyed[i].first, cell_key.size());
+      cell_key.push_back(keyed[i].first);
+      cell_start.push_back(i);
+    }
+  }
+  cell_start.push_back(n);
   const double t2 = thickness * thickness;
-  for (std::size_t v = 0; v < n; ++v) {
-    const auto key = cell(pts[v]);
-    const auto& nv = normal[v];
-    double best = t2;
+  std::vector<std::size_t> nearby;
+  for (std::size_t c = 0; c + 1 < cell_start.size(); ++c) {
+    nearby.clear();
+    const auto& key = cell_key[c];
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find({key[0] + dx, key[1] + dy, key[2] + dz});
-          if (it == grid.end()) continue;
-          for (Index u : it->second) {
-            const auto d = md::sub(pts[u], pts[v]);
-            const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            if (d2 >= best) continue;
-            const auto& nu = normal[u];
-            if (nu[0] * nv[0] + nu[1] * nv[1] + nu[2] * nv[2] >= -0.5) continue;
-            if (d[0] * nv[0] + d[1] * nv[1] + d[2] * nv[2] >= 0) continue;
-            best = d2;
-            opp[v] = u;
-          }
+          const auto it = cell_of.find({key[0] + dx, key[1] + dy, key[2] + dz});
+          if (it != cell_of.end()) nearby.push_back(it->second);
         }
+    for (std::size_t i = cell_start[c]; i < cell_start[c + 1]; ++i) {
+      const Sample& sv = sample[i];
+      double best = t2;
+      Index arg = -1;
+      for (const std::size_t nc : nearby)
+        for (std::size_t j = cell_start[nc]; j < cell_start[nc + 1]; ++j) {
+          const Sample& su = sample[j];
+          const double d0 = su.p[0] - sv.p[0], d1 = su.p[1] - sv.p[1], d2v = su.p[2] - sv.p[2];
+          const double d2 = d0 * d0 + d1 * d1 + d2v * d2v;
+          // Ties at the same distance go to the lowest vertex id (independent of scan order);
+          // nothing at exactly `thickness` or beyond qualifies.
+          if (d2 > best || (d2 == best && (arg < 0 || su.id > arg))) continue;
+          if (su.nrm[0] * sv.nrm[0] + su.nrm[1] * sv.nrm[1] + su.nrm[2] * sv.nrm[2] >= -0.5) continue;
+          if (d0 * sv.nrm[0] + d1 * sv.nrm[1] + d2v * sv.nrm[2] >= 0) continue;
+          best = d2;
+          arg = su.id;
+        }
+      opp[static_cast<std::size_t>(sv.id)] = arg;
+    }
   }
   return opp;
 }
@@ -563,6 +597,24 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         // Level-set cardinality unchanged (1 -> 1), or the dominant continuation of a split.
         if (n_up == 1 || mine >= options.dominance_ratio * other) uf.unite(nd, p);
         continue;
+      }
+      if (options.merge_follows_continuations) {
+        // Keep the branches this node continues (see PartOptions::merge_follows_continuations):
+        // d's only active upper neighbour is nd, or nd's boundary with d dominates d's others.
+        std::vector<Neighbour> through;
+        for (const auto& d : downs) {
+          double mine = 0, other = 0;
+          for (const auto& u : up[d.node]) {
+            if (!active(u.node)) continue;
+            if (u.node == nd) mine = u.length; else other = std::max(other, u.length);
+          }
+          if (other == 0 || mine >= options.dominance_ratio * other) through.push_back(d);
+        }
+        if (through.size() == 1) {
+          uf.unite(nd, through[0].node);
+          continue;
+        }
+        if (!through.empty()) downs.swap(through);
       }
       std::sort(downs.begin(), downs.end(), [](const Neighbour& a, const Neighbour& b) {
         return a.length != b.length ? a.length > b.length : a.node < b.node;

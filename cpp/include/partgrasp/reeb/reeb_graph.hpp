@@ -101,6 +101,12 @@ struct PartOptions {
   /// every branch into one; the concavity criterion then erases the junctions without a crease
   /// (the middle of a handle) and keeps those with one (where a handle meets a body).
   bool merge_starts_part = false;
+  /// At a merge, count only the lower branches for which the merge node is a continuation (their
+  /// only upper neighbour, or the dominant one by `dominance_ratio`), the same test a single-down
+  /// node passes to join the part below it. A thin side branch of a wide region (the rim region
+  /// where a cup's handle rejoins the body) then follows the handle it merges with instead of
+  /// joining handle and body into one part. Falls back to every branch when none qualifies.
+  bool merge_follows_continuations = true;
   /// Largest wall thickness the rule considers, as a fraction of the bounding-box diagonal.
   double thin_wall_thickness = 0.06;
 };
