@@ -124,6 +124,8 @@ void bind_planning(py::module_ m) {
       .def_property_readonly("collision", py::overload_cast<>(&WamWorld::world),
                              py::return_value_policy::reference_internal)
       .def_property_readonly("hand_link", &WamWorld::hand_link)
+      .def_property_readonly("n_checks", &WamWorld::n_checks,
+                             "Configurations tested by is_valid (and everything built on it) so far.")
       .def("add_mesh", [](WamWorld& w, const std::string& name, const VertexRef& v, const FaceRef& f,
                           const PoseIn& X) { return w.add_mesh(name, v, f, to_isometry(X, "add_mesh: X_WO")); },
            py::arg("name"), py::arg("vertices"), py::arg("faces"), py::arg("X_WO"))
@@ -168,8 +170,25 @@ void bind_planning(py::module_ m) {
                     [](MotionRequest& r, const Eigen::Ref<const Eigen::VectorXd>& q) { r.start = to_joints(q, "MotionRequest.start"); })
       .def_property("goal", [](const MotionRequest& r) { return Eigen::VectorXd(r.goal); },
                     [](MotionRequest& r, const Eigen::Ref<const Eigen::VectorXd>& q) { r.goal = to_joints(q, "MotionRequest.goal"); })
+      .def_property("goals", [](const MotionRequest& r) { return solutions_matrix(r.goals); },
+                    [](MotionRequest& r, const Eigen::Ref<const Eigen::MatrixXd>& G) {
+                      if (G.size() != 0 && G.cols() != kWamDof) {
+                        throw InvalidInputError(detail::cat("MotionRequest.goals: expected (k, ", kWamDof,
+                                                            ") joint values, got (", G.rows(), ", ", G.cols(), ")"));
+                      }
+                      std::vector<JointVector> goals;
+                      for (Eigen::Index k = 0; k < G.rows(); ++k) {
+                        goals.push_back(to_joints(G.row(k).transpose(), "MotionRequest.goals"));
+                      }
+                      r.goals = std::move(goals);
+                    },
+                    "Alternative goals (k, 7); when not empty `goal` is ignored and the path ends at "
+                    "whichever is reached (MotionResult.goal_index).")
       .def_readwrite("time_limit", &MotionRequest::time_limit)
+      .def_readwrite("max_checks", &MotionRequest::max_checks,
+                     "RRTConnect's budget in configuration checks (0: none); load-independent.")
       .def_readwrite("simplify_time", &MotionRequest::simplify_time)
+      .def_readwrite("simplify_rounds", &MotionRequest::simplify_rounds)
       .def_readwrite("resolution", &MotionRequest::resolution)
       .def_readwrite("seed", &MotionRequest::seed);
 
@@ -182,6 +201,8 @@ void bind_planning(py::module_ m) {
       .def_readonly("seconds_check", &MotionResult::seconds_check)
       .def_readonly("raw_waypoints", &MotionResult::raw_waypoints)
       .def_readonly("dense_check_ok", &MotionResult::dense_check_ok)
+      .def_readonly("goal_index", &MotionResult::goal_index)
+      .def_readonly("checks", &MotionResult::checks)
       .def("success", &MotionResult::success);
 
   py::class_<PoseRequest>(m, "PoseRequest", "Plan to a hand pose through collision-free IK.")

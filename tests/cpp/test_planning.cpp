@@ -193,6 +193,55 @@ TEST(MotionPlanner, PathAroundAWallIsDenselyCollisionFree) {
   if (again.path.rows() == res.path.rows()) EXPECT_TRUE(again.path.isApprox(res.path));
 }
 
+TEST(MotionPlanner, SeveralGoalsEndAtAValidOneAndChecksAreCounted) {
+  WamWorld w;
+  add_wall(w);
+  const JointVector start = ik_one(w.arm(), down_at(0.6, 0.3, 0.35), 1, &w);
+  const JointVector goal = ik_one(w.arm(), down_at(0.6, -0.3, 0.35), 2, &w);
+  // The hand inside the wall: an invalid goal among the candidates is skipped, not fatal.
+  const JointVector in_wall = ik_one(w.arm(), down_at(0.7, 0.0, 0.35), 3);
+  ASSERT_FALSE(w.is_valid(in_wall));
+  MotionRequest r;
+  r.start = start;
+  r.goals = {in_wall, goal};
+  r.time_limit = 5.0;
+  r.seed = 7;
+  const std::uint64_t before = w.n_checks();
+  const MotionResult res = plan_motion(w, r);
+  ASSERT_EQ(res.status, PlanStatus::Success) << res.message;
+  EXPECT_EQ(res.goal_index, 1);
+  EXPECT_GT(res.checks, 0u);
+  EXPECT_EQ(w.n_checks() - before, res.checks);
+  EXPECT_TRUE(res.path.row(res.path.rows() - 1).transpose().isApprox(goal));
+  EXPECT_EQ(w.first_invalid(res.path, 0.001), -1);
+  // Every goal invalid: InvalidGoal naming how many.
+  r.goals = {in_wall, in_wall};
+  const MotionResult none = plan_motion(w, r);
+  EXPECT_EQ(none.status, PlanStatus::InvalidGoal);
+  EXPECT_NE(none.message.find("all 2 goal"), std::string::npos) << none.message;
+}
+
+TEST(MotionPlanner, CheckBudgetIsATimeoutIndependentOfTheClock) {
+  WamWorld w;
+  add_wall(w);
+  MotionRequest r;
+  r.start = ik_one(w.arm(), down_at(0.6, 0.3, 0.35), 1, &w);
+  r.goal = ik_one(w.arm(), down_at(0.6, -0.3, 0.35), 2, &w);
+  r.time_limit = 60.0;
+  r.max_checks = 300;  // far too few to get around the wall
+  r.seed = 3;
+  const MotionResult a = plan_motion(w, r);
+  EXPECT_EQ(a.status, PlanStatus::Timeout) << a.message;
+  EXPECT_NE(a.message.find("300 configuration checks"), std::string::npos) << a.message;
+  EXPECT_GE(a.checks, 300u);
+  EXPECT_LT(a.seconds_plan, 30.0);
+  // The same seed and budget do the same work, whatever the machine's load.
+  const MotionResult b = plan_motion(w, r);
+  EXPECT_EQ(b.checks, a.checks);
+  r.simplify_rounds = -1;
+  EXPECT_THROW(plan_motion(w, r), InvalidInputError);
+}
+
 TEST(MotionPlanner, GoalInsideObstacleIsInvalidGoal) {
   WamWorld w;
   const JointVector start = WamArm::ready();

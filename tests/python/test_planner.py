@@ -295,9 +295,16 @@ def test_same_seed_same_plan_and_time_limit_gives_timeout():
     for sa, sb in zip(a.steps, b.steps, strict=True):
         for ga, gb in zip(sa.segments, sb.segments, strict=True):
             np.testing.assert_array_equal(ga.path, gb.path)
+    # The RRT budgets are configuration checks, not seconds: the same work on any machine.
+    assert a.counters == b.counters
+    assert a.counters["rrt_queries"] >= 3 and a.counters["rrt_checks"] > 0
+    assert 0 < a.timings["cpu"]
     short = plan_task(scene, tpg, maps, PlanRequest(time_limit=0.01))
     assert short.status == "timeout"
     assert any(f["status"] == "timeout" for f in short.failures)
+    for bad in ({"rrt_checks": 0}, {"rrt_checks_retry": -1}, {"rrt_checks": 1.5}):
+        with pytest.raises(InvalidInputError, match=next(iter(bad))):
+            PlanRequest(**bad)
 
 
 def _lift(dz: float) -> np.ndarray:

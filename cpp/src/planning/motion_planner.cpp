@@ -2,6 +2,7 @@
 #include "partgrasp/planning/motion_planner.hpp"
 
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
@@ -80,35 +81,56 @@ JointVector to_joints(const ob::State* s) {
 // re-planning on a failed re-check: it costs a constant factor of state checks instead of whole
 // extra searches, and it cannot fail the same way again. (MotionValidator and its two pure
 // virtual checkMotion overloads are the same in OMPL 1.5 and 1.6.)
+//
+// It also remembers the motions it accepted, by their exact end states and direction: the
+// returned path's re-check (below) then skips a segment whose very states this query has already
+// checked in this world state, and checks every other segment in full. The plan's independent
+// re-check (partgrasp.planner.recheck, a fresh replay of every segment) is not affected.
 class DenseMotionValidator : public ob::MotionValidator {
  public:
   DenseMotionValidator(const ob::SpaceInformationPtr& si, WamWorld& world, double step)
       : ob::MotionValidator(si), world_(world), step_(step) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = world_.segment_valid(to_joints(s1), to_joints(s2), step_);
-    ok ? ++valid_ : ++invalid_;
+    const JointVector a = to_joints(s1), b = to_joints(s2);
+    const bool ok = world_.segment_valid(a, b, step_);
+    ok ? remember(a, b) : void(++invalid_);
     return ok;
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
     double t = 0.0;
-    const bool ok = world_.segment_valid(to_joints(s1), to_joints(s2), step_, &t);
+    const JointVector a = to_joints(s1), b = to_joints(s2);
+    const bool ok = world_.segment_valid(a, b, step_, &t);
     if (!ok) {
       if (last_valid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, t, last_valid.first);
       last_valid.second = t;
       ++invalid_;
     } else {
-      ++valid_;
+      remember(a, b);
     }
     return ok;
   }
 
+  /// The motion a -> b (these exact states, this direction) was accepted by this validator.
+  bool accepted(const JointVector& a, const JointVector& b) const {
+    return std::any_of(accepted_.begin(), accepted_.end(),
+                       [&](const auto& m) { return m.first == a && m.second == b; });
+  }
+
  private:
+  void remember(const JointVector& a, const JointVector& b) const {
+    ++valid_;
+    accepted_.emplace_back(a, b);
+  }
+
   WamWorld& world_;
   double step_;
+  mutable std::vector<std::pair<JointVector, JointVector>> accepted_;
 };
+
+JointVector to_joints_row(const JointPath& path, Eigen::Index k) { return path.row(k).transpose(); }
 
 void silence_ompl() {
   static const bool done = [] {
@@ -121,6 +143,10 @@ void silence_ompl() {
 void check_request(const MotionRequest& r) {
   WamArm::check_finite(r.start, "plan_motion: start");
   WamArm::check_finite(r.goal, "plan_motion: goal");
+  for (std::size_t i = 0; i < r.goals.size(); ++i) {
+    WamArm::check_finite(r.goals[i], detail::cat("plan_motion: goals[", i, "]").c_str());
+  }
+  if (r.simplify_rounds < 0) throw InvalidInputError("plan_motion: simplify_rounds must be >= 0");
   if (!(r.time_limit > 0) || !std::isfinite(r.time_limit)) {
     throw InvalidInputError(detail::cat("plan_motion: time_limit must be positive, got ", r.time_limit));
   }
@@ -146,32 +172,51 @@ JointPath to_matrix(const og::PathGeometric& path) {
 MotionResult plan_motion(WamWorld& world, const MotionRequest& req) {
   check_request(req);
   silence_ompl();
+  const std::uint64_t checks0 = world.n_checks();
   MotionResult result;
+  auto done = [&](MotionResult& r) -> MotionResult& {
+    r.checks = world.n_checks() - checks0;
+    return r;
+  };
   if (!world.is_valid(req.start)) {
     result.status = PlanStatus::InvalidStart;
     result.message = world.arm().within_limits(req.start) ? "start configuration is in collision"
                                                           : "start configuration violates the joint limits";
-    return result;
+    return done(result);
   }
-  if (!world.is_valid(req.goal)) {
+  // The candidate goals (their index in the request) that are valid.
+  const std::vector<JointVector> asked = req.goals.empty() ? std::vector<JointVector>{req.goal} : req.goals;
+  std::vector<int> valid_goals;
+  int out_of_limits = 0;
+  for (int i = 0; i < static_cast<int>(asked.size()); ++i) {
+    if (world.is_valid(asked[i])) valid_goals.push_back(i);
+    else if (!world.arm().within_limits(asked[i])) ++out_of_limits;
+  }
+  if (valid_goals.empty()) {
     result.status = PlanStatus::InvalidGoal;
-    result.message = world.arm().within_limits(req.goal) ? "goal configuration is in collision"
-                                                         : "goal configuration violates the joint limits";
-    return result;
+    result.message = asked.size() == 1
+                         ? (out_of_limits ? "goal configuration violates the joint limits"
+                                          : "goal configuration is in collision")
+                         : detail::cat("all ", asked.size(), " goal configurations are invalid (",
+                                       out_of_limits, " outside the joint limits)");
+    return done(result);
   }
-  JointPath straight(2, kWamDof);
-  straight.row(0) = req.start.transpose();
-  straight.row(1) = req.goal.transpose();
+  const double dense_step = req.resolution / 4;
   const auto t0 = Clock::now();
   // The direct segment first: transfers between nearby poses often need no search at all.
-  if (world.first_invalid(straight, req.resolution / 4) < 0) {
-    result.status = PlanStatus::Success;
-    result.path = straight;
-    result.raw_waypoints = 2;
-    result.dense_check_ok = true;
-    result.seconds_check = since(t0);
-    result.message = "direct segment";
-    return result;
+  for (int i : valid_goals) {
+    if (world.segment_valid(req.start, asked[i], dense_step)) {
+      result.status = PlanStatus::Success;
+      result.path.resize(2, kWamDof);
+      result.path.row(0) = req.start.transpose();
+      result.path.row(1) = asked[i].transpose();
+      result.raw_waypoints = 2;
+      result.goal_index = i;
+      result.dense_check_ok = true;
+      result.seconds_check = since(t0);
+      result.message = "direct segment";
+      return done(result);
+    }
   }
 
   auto space = std::make_shared<ob::RealVectorStateSpace>(kWamDof);
@@ -189,44 +234,65 @@ MotionResult plan_motion(WamWorld& world, const MotionRequest& req) {
   si->setStateValidityChecker([&world](const ob::State* s) { return world.is_valid(to_joints(s)); });
   // Motions are checked at the dense re-check's step (see DenseMotionValidator). The validity
   // checking resolution is still set: OMPL uses it for its own state-count estimates.
-  const double dense_step = req.resolution / 4;
   si->setStateValidityCheckingResolution(req.resolution / space->getMaximumExtent());
-  si->setMotionValidator(std::make_shared<DenseMotionValidator>(si, world, dense_step));
+  auto validator = std::make_shared<DenseMotionValidator>(si, world, dense_step);
+  si->setMotionValidator(validator);
   si->setup();
 
-  ob::ScopedState<> start(space), goal(space);
-  for (int j = 0; j < kWamDof; ++j) {
-    start[j] = req.start[j];
-    goal[j] = req.goal[j];
-  }
+  ob::ScopedState<> start(space);
+  for (int j = 0; j < kWamDof; ++j) start[j] = req.start[j];
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->setStartAndGoalStates(start, goal);
+  pdef->addStartState(start);
+  // GoalStates: RRTConnect roots its goal tree at each of them in turn as the search goes on
+  // (PlannerInputStates::nextGoal), so a goal in a pocket of the free space, one the start cannot
+  // reach, no longer costs a whole query of its own (OMPL 1.5 and 1.6 alike).
+  auto goal_states = std::make_shared<ob::GoalStates>(si);
+  for (int i : valid_goals) {
+    ob::ScopedState<> g(space);
+    for (int j = 0; j < kWamDof; ++j) g[j] = asked[i][j];
+    goal_states->addState(g);
+  }
+  pdef->setGoal(goal_states);
   auto planner = std::make_shared<SeededRRTConnect>(si, seed + 1);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(req.time_limit));
+  // The check budget is tested between RRTConnect's iterations (each at most one extension and
+  // one connection attempt), so it can be overrun by one iteration's checks.
+  const std::uint64_t budget = req.max_checks;
+  const ob::PlannerTerminationCondition out_of_checks([&world, checks0, budget] {
+    return budget > 0 && world.n_checks() - checks0 >= budget;
+  });
+  const ob::PlannerStatus status = planner->solve(
+      ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(req.time_limit), out_of_checks));
   result.seconds_plan = since(t0);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    if (status == ob::PlannerStatus::TIMEOUT) {
+    const bool spent = budget > 0 && world.n_checks() - checks0 >= budget;
+    if (status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
+      // RRTConnect reports an approximate solution (the trees' closest pair) when it stops
+      // without connecting them: for a bidirectional search that is a stop on its limit.
       result.status = PlanStatus::Timeout;
-      result.message = detail::cat("RRTConnect found no path within ", req.time_limit, " s");
+      result.message = spent ? detail::cat("RRTConnect found no path within ", budget, " configuration checks")
+                             : detail::cat("RRTConnect found no path within ", req.time_limit, " s");
     } else {
       result.status = PlanStatus::NoPath;
       result.message = detail::cat("RRTConnect ended with status ", status.asString());
     }
-    return result;
+    return done(result);
   }
   auto& path = static_cast<og::PathGeometric&>(*pdef->getSolutionPath());
   result.raw_waypoints = static_cast<int>(path.getStateCount());
   const auto t1 = Clock::now();
-  if (req.simplify_time > 0) {
+  if (req.simplify_time > 0 && req.simplify_rounds > 0) {
     // Only the vertex-removing steps of OMPL's simplify() (reduceVertices, collapseCloseVertices:
-    // the same in OMPL 1.5 and 1.6), repeated while they change the path and time remains.
+    // the same in OMPL 1.5 and 1.6), repeated while they change the path, at most
+    // simplify_rounds times (the same rounds on any machine) and while time remains.
     // simplify(path, t) runs at least one full round whatever t, B-spline smoothing included,
     // whose subdivided motions are each checked densely: 0.8-1.8 s per path in experiment 1,
     // for paths RRTConnect had already made of 3-5 waypoints.
     SeededSimplifier simplifier(si, seed + 2);
-    while (path.getStateCount() > 2 && since(t1) < req.simplify_time) {
+    for (int round = 0; round < req.simplify_rounds && path.getStateCount() > 2 &&
+                        since(t1) < req.simplify_time;
+         ++round) {
       const bool reduced = simplifier.reduceVertices(path);
       const bool collapsed = simplifier.collapseCloseVertices(path);
       if (!reduced && !collapsed) break;
@@ -234,22 +300,34 @@ MotionResult plan_motion(WamWorld& world, const MotionRequest& req) {
   }
   result.seconds_simplify = since(t1);
   result.path = to_matrix(path);
+  const JointVector last = to_joints_row(result.path, result.path.rows() - 1);
+  for (int i : valid_goals) {
+    if (asked[i] == last) result.goal_index = i;
+  }
   const auto t2 = Clock::now();
-  // The dense re-check runs at a quarter of the planner's resolution (1 rad of a proximal joint
-  // moves the hand by about 1 m), the step the motion validator used: it re-verifies the
-  // simplified path as returned (a guard, e.g. against a simplifier that does not check a
-  // motion), and now can only fail on a bug.
-  const int bad = world.first_invalid(result.path, dense_step);
+  // The re-check of the path as returned (a guard, e.g. against a simplifier step that does not
+  // check a motion) at a quarter of the planner's resolution (1 rad of a proximal joint moves
+  // the hand by about 1 m), the step the motion validator used: every waypoint, and every
+  // segment the validator has not itself accepted with these exact end states.
+  int bad = -1;
+  for (Eigen::Index k = 0; k < result.path.rows() && bad < 0; ++k) {
+    const JointVector a = to_joints_row(result.path, k);
+    if (!world.is_valid(a)) bad = static_cast<int>(k);
+    if (bad >= 0 || k + 1 == result.path.rows()) break;
+    const JointVector b = to_joints_row(result.path, k + 1);
+    if (!validator->accepted(a, b) && !world.segment_valid(a, b, dense_step)) bad = static_cast<int>(k);
+  }
   result.seconds_check = since(t2);
-  if (bad >= 0) {
+  if (bad >= 0 || result.goal_index < 0) {
     result.status = PlanStatus::NoPath;
-    result.message = detail::cat("dense re-check found a collision on segment ", bad);
+    result.message = bad >= 0 ? detail::cat("dense re-check found a collision on segment ", bad)
+                              : std::string("the path does not end at a goal configuration");
     result.path.resize(0, kWamDof);
-    return result;
+    return done(result);
   }
   result.dense_check_ok = true;
   result.status = PlanStatus::Success;
-  return result;
+  return done(result);
 }
 
 MotionResult plan_to_pose(WamWorld& world, const PoseRequest& req) {

@@ -128,6 +128,7 @@ void WamWorld::set_configuration(const JointVector& q) {
 }
 
 bool WamWorld::is_valid(const JointVector& q) {
+  ++checks_;
   if (!arm_.within_limits(q)) return false;
   set_configuration(q);
   return !world_.in_collision();

@@ -241,6 +241,11 @@ class WamWorld:
     @property
     def hand_link(self) -> int:
         ...
+    @property
+    def n_checks(self) -> int:
+        """
+        Configurations tested by is_valid (and everything built on it) so far.
+        """
 class MotionRequest:
     """
     RRTConnect between two configurations.
@@ -248,6 +253,22 @@ class MotionRequest:
     goal: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]
     start: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]
     def __init__(self) -> None:
+        ...
+    @property
+    def goals(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Alternative goals (k, 7); when not empty `goal` is ignored and the path ends at whichever is reached (MotionResult.goal_index).
+        """
+    @goals.setter
+    def goals(self, arg1: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]", "flags.f_contiguous"]) -> None:
+        ...
+    @property
+    def max_checks(self) -> int:
+        """
+        RRTConnect's budget in configuration checks (0: none); load-independent.
+        """
+    @max_checks.setter
+    def max_checks(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def resolution(self) -> float:
@@ -260,6 +281,12 @@ class MotionRequest:
         ...
     @seed.setter
     def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def simplify_rounds(self) -> int:
+        ...
+    @simplify_rounds.setter
+    def simplify_rounds(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def simplify_time(self) -> float:
@@ -280,7 +307,13 @@ class MotionResult:
     def success(self) -> bool:
         ...
     @property
+    def checks(self) -> int:
+        ...
+    @property
     def dense_check_ok(self) -> bool:
+        ...
+    @property
+    def goal_index(self) -> int:
         ...
     @property
     def message(self) -> str:

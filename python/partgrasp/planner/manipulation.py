@@ -54,7 +54,13 @@ class PlanRequest:
     time_limit : float
         Seconds for the whole search; when spent the result is ``timeout``.
     rrt_time : float
-        Seconds per RRTConnect query.
+        Wall-clock seconds per RRTConnect query: a safety cap; the budgets below govern.
+    rrt_checks : int
+        Work budget of one RRTConnect query in configuration checks, first pass over a part's
+        grasps (deterministic, unlike a time limit: the same plan on a busy machine).
+    rrt_checks_retry : int
+        The budget of the second pass, over the grasps whose first query ran out of checks
+        (0: no second pass).
     grasps_per_part : int or None
         Try at most this many grasps of each block (None: all).
     lift : float
@@ -66,10 +72,17 @@ class PlanRequest:
     """
 
     time_limit: float = 60.0
-    rrt_time: float = 1.0
-    # OMPL's simplifier keeps shortcutting until its time is up; 30 ms per path removes most
-    # detours of an RRTConnect path in this 7-D space.
-    simplify_time: float = 0.03
+    rrt_time: float = 5.0
+    # Iterative deepening over grasps: in experiment 1 every RRTConnect query that succeeded
+    # needed under ~25k checks, and the ones that failed (a pregrasp posture in a pocket of the
+    # free space the start cannot reach: 8 s did not find a path either) burned their whole
+    # budget; a cheap first pass over all grasps, then a deeper one over those that ran out.
+    rrt_checks: int = 40_000
+    rrt_checks_retry: int = 250_000
+    # OMPL's simplifier keeps shortcutting until no round helps (at most simplify_rounds rounds;
+    # simplify_time caps it on the wall clock): this removes most detours of an RRTConnect path
+    # in this 7-D space.
+    simplify_time: float = 0.2
     resolution: float = 0.01
     grasps_per_part: int | None = None
     lift: float = 0.08
@@ -85,6 +98,13 @@ class PlanRequest:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0):
                 raise InvalidInputError(f"PlanRequest.{name} must be positive, got {v!r}")
+        for name in ("rrt_checks", "rrt_checks_retry"):
+            v = getattr(self, name)
+            if not isinstance(v, int) or isinstance(v, bool) or v < (1 if name == "rrt_checks" else 0):
+                raise InvalidInputError(
+                    f"PlanRequest.{name} must be an integer >= "
+                    f"{1 if name == 'rrt_checks' else 0}, got {v!r}"
+                )
         if self.grasps_per_part is not None and self.grasps_per_part < 1:
             raise InvalidInputError("PlanRequest.grasps_per_part must be >= 1 or None")
 
@@ -138,6 +158,7 @@ class PlanResult:
     timings: dict[str, float] = field(default_factory=dict)
     message: str = ""
     dense_check_ok: bool = False
+    counters: dict[str, int] = field(default_factory=dict)
 
     @property
     def success(self) -> bool:
@@ -150,6 +171,7 @@ class PlanResult:
             "sequence": list(self.sequence),
             "sequences_tried": self.sequences_tried,
             "timings": dict(self.timings),
+            "counters": dict(self.counters),
             "dense_check_ok": self.dense_check_ok,
             "steps": [
                 {
@@ -320,6 +342,7 @@ def _cavity(V: np.ndarray, F: np.ndarray, step: float = 0.004) -> tuple[np.ndarr
 class _Clock:
     def __init__(self, limit: float) -> None:
         self.t0 = time.perf_counter()
+        self.cpu0 = time.process_time()
         self.limit = limit
         self.phases: dict[str, float] = {
             "ik": 0.0,
@@ -328,7 +351,20 @@ class _Clock:
             "goals": 0.0,
             "screen": 0.0,
             "checks": 0.0,
+            "rrt.search": 0.0,
+            "rrt.simplify": 0.0,
+            "rrt.recheck": 0.0,
         }
+        self.counts: dict[str, int] = {
+            "rrt_queries": 0,
+            "rrt_failed": 0,
+            "rrt_checks": 0,
+            "grasps_tried": 0,
+            "grasps_deferred": 0,
+        }
+
+    def count(self, what: str, n: int) -> None:
+        self.counts[what] = self.counts.get(what, 0) + n
 
     def left(self) -> float:
         return self.limit - (time.perf_counter() - self.t0)
@@ -338,9 +374,11 @@ class _Clock:
 
 
 class _Fail(Exception):
-    def __init__(self, status: str, primitive: str, message: str) -> None:
+    def __init__(self, status: str, primitive: str, message: str, budget: bool = False) -> None:
         super().__init__(message)
         self.status, self.primitive, self.message = status, primitive, message
+        # True when an RRT query stopped on its check budget: a deeper pass may still succeed.
+        self.budget = budget
 
 
 def _status_name(s: Any) -> str:
@@ -360,6 +398,7 @@ class _Planner:
         self.progress = progress or (lambda msg: None)
         self.clock = _Clock(request.time_limit)
         self.rng_seed = request.seed
+        self.budget = request.rrt_checks  # RRT check budget of the current pass
         self.blocks: dict[tuple[str, int], GraspBlockArrays | None] = {}
 
     # ---- grasp blocks
@@ -401,27 +440,47 @@ class _Planner:
         self.clock.add("ik", t)
         return np.asarray(res.solutions)
 
-    def rrt(self, world: Any, q0: np.ndarray, q1: np.ndarray, what: str) -> np.ndarray:
+    def rrt(
+        self, world: Any, q0: np.ndarray, goals: list[np.ndarray], what: str
+    ) -> tuple[np.ndarray, int]:
+        """RRTConnect from q0 to whichever of ``goals`` it reaches: (path, index of the goal).
+
+        Raises _Fail ``no_path`` (``budget=True`` when the query ran out of its check budget
+        rather than proving anything), or ``timeout`` when the whole search's time is spent.
+        """
         left = self.clock.left()
         if left <= 0:
             raise _Fail("timeout", what, "planning time limit reached")
         t = time.perf_counter()
         m = _pl.MotionRequest()
-        m.start, m.goal = q0, q1
+        m.start = q0
+        m.goals = np.asarray(goals, dtype=np.float64).reshape(-1, 7)
         m.time_limit = min(self.req.rrt_time, left)
+        m.max_checks = self.budget
         m.simplify_time = self.req.simplify_time
         m.resolution = self.req.resolution
         self.rng_seed += 1
         m.seed = self.rng_seed
         res = _pl.plan_motion(world, m)
         self.clock.add("rrt", t)
+        self.clock.count("rrt_queries", 1)
+        self.clock.count("rrt_checks", int(res.checks))
+        self.clock.phases["rrt.search"] += res.seconds_plan
+        self.clock.phases["rrt.simplify"] += res.seconds_simplify
+        self.clock.phases["rrt.recheck"] += res.seconds_check
         if not res.success():
             st = _status_name(res.status)
-            # One query's own time limit (rrt_time) running out is this attempt's "no path";
-            # only the whole search's limit makes the plan a timeout.
+            # One query's own limit (its check budget, or rrt_time) running out is this
+            # attempt's "no path"; only the whole search's limit makes the plan a timeout.
             over = self.clock.left() <= 0
-            raise _Fail("timeout" if over else "no_path", what, f"{st}: {res.message}")
-        return np.asarray(res.path)
+            self.clock.count("rrt_failed", 1)
+            raise _Fail(
+                "timeout" if over else "no_path",
+                what,
+                f"{st}: {res.message}",
+                budget=st == "timeout",
+            )
+        return np.asarray(res.path), int(res.goal_index)
 
     def line(self, world: Any, q0: np.ndarray, X_goal: np.ndarray, what: str) -> np.ndarray:
         t = time.perf_counter()
@@ -549,31 +608,23 @@ class _Planner:
         q_pres = self.ik(world, X_pre, q)
         if not len(q_pres):
             raise _Fail("no_ik", "pregrasp", "no collision-free IK solution at the pregrasp")
-        # Each IK solution of the pregrasp (closest to the current configuration first) whose
-        # straight approach is free is a candidate goal for the RRT: an arm posture that the
-        # search cannot reach in its time may have a sibling it reaches at once.
-        approach = to_pre = None
+        # Every IK solution of the pregrasp whose straight approach is free is a goal of one
+        # RRTConnect query (a multi-goal search): an arm posture the search cannot reach, in a
+        # pocket of the free space, may have a sibling it reaches at once.
+        approaches = []
         last = _Fail("no_path", "approach", "no approach")
         for q_pre in q_pres:
             world.set_hand_object_allowed(oid, True)
             try:
-                cand = self.line(world, q_pre, X_grasp, "approach")
+                approaches.append(self.line(world, q_pre, X_grasp, "approach"))
             except _Fail as f:
                 last = f
-                continue
             finally:
                 world.set_hand_object_allowed(oid, False)
-            try:
-                to_pre = self.rrt(world, q, cand[0], "move_to_pregrasp")
-            except _Fail as f:
-                if f.status == "timeout":
-                    raise
-                last = f
-                continue
-            approach = cand
-            break
-        if approach is None or to_pre is None:
+        if not approaches:
             raise last
+        to_pre, k = self.rrt(world, q, [a[0] for a in approaches], "move_to_pregrasp")
+        approach = approaches[k]
         world.set_hand_object_allowed(oid, True)
         segs = [
             Segment("move_to_pregrasp", to_pre, j_pre.copy()),
@@ -604,42 +655,53 @@ class _Planner:
             raise _Fail("no_path", "lift", "the lifted object still touches the scene")
         segs.append(Segment("lift", lift, j_close.copy(), name))
         last = _Fail("no_ik", "transfer", "no place pose")
+        budget_hit = False  # a transfer query ran out of checks: a deeper pass may succeed
+        support = [] if action.target is None else [col.object_id(str(action.target))]
+        if col.n_objects() and "floor" in [col.object_name(i) for i in range(col.n_objects())]:
+            support.append(col.object_id("floor"))
         for X_goal in reachable:
             Xp = X_goal @ X_OH
             q_aboves = self.ik(world, _tz(self.req.lift) @ Xp, q_l)
             if not len(q_aboves):
                 last = _Fail("no_ik", "transfer", "no collision-free IK above the place pose")
                 continue
-            support = [] if action.target is None else [col.object_id(str(action.target))]
-            if col.n_objects() and "floor" in [col.object_name(i) for i in range(col.n_objects())]:
-                support.append(col.object_id("floor"))
+            # The place line from each posture above the goal first (cheap), then one
+            # multi-goal RRTConnect query to the postures whose line is free.
+            places = []
             for q_above in q_aboves:
+                for o in support:
+                    col.set_object_pair_allowed(oid, o, True)
                 try:
-                    transfer = self.rrt(world, q_l, q_above, "transfer")
-                    for o in support:
-                        col.set_object_pair_allowed(oid, o, True)
-                    try:
-                        place = self.line(world, q_above, Xp, "place")
-                    finally:
-                        for o in support:
-                            col.set_object_pair_allowed(oid, o, False)
+                    places.append(self.line(world, q_above, Xp, "place"))
                 except _Fail as f:
-                    if f.status == "timeout":
-                        raise
                     last = f
-                    continue
-                segs += [
-                    Segment("transfer", transfer, j_close.copy(), name),
-                    Segment("place", place, j_close.copy(), name),
-                ]
-                q_p = place[-1]
-                world.set_configuration(q_p)
-                X_final = np.asarray(col.object_pose(oid))
-                world.detach(oid)
-                opened, retreat = self.release(world, q_p, oid, blk, gi)
-                segs.append(Segment("open", place[-1:], j_close.copy(), None, opened.copy()))
-                segs.append(Segment("retreat", retreat, opened.copy()))
-                return segs, X_final, retreat[-1]
+                finally:
+                    for o in support:
+                        col.set_object_pair_allowed(oid, o, False)
+            if not places:
+                continue
+            try:
+                transfer, k = self.rrt(world, q_l, [p[0] for p in places], "transfer")
+            except _Fail as f:
+                if f.status == "timeout":
+                    raise
+                budget_hit = budget_hit or f.budget
+                last = f
+                continue
+            place = places[k]
+            segs += [
+                Segment("transfer", transfer, j_close.copy(), name),
+                Segment("place", place, j_close.copy(), name),
+            ]
+            q_p = place[-1]
+            world.set_configuration(q_p)
+            X_final = np.asarray(col.object_pose(oid))
+            world.detach(oid)
+            opened, retreat = self.release(world, q_p, oid, blk, gi)
+            segs.append(Segment("open", place[-1:], j_close.copy(), None, opened.copy()))
+            segs.append(Segment("retreat", retreat, opened.copy()))
+            return segs, X_final, retreat[-1]
+        last.budget = last.budget or budget_hit
         raise last
 
     def release(
@@ -728,82 +790,107 @@ class _Planner:
         goals = free_goals
         failures: list[dict[str, Any]] = []
         attempts = 0
-        for part in exact + equiv:
-            blk = self.block(obj, part)
-            if blk is None or len(blk) == 0:
-                failures.append(
-                    {
-                        "label": action.label,
-                        "part": part,
-                        "status": "infeasible",
-                        "primitive": "grasp_map",
-                        "grasps": 0,
-                        "message": f"no grasps on {obj.name} part {part} ({obj.part_tags[part]})",
-                    }
-                )
-                continue
-            n = (
-                len(blk)
-                if self.req.grasps_per_part is None
-                else min(len(blk), self.req.grasps_per_part)
-            )
-            self.progress(
-                f"{action.label}: {obj.name} by part {part} ({obj.part_tags[part]}), {n} grasps"
-            )
-            for gi in range(n):
-                attempts += 1
-                if self.clock.left() <= 0:
+        # Per group (the action's own parts, then their equivalents, §IV-C): a first pass over
+        # every grasp with the cheap RRT budget, then a second, deeper pass over the grasps whose
+        # only failure was an RRT query running out of checks (iterative deepening: a grasp
+        # whose pregrasp no search reaches no longer costs the deep budget before the others
+        # have been tried).
+        for group in (exact, equiv):
+            todo: list[tuple[int, GraspBlockArrays, int]] = []
+            for part in group:
+                blk = self.block(obj, part)
+                if blk is None or len(blk) == 0:
                     failures.append(
                         {
                             "label": action.label,
                             "part": part,
-                            "grasp": gi,
-                            "status": "timeout",
-                            "primitive": "search",
-                            "message": "planning time limit reached",
+                            "status": "infeasible",
+                            "primitive": "grasp_map",
+                            "grasps": 0,
+                            "message": (
+                                f"no grasps on {obj.name} part {part} ({obj.part_tags[part]})"
+                            ),
                         }
                     )
-                    return None, failures
-                X_WO_start = poses[obj.name].copy()
-                hand0 = np.asarray(world.hand_joints).copy()
-                try:
-                    segs, X_final, _ = self.try_grasp(world, poses, q, action, blk, gi, goals)
-                except _Fail as f:
-                    # Roll the world back to before this attempt.
-                    if col.attached_link(oid) >= 0:
-                        world.detach(oid)
-                    col.set_object_pose(oid, X_WO_start)
-                    world.set_hand_object_allowed(oid, False)
-                    world.set_hand_joints(hand0)
-                    failures.append(
-                        {
-                            "label": action.label,
-                            "part": part,
-                            "grasp": gi,
-                            "status": f.status,
-                            "primitive": f.primitive,
-                            "message": f.message,
-                        }
-                    )
-                    if f.status == "timeout":
-                        return None, failures
                     continue
-                col.set_object_pose(oid, X_final)
-                poses[obj.name] = X_final
-                step = Step(
-                    str(action.label),
-                    action,
-                    part,
-                    obj.part_tags[part],
-                    gi,
-                    part not in exact,
-                    X_WO_start,
-                    X_final,
-                    segs,
-                    attempts,
-                    time.perf_counter() - t_action,
+                n = (
+                    len(blk)
+                    if self.req.grasps_per_part is None
+                    else min(len(blk), self.req.grasps_per_part)
                 )
-                return step, failures
+                self.progress(
+                    f"{action.label}: {obj.name} by part {part} ({obj.part_tags[part]}), "
+                    f"{n} grasps"
+                )
+                todo += [(part, blk, gi) for gi in range(n)]
+            passes = [self.req.rrt_checks]
+            if self.req.rrt_checks_retry > self.req.rrt_checks:
+                passes.append(self.req.rrt_checks_retry)
+            for depth, budget in enumerate(passes):
+                self.budget = budget
+                deferred = []
+                for part, blk, gi in todo:
+                    attempts += 1
+                    if self.clock.left() <= 0:
+                        failures.append(
+                            {
+                                "label": action.label,
+                                "part": part,
+                                "grasp": gi,
+                                "status": "timeout",
+                                "primitive": "search",
+                                "message": "planning time limit reached",
+                            }
+                        )
+                        return None, failures
+                    self.clock.count("grasps_tried", 1)
+                    X_WO_start = poses[obj.name].copy()
+                    hand0 = np.asarray(world.hand_joints).copy()
+                    try:
+                        segs, X_final, _ = self.try_grasp(world, poses, q, action, blk, gi, goals)
+                    except _Fail as f:
+                        # Roll the world back to before this attempt.
+                        if col.attached_link(oid) >= 0:
+                            world.detach(oid)
+                        col.set_object_pose(oid, X_WO_start)
+                        world.set_hand_object_allowed(oid, False)
+                        world.set_hand_joints(hand0)
+                        failures.append(
+                            {
+                                "label": action.label,
+                                "part": part,
+                                "grasp": gi,
+                                "status": f.status,
+                                "primitive": f.primitive,
+                                "message": f.message,
+                                "rrt_checks": budget,
+                            }
+                        )
+                        if f.status == "timeout":
+                            return None, failures
+                        if f.budget:
+                            deferred.append((part, blk, gi))
+                        continue
+                    col.set_object_pose(oid, X_final)
+                    poses[obj.name] = X_final
+                    step = Step(
+                        str(action.label),
+                        action,
+                        part,
+                        obj.part_tags[part],
+                        gi,
+                        part not in exact,
+                        X_WO_start,
+                        X_final,
+                        segs,
+                        attempts,
+                        time.perf_counter() - t_action,
+                    )
+                    return step, failures
+                self.clock.count("grasps_deferred", len(deferred) if depth == 0 else 0)
+                todo = deferred
+                if not todo:
+                    break
         return None, failures
 
 
@@ -854,6 +941,8 @@ def plan_task(
     result = PlanResult(status="infeasible")
     start = np.asarray(scene.start, dtype=np.float64)
     world = None
+    done_after: dict[tuple[str, ...], Step] = {}
+    failed_after: dict[tuple[str, ...], list[dict[str, Any]]] = {}
     for k, seq in enumerate(tpg.linear_extensions()):
         if req.max_sequences is not None and k >= req.max_sequences:
             break
@@ -881,17 +970,38 @@ def plan_task(
         q = start
         steps: list[Step] = []
         failed = None
-        for label in seq:
-            step, fails = p.plan_action(world, poses, q, tpg.action(label))
-            result.failures += [dict(f, sequence=k + 1) for f in fails]
-            if step is None:
+        for i, label in enumerate(seq):
+            # The world after the same actions in the same order is the same world: an action
+            # planned (or failed) after this prefix in an earlier sequence is taken from there,
+            # not planned again (A1 of "A1 B1 C1" and of "A1 C1 B1").
+            key = tuple(seq[: i + 1])
+            if key in done_after:
+                step = done_after[key]
+                oid = col.object_id(step.action.object)
+                col.set_object_pose(oid, step.X_WO_goal)
+                poses[step.action.object] = step.X_WO_goal.copy()
+                world.set_hand_joints(step.segments[-1].hand)
+                p.progress(f"{label}: as planned after {' '.join(seq[:i]) or 'the start'} before")
+            elif key in failed_after:
+                fails = failed_after[key]
+                result.failures += [dict(f, sequence=k + 1) for f in fails]
                 failed = (label, _summarise(fails))
+                p.progress(f"{label}: failed after {' '.join(seq[:i]) or 'the start'} before")
                 break
-            p.progress(
-                f"{label}: planned with part {step.part} ({step.part_tag}) "
-                f"grasp {step.grasp_index} "
-                f"after {step.attempts} attempt(s)"
-            )
+            else:
+                step, fails = p.plan_action(world, poses, q, tpg.action(label))
+                result.failures += [dict(f, sequence=k + 1) for f in fails]
+                if step is None:
+                    if not any(f["status"] == "timeout" for f in fails):
+                        failed_after[key] = fails
+                    failed = (label, _summarise(fails))
+                    break
+                done_after[key] = step
+                p.progress(
+                    f"{label}: planned with part {step.part} ({step.part_tag}) "
+                    f"grasp {step.grasp_index} "
+                    f"after {step.attempts} attempt(s)"
+                )
             steps.append(step)
             q = step.segments[-1].path[-1]
         if failed is None:
@@ -906,7 +1016,14 @@ def plan_task(
         result.message = f"action {failed[0]} failed ({failed[1]}) in sequence {' '.join(seq)}"
         if result.status == "timeout":
             break
-    result.timings = dict(p.clock.phases, total=time.perf_counter() - p.clock.t0)
+    # "cpu": the process's CPU seconds (the planner is single-threaded: its time on one core,
+    # whatever else a shared machine runs); the phases and "total" are wall-clock seconds.
+    result.timings = dict(
+        p.clock.phases,
+        total=time.perf_counter() - p.clock.t0,
+        cpu=time.process_time() - p.clock.cpu0,
+    )
+    result.counters = dict(p.clock.counts)
     return result
 
 

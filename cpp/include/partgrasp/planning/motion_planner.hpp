@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "partgrasp/planning/wam.hpp"
 #include "partgrasp/planning/wam_world.hpp"
@@ -24,8 +25,19 @@ using JointPath = Eigen::Matrix<double, Eigen::Dynamic, kWamDof, Eigen::RowMajor
 struct MotionRequest {
   JointVector start = JointVector::Zero();
   JointVector goal = JointVector::Zero();
-  double time_limit = 1.0;       ///< seconds for RRTConnect
-  double simplify_time = 0.2;    ///< seconds for OMPL's PathSimplifier (0: no simplification)
+  /// Alternative goal configurations (e.g. several IK solutions of one hand pose). When not
+  /// empty, `goal` is ignored: RRTConnect grows its goal tree from every valid one of them and
+  /// the path ends at whichever it connects first (MotionResult::goal_index).
+  std::vector<JointVector> goals;
+  double time_limit = 1.0;       ///< seconds (wall clock) for RRTConnect: a safety cap
+  /// Work budget of RRTConnect in configuration checks (WamWorld::n_checks()); 0 = none. Unlike
+  /// the wall-clock limit it does not depend on the machine's load, so a seeded query gives the
+  /// same answer on a busy machine as on an idle one.
+  std::uint64_t max_checks = 0;
+  /// Seconds (wall clock) for OMPL's PathSimplifier (0: no simplification); a cap on top of
+  /// `simplify_rounds`.
+  double simplify_time = 0.2;
+  int simplify_rounds = 8;       ///< at most this many shortcut rounds (fewer once none helps)
   /// Sets the dense step: every motion OMPL checks (RRTConnect's extensions, the simplifier's
   /// shortcuts) and the returned path's re-check test the same states, no joint moving more than
   /// resolution / 4 between them.
@@ -42,6 +54,8 @@ struct MotionResult {
   double seconds_check = 0.0;
   int raw_waypoints = 0;          ///< before simplification
   bool dense_check_ok = false;    ///< the returned path passed WamWorld::first_invalid
+  int goal_index = -1;            ///< which of MotionRequest::goals the path ends at (0: `goal`)
+  std::uint64_t checks = 0;       ///< configuration checks spent (search, simplification, re-check)
   bool success() const { return status == PlanStatus::Success; }
 };
 

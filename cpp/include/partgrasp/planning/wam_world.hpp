@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -55,8 +56,11 @@ class WamWorld {
 
   /// Moves every link (and attached object) to configuration q.
   void set_configuration(const JointVector& q);
-  /// Within the joint limits and free of collision.
+  /// Within the joint limits and free of collision. Every call counts in n_checks().
   bool is_valid(const JointVector& q);
+  /// Configurations tested by is_valid() (and so by everything built on it) since construction:
+  /// the planner's deterministic work budget and its profile counter.
+  std::uint64_t n_checks() const { return checks_; }
   std::vector<collision::Contact> contacts(const JointVector& q);
   collision::DistanceResult clearance(const JointVector& q);
 
@@ -96,6 +100,7 @@ class WamWorld {
   std::vector<int> link_ids_;  // link0 .. link7
   int hand_link_ = -1;
   HandJoints hand_joints_ = open_hand();
+  std::uint64_t checks_ = 0;
 };
 
 }  // namespace partgrasp::planning
