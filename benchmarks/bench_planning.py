@@ -8,6 +8,11 @@ Runs, each with its own seed (stand-in grasp maps and planner):
 * ``no_leg_grasps``: the table's leg blocks removed: the failure the paper reports for the
   bounding-box baseline at 90 grasps per object (no grasp on a leg) and how fast it is reported;
 * micro: collision-free IK of one pregrasp, and RRTConnect around a wall;
+* ``runner_experiment1`` / ``runner_experiment1_obstacles``: the planning stage of
+  ``partgrasp run experiment1[_obstacles]`` exactly: the config's robot scene as perceived
+  (segmentation and recognition, not ground truth), the TPG learned from its two synthetic
+  demonstrations, part-based maps (cached in ``--cache``), the runner's PlanRequest; only the
+  planner is timed, ``--runs`` times (the planner is deterministic: the runs differ only in time);
 * ``table1``: the paper's Table I through the planner with REAL grasp maps
   (partgrasp.graspmap on the scene's objects, ground-truth parts): part-based (20 grasps per part)
   and the OpenRAVE-style baseline at 90 and 270 grasps per object, without and with the Fig. 6
@@ -36,6 +41,7 @@ import os
 import platform
 import statistics
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -161,6 +167,59 @@ def _table1(runs: int, seed: int, cache: str) -> list[dict]:
     return rows
 
 
+def _runner_runs(config: str, runs: int, cache: str) -> dict:
+    """The planning stage of ``partgrasp run CONFIG`` on its own (see the module docstring)."""
+    from partgrasp.experiments import builtin_config
+    from partgrasp.experiments import runner as R
+    from partgrasp.planner import scene_grasp_maps
+
+    cfg = builtin_config(config)
+    with tempfile.TemporaryDirectory() as tmp:
+        rep = R.ExperimentReport(cfg, tmp)
+        R._perceive(cfg, rep, lambda _m: None, False)
+        R._demonstrate(cfg, rep, lambda _m: None, False)
+    scene = R._robot_scene(cfg, rep)
+    source = GraspMapSource("part_based", per_part=cfg.grasps_per_part, seed=cfg.seed)
+    maps, info = scene_grasp_maps(scene, rep.tpg, source, cache_dir=cache)
+    # The FCL models of the meshes are built once per process (the runner builds them in its
+    # first plan too); a warm-up world keeps that one-off 0.2 s out of the medians.
+    t = time.process_time()
+    scene.build_world()
+    build_cpu = time.process_time() - t
+    out = []
+    for _ in range(runs):
+        req = PlanRequest(seed=cfg.seed, time_limit=cfg.time_limit * len(cfg.steps))
+        cpu0 = time.process_time()
+        row = plan_experiment(scene, rep.tpg, source, req, maps=maps)
+        cpu = time.process_time() - cpu0
+        r = row.result
+        out.append({
+            "status": r.status,
+            "sequence": list(r.sequence),
+            "sequences_tried": r.sequences_tried,
+            "dense_check_ok": r.dense_check_ok,
+            "failed_action": row.failed_action,
+            "reason": row.reason,
+            "cpu_s": cpu,
+            "timings": r.timings,
+            "counters": getattr(r, "counters", {}),
+            "steps": {s.label: [s.part_tag, s.grasp_index, s.attempts] for s in r.steps},
+        })
+    cpus = [o["cpu_s"] for o in out]
+    return {
+        "scenario": f"runner_{config}",
+        "runs": runs,
+        "grasps_on_parts_of_interest": {n: i["grasps_on_parts_of_interest"]
+                                        for n, i in info.items()},
+        "world_build_cpu_s": build_cpu,
+        "statuses": [o["status"] for o in out],
+        "median_cpu_s": statistics.median(cpus),
+        "max_cpu_s": max(cpus),
+        "median_wall_s": statistics.median(o["timings"]["total"] for o in out),
+        "all_runs": out,
+    }
+
+
 def _micro(seed: int) -> dict:
     pl = _core.planning
     world = pl.WamWorld()
@@ -226,6 +285,11 @@ def main(argv: list[str] | None = None) -> int:
             results.append(_plan_runs(s, max(1, args.runs // 2), args.seed, no_legs=True))
         elif s == "table1":
             results += _table1(args.runs, args.seed, args.cache)
+        elif s.startswith("runner_"):
+            results.append(_runner_runs(s[len("runner_"):], args.runs, args.cache))
+            r = results[-1]
+            print(f"{s}: {r['statuses']} median CPU {r['median_cpu_s']:.2f} s", file=sys.stderr,
+                  flush=True)
         elif s == "micro":
             results.append({"scenario": "micro", **_micro(args.seed)})
         else:

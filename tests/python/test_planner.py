@@ -395,11 +395,6 @@ def test_plan_experiment_reports_the_failing_action_and_why():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 6 not met: with the grasp maps of the C++ Algorithm 1 (surface-aimed trials) the "
-    "cup's handle block holds 2-3 grasps whose hand clears the floor and, with the handle "
-    "toward the chair (yaw -90), none is reachable, so B1 fails; with the earlier maps this "
-    "passed 3/3, and the experiment config (handle away from the WAM, yaw 0) succeeds"))
 def test_experiment1_with_real_part_based_grasp_maps(tmp_path):
     # Algorithm 1's maps (20 grasps per part at most) on the scene's objects; the table is
     # grasped by a leg and turned over, the cup by its handle onto it, the chair by its back.

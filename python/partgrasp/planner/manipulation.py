@@ -87,7 +87,11 @@ class PlanRequest:
     grasps_per_part: int | None = None
     lift: float = 0.08
     place_clearance: float = 0.003
-    yaws: tuple[float, ...] = (0.0, 90.0, 180.0, 270.0)
+    # Every 30 degrees: in experiment 1 with the Fig. 6 obstacles the cup's two handle grasps
+    # reach its place on the turned table only at some yaws between the right angles (the
+    # forearm must pass between the legs); the screens make a goal that no grasp can use cost
+    # microseconds, so trying twelve is cheap.
+    yaws: tuple[float, ...] = tuple(float(a) for a in range(0, 360, 30))
     ik_restarts: int = 24
     ik_solutions: int = 3
     max_sequences: int | None = None
@@ -507,8 +511,9 @@ class _Planner:
 
     def screen_pick(
         self, world: Any, X_grasp: np.ndarray, blk: GraspBlockArrays, gi: int, oid: int
-    ) -> float:
-        """Standoff of a collision-free pregrasp for grasp ``gi`` at its object's current pose.
+    ) -> list[float]:
+        """Standoffs (longest first) of collision-free pregrasps for grasp ``gi`` at its object's
+        current pose.
 
         The lone hand, closed at the grasp, may touch only its object; open at the pregrasp,
         nothing. A grasp map is computed on the object alone (§IV-B), so in the scene many grasps
@@ -528,10 +533,13 @@ class _Planner:
                     + self._hit_names(world, X_grasp, j_close, [oid]),
                 )
             s0 = float(blk.standoff[gi])
+            free = []
             for frac in (1.0, 0.66, 0.33):
                 s = max(s0 * frac, _MIN_STANDOFF)
-                if world.hand_free(X_grasp @ _tz(-s), j_pre, []):
-                    return s
+                if s not in free and world.hand_free(X_grasp @ _tz(-s), j_pre, []):
+                    free.append(s)
+            if free:
+                return free
             raise _Fail(
                 "no_ik",
                 "pregrasp",
@@ -599,13 +607,19 @@ class _Planner:
         j_pre, j_close = blk.joints_pre[gi], blk.joints[gi]
         # Cheap screens first: the lone hand at the grasp, pregrasp and place poses against the
         # scene, IK without collisions at the place poses; only then collision-aware IK and RRT.
-        standoff = self.screen_pick(world, X_grasp, blk, gi, oid)
-        X_pre = X_grasp @ _tz(-standoff)
+        standoffs = self.screen_pick(world, X_grasp, blk, gi, oid)
         reachable = self.screen_place(world, q, blk, gi, oid, goals)
         world.set_hand_joints(j_pre)
         # The pregrasp and the way to it keep the hand off the target; from the approach on the
-        # hand may touch it (the fingers close on it).
-        q_pres = self.ik(world, X_pre, q)
+        # hand may touch it (the fingers close on it). Where no arm posture reaches the map's
+        # pregrasp without touching the scene (the forearm on the floor beside a low handle),
+        # a shorter standoff on the same approach line may be reached: the closing simulation's
+        # approach was free of the object all along it.
+        q_pres = np.zeros((0, 7))
+        for standoff in standoffs:
+            q_pres = self.ik(world, X_grasp @ _tz(-standoff), q)
+            if len(q_pres):
+                break
         if not len(q_pres):
             raise _Fail("no_ik", "pregrasp", "no collision-free IK solution at the pregrasp")
         # Every IK solution of the pregrasp whose straight approach is free is a goal of one
