@@ -38,11 +38,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import pickle
 import platform
 import statistics
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 from partgrasp import _core
@@ -174,13 +176,24 @@ def _runner_runs(config: str, runs: int, cache: str) -> dict:
     from partgrasp.planner import scene_grasp_maps
 
     cfg = builtin_config(config)
-    with tempfile.TemporaryDirectory() as tmp:
-        rep = R.ExperimentReport(cfg, tmp)
-        R._perceive(cfg, rep, lambda _m: None, False)
-        R._demonstrate(cfg, rep, lambda _m: None, False)
-    scene = R._robot_scene(cfg, rep)
+    # The perceived scene and learned TPG are cached too (a pickle beside the grasp maps, this
+    # benchmark's own cache): perception and two demonstration replays cost more than planning.
+    os.makedirs(cache, exist_ok=True)
+    stash = os.path.join(cache, f"runner-{config}-scene.pickle")
+    if os.path.exists(stash):
+        with open(stash, "rb") as f:
+            scene, tpg = pickle.load(f)
+    else:
+        with tempfile.TemporaryDirectory() as tmp:
+            rep = R.ExperimentReport(cfg, Path(tmp))
+            R._perceive(cfg, rep, lambda _m: None, False)
+            R._demonstrate(cfg, rep, lambda _m: None, False)
+        scene, tpg = R._robot_scene(cfg, rep), rep.tpg
+        with open(stash + ".tmp", "wb") as f:
+            pickle.dump((scene, tpg), f)
+        os.replace(stash + ".tmp", stash)
     source = GraspMapSource("part_based", per_part=cfg.grasps_per_part, seed=cfg.seed)
-    maps, info = scene_grasp_maps(scene, rep.tpg, source, cache_dir=cache)
+    maps, info = scene_grasp_maps(scene, tpg, source, cache_dir=cache)
     # The FCL models of the meshes are built once per process (the runner builds them in its
     # first plan too); a warm-up world keeps that one-off 0.2 s out of the medians.
     t = time.process_time()
@@ -190,7 +203,7 @@ def _runner_runs(config: str, runs: int, cache: str) -> dict:
     for _ in range(runs):
         req = PlanRequest(seed=cfg.seed, time_limit=cfg.time_limit * len(cfg.steps))
         cpu0 = time.process_time()
-        row = plan_experiment(scene, rep.tpg, source, req, maps=maps)
+        row = plan_experiment(scene, tpg, source, req, maps=maps)
         cpu = time.process_time() - cpu0
         r = row.result
         out.append({

@@ -72,7 +72,9 @@ class PlanRequest:
     """
 
     time_limit: float = 60.0
-    rrt_time: float = 5.0
+    # A safety cap only: 40k checks take ~0.3 s on an idle core but several seconds of wall
+    # time on a machine running many jobs, where a tighter cap would make plans load-dependent.
+    rrt_time: float = 30.0
     # Iterative deepening over grasps: in experiment 1 every RRTConnect query that succeeded
     # needed under ~25k checks, and the ones that failed (a pregrasp posture in a pocket of the
     # free space the start cannot reach: 8 s did not find a path either) burned their whole
