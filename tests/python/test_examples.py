@@ -42,7 +42,8 @@ def test_example_runs(path, capsys, tmp_path):
         # Issue 8 asks for success with the demonstrated parts: experiment 1 has it; for the
         # others, until their grasp maps hold grasps the floor allows and the arm reaches, a
         # failure must at least name its action.
-        if path.stem == "experiment1" or result["plan_status"] == "success":
+        must = ("experiment1", "experiment1_obstacles")
+        if path.stem in must or result["plan_status"] == "success":
             assert result["plan_status"] == "success", result
             assert result["steps"] == steps
             assert result["dense_check_ok"]
