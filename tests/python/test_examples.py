@@ -39,7 +39,8 @@ def test_example_runs(path, capsys, tmp_path):
         edges, steps = EXPERIMENTS[path.stem]
         assert result["tpg_edges"] == edges
         assert (tmp_path / "report.md").is_file() and (tmp_path / "report.json").is_file()
-        # Issue 8 asks for success with the demonstrated parts: experiment 1 has it; for the
+        # Issue 8 asks for success with the demonstrated parts: experiment 1 has it, with and
+        # without the obstacles; for the
         # others, until their grasp maps hold grasps the floor allows and the arm reaches, a
         # failure must at least name its action.
         must = ("experiment1", "experiment1_obstacles")
