@@ -39,10 +39,10 @@ def test_example_runs(path, capsys, tmp_path):
         edges, steps = EXPERIMENTS[path.stem]
         assert result["tpg_edges"] == edges
         assert (tmp_path / "report.md").is_file() and (tmp_path / "report.json").is_file()
-        # Issue 8 asks for success with the demonstrated parts: experiments 1 and 2 have it; for
-        # the obstacles variant, until its grasp maps hold grasps the arm reaches there, a
-        # failure must at least name its action.
-        if path.stem in ("experiment1", "experiment2") or result["plan_status"] == "success":
+        # Issue 8 asks for success with the demonstrated parts: experiments 1 (with and without
+        # the obstacles) and 2 have it.
+        must = ("experiment1", "experiment1_obstacles", "experiment2")
+        if path.stem in must or result["plan_status"] == "success":
             assert result["plan_status"] == "success", result
             assert result["steps"] == steps
             assert result["dense_check_ok"]

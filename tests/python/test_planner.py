@@ -295,9 +295,16 @@ def test_same_seed_same_plan_and_time_limit_gives_timeout():
     for sa, sb in zip(a.steps, b.steps, strict=True):
         for ga, gb in zip(sa.segments, sb.segments, strict=True):
             np.testing.assert_array_equal(ga.path, gb.path)
+    # The RRT budgets are configuration checks, not seconds: the same work on any machine.
+    assert a.counters == b.counters
+    assert a.counters["rrt_queries"] >= 3 and a.counters["rrt_checks"] > 0
+    assert 0 < a.timings["cpu"]
     short = plan_task(scene, tpg, maps, PlanRequest(time_limit=0.01))
     assert short.status == "timeout"
     assert any(f["status"] == "timeout" for f in short.failures)
+    for bad in ({"rrt_checks": 0}, {"rrt_checks_retry": -1}, {"rrt_checks": 1.5}):
+        with pytest.raises(InvalidInputError, match=next(iter(bad))):
+            PlanRequest(**bad)
 
 
 def _lift(dz: float) -> np.ndarray:
@@ -388,11 +395,6 @@ def test_plan_experiment_reports_the_failing_action_and_why():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 6 not met: with the grasp maps of the C++ Algorithm 1 (surface-aimed trials) the "
-    "cup's handle block holds 2-3 grasps whose hand clears the floor and, with the handle "
-    "toward the chair (yaw -90), none is reachable, so B1 fails; with the earlier maps this "
-    "passed 3/3, and the experiment config (handle away from the WAM, yaw 0) succeeds"))
 def test_experiment1_with_real_part_based_grasp_maps(tmp_path):
     # Algorithm 1's maps (20 grasps per part at most) on the scene's objects; the table is
     # grasped by a leg and turned over, the cup by its handle onto it, the chair by its back.
