@@ -49,7 +49,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
@@ -72,6 +72,7 @@ __all__ = [
     "GraspMap",
     "GraspMapMismatchError",
     "PartBasedOptions",
+    "Support",
     "add_cli",
     "box_approach_rays",
     "compute_baseline_grasp_map",
@@ -79,6 +80,7 @@ __all__ = [
     "pregrasp_pose",
     "render_grasp_map",
     "resolve_parts",
+    "support_margins",
 ]
 
 #: OpenRAVE's BarrettHand preshapes for its grasp generator, (θ1, θ2, θ3, spread) in its order,
@@ -96,6 +98,98 @@ _SHAPES = {"X_OH": (4, 4), "joints_pre": (4,), "joints": (4,), "distal": (3,)}
 
 class GraspMapMismatchError(InvalidInputError):
     """A grasp map file was computed for another object (its content hash differs)."""
+
+
+@dataclass(frozen=True)
+class Support:
+    """A half-space the hand must stay in, in the object frame: ``normal · x <= offset`` for
+    every point x of the hand (its seven boxes and, by default, the WAM wrist behind it).
+
+    Attributes
+    ----------
+    normal : (3,) float
+        Unit normal pointing into the support.
+    offset : float
+    approach : bool
+        The object is picked here: the open hand at the pregrasp and along its approach must
+        clear the support too. Otherwise (a place pose) only the closed hand is tested.
+    """
+
+    normal: tuple[float, float, float]
+    offset: float
+    approach: bool = True
+
+    def __post_init__(self) -> None:
+        n = np.asarray(self.normal, dtype=np.float64)
+        if n.shape != (3,) or not np.all(np.isfinite(n)) or not math.isfinite(self.offset):
+            raise InvalidInputError(
+                f"a support needs a finite normal (3,) and offset, got {self.normal!r}, "
+                f"{self.offset!r}")
+        if abs(float(np.linalg.norm(n)) - 1.0) > 1e-6:
+            raise InvalidInputError(
+                f"a support's normal must be a unit vector, its norm is {np.linalg.norm(n):.6g}")
+        object.__setattr__(self, "normal", tuple(float(v) for v in n))
+        object.__setattr__(self, "offset", float(self.offset))
+        object.__setattr__(self, "approach", bool(self.approach))
+
+    @staticmethod
+    def floor(X_WO: ArrayLike, margin: float = 0.001, approach: bool = True) -> Support:
+        """The floor z_W = 0 under an object at pose ``X_WO`` (4, 4), as seen from the object:
+        the hand must keep ``margin`` metres above it."""
+        X = np.asarray(X_WO, dtype=np.float64)
+        if X.shape != (4, 4) or not np.all(np.isfinite(X)):
+            raise InvalidInputError(f"X_WO must be a finite (4, 4) pose, got shape {X.shape}")
+        # z_W = r3 · x + t_z >= margin  <=>  -r3 · x <= t_z - margin.
+        r3 = X[2, :3] / np.linalg.norm(X[2, :3])
+        return Support(tuple(-r3), float(X[2, 3]) - margin, approach)
+
+    def _core(self) -> Any:
+        return _core.graspmap.SupportPlane(np.asarray(self.normal), self.offset, self.approach)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"normal": list(self.normal), "offset": self.offset, "approach": self.approach}
+
+
+def _supports(supports: Iterable[Support] | None) -> tuple[Support, ...]:
+    out = tuple(supports or ())
+    for i, s in enumerate(out):
+        if not isinstance(s, Support):
+            raise InvalidInputError(f"supports[{i}] must be a partgrasp.graspmap.Support, "
+                                    f"got {type(s).__name__}")
+    return out
+
+
+def support_margins(X_OH: ArrayLike, joints: ArrayLike, distal: ArrayLike | None,
+                    supports: Iterable[Support], *, approach_only: bool = False,
+                    wrist: bool = True) -> np.ndarray:
+    """Smallest margin ``offset - normal · x`` of the hand at each pose over the supports.
+
+    Parameters
+    ----------
+    X_OH : (n, 4, 4) float
+        Hand poses in the object frame.
+    joints : (n, 4) float
+        Hand joints at each pose.
+    distal : (n, 3) float, optional
+        Distal angles (default: the coupled ones of `joints`).
+    supports : iterable of Support
+    approach_only : bool
+        Only the supports where the object is picked (the open hand's test).
+    wrist : bool
+        Include the WAM wrist behind the hand.
+
+    Returns
+    -------
+    (n,) float
+        Negative where the hand crosses a support; +inf where none applies.
+    """
+    X = np.ascontiguousarray(X_OH, dtype=np.float64).reshape(-1, 4, 4)
+    q = np.ascontiguousarray(joints, dtype=np.float64).reshape(-1, 4)
+    d = (q[:, 1:] * _core.hand.DISTAL_RATIO + _core.hand.DISTAL_OFFSET if distal is None
+         else np.ascontiguousarray(distal, dtype=np.float64).reshape(-1, 3))
+    return np.asarray(_core.graspmap.support_margins(
+        X, q, np.ascontiguousarray(d), [s._core() for s in _supports(supports)],
+        approach_only, wrist))
 
 
 @runtime_checkable
@@ -517,6 +611,13 @@ class PartBasedOptions:
     ``end_approach_probability``). ``tilt_deg`` and ``roll_deg`` are normal deviations of the
     approach and the wrist roll. ``n_samples`` is the size of the eq. (1)-(2) surface sample;
     ``open_length`` the free ray length a surface target needs along its normal.
+
+    With supports (:func:`compute_grasp_map`'s ``supports``): ``support_tilt_deg`` is the
+    largest turn of an approach away from the support the object is picked from (uniform),
+    ``support_wrist`` tests the WAM wrist behind the hand against the supports too,
+    ``support_predict`` drops a draw before simulating it when its open hand at the predicted
+    grasp pose crosses a support, and ``max_draws_per_part`` bounds all draws (0: 20 times the
+    trial budget), simulated or dropped.
     """
 
     per_part: int = 20
@@ -539,11 +640,20 @@ class PartBasedOptions:
     cone_edges: int = 8
     n_samples: int = 10000
     open_length: float = 0.1
+    support_tilt_deg: float = 30.0
+    support_wrist: bool = True
+    support_predict: bool = True
+    max_draws_per_part: int = 0
 
-    def _sampler(self, has_samples: bool) -> Any:
+    def _sampler(self, has_samples: bool, supports: tuple[Support, ...] = ()) -> Any:
         o = _core.graspmap.SamplerOptions()
         o.per_part = self.per_part
         o.max_trials = self.max_trials_per_part
+        o.supports = [s._core() for s in supports]
+        o.support_tilt_deg = float(self.support_tilt_deg)
+        o.support_wrist = bool(self.support_wrist)
+        o.support_predict = bool(self.support_predict)
+        o.max_draws = int(self.max_draws_per_part)
         # A part too small to hold a surface sample is sampled along its axis only.
         o.surface_probability = self.surface_probability if has_samples else 0.0
         for name in ("local_radius", "axis_fraction", "tilt_deg", "roll_deg", "max_spread",
@@ -580,8 +690,11 @@ def _part_seed(seed: int, part: int) -> int:
 def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | str], *,
                       part_tags: Sequence[str] | None = None,
                       options: PartBasedOptions = PartBasedOptions(), seed: int = 0,
+                      supports: Iterable[Support] | None = None,
+                      part_supports: Mapping[int, Iterable[Support]] | None = None,
                       progress: bool = False) -> GraspMap:
-    """Algorithm 1: per part of interest, sample until `per_part` force-closure grasps touch it.
+    """Algorithm 1: per part of interest, sample until `per_part` force-closure grasps touch it
+    (and keep the hand off the `supports`).
 
     The trial loop of each part runs in the C++ core in one call (``_core.graspmap.
     sample_part_grasps``, GIL released): sampling, approach and closing, the eq. (1)-(2) vote
@@ -601,13 +714,22 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     options : PartBasedOptions
     seed : int
         Seed of every random choice (the same seed gives the same map).
+    supports : iterable of Support, optional
+        Half-spaces the hand must stay in (the floor where the object stands, and where an
+        action puts it down): trials are drawn to clear them and every kept grasp does (the
+        open hand at the pregrasp and the grasp pose for an ``approach`` support, the closed
+        hand for all); see ``cpp/include/partgrasp/graspmap/algorithm1.hpp``.
+    part_supports : mapping of int to iterable of Support, optional
+        More supports for some parts only (e.g. the floor an object is turned onto, for the
+        parts an action that turns it grasps).
     progress : bool
         Show a progress bar on stderr (advanced part by part).
 
     Returns
     -------
     GraspMap
-        Blocks for the parts of interest; ``stats`` per part: trials and where they ended
+        Blocks for the parts of interest; ``stats`` per part: draws (with those dropped by the
+        support pre-check), trials and where they ended (a support crossed,
         (start in collision, no contact, closed on another part, rejected by rank, by a 3-D
         projection or by the 6-D hull, force closure on the part), kept grasps, seconds (wall
         and CPU).
@@ -622,8 +744,12 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     mesh.check()
     labels, tags = _labels(mesh, face_parts, part_tags)
     ids = resolve_parts(parts, tags, labels)
+    sup = _supports(supports)
+    extra = {int(k): _supports(v) for k, v in (part_supports or {}).items()}
     if options.per_part < 1 or options.max_trials_per_part < 1 or options.n_samples < 1:
         raise InvalidInputError("per_part, max_trials_per_part and n_samples must be positive")
+    if options.max_draws_per_part < 0:
+        raise InvalidInputError("max_draws_per_part must be >= 0 (0: 20 times the trial budget)")
     t0, c0 = time.perf_counter(), time.process_time()
     closing = ClosingOptions()
     # The sampler votes first and evaluates only grasps on the intended part: the closing must
@@ -647,13 +773,14 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
                                sample_normals[sample_labels == pid], options.open_length)
         kept, st = _core.graspmap.sample_part_grasps(
             sim._sim, voter, pid, np.ascontiguousarray(pv), sp, sn,
-            options._sampler(len(sp) > 0), _part_seed(seed, pid))
+            options._sampler(len(sp) > 0, sup + extra.get(pid, ())), _part_seed(seed, pid))
         got = _Collected()
         for k in kept:
             got.add(k.result, k.roll, k.offset, pid, k.share)
         blocks[pid] = got.block(pid, tags[pid])
         d = st.to_dict()
         d.update({"tag": tags[pid], "kept": len(got),
+                  "supports": [x.to_dict() for x in sup + extra.get(pid, ())],
                   # Force closure counted on the intended part only: off-part grasps are never
                   # evaluated (the vote comes first, the 6-D hull is the expensive step).
                   "force_closure_on_part": d["force_closure"],
@@ -668,7 +795,8 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     stats = {"seconds": total, "cpu_seconds": time.process_time() - c0, "setup_seconds": setup,
              "trials": trials_all, "force_closure_on_part": fc_all,
              "kept": sum(len(b) for b in blocks.values()), "per_part": per_part_stats,
-             "seed": seed, "per_part_target": options.per_part}
+             "seed": seed, "per_part_target": options.per_part,
+             "draws": sum(s["draws"] for s in per_part_stats.values())}
     return GraspMap(mesh.content_hash(), tags, blocks, "part_based", stats)
 
 
@@ -691,6 +819,7 @@ class BaselineOptions:
     shuffle: bool = False
     friction: float = 0.4
     cone_edges: int = 8
+    support_wrist: bool = True
 
 
 def box_approach_rays(mesh: Mesh, grid: float = 0.02,
@@ -727,19 +856,37 @@ def box_approach_rays(mesh: Mesh, grid: float = 0.02,
 def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, *,
                                part_tags: Sequence[str] | None = None,
                                options: BaselineOptions = BaselineOptions(), seed: int = 0,
+                               supports: Iterable[Support] | None = None,
+                               part_supports: Mapping[int, Iterable[Support]] | None = None,
                                progress: bool = False) -> GraspMap:
     """OpenRAVE's standard generator on the same simulator, up to `max_grasps` per object.
 
     Grasps are grouped by the part their contacts vote for (eq. 1–2), so the share of grasps
     on each part can be compared with the part-based map. ``stats`` adds the rays, trials and
     time to the cap.
+
+    With `supports` the generator works in the object's environment, as OpenRAVE's does with
+    the floor present (its grasper moves the hand in the whole scene and drops a grasp whose
+    hand collides with anything): a ray/roll/preshape/standoff combination whose open hand at
+    the start pose crosses an approach support is not tried (the rays from under the object
+    never are), and a closed grasp whose hand (closed, or open at the grasp pose on its
+    approach) crosses a support is dropped before its quality is evaluated, exactly the tests
+    of the part-based sampler. `part_supports` adds supports for the grasps whose contacts
+    vote for a given part (tested after the vote, before the quality). The cap then counts only
+    grasps that clear the supports. Unlike the part-based sampler the generator's rays, rolls
+    and preshapes are fixed (OpenRAVE's), so nothing is biased toward the supports.
     """
     mesh.check()
     labels, tags = _labels(mesh, face_parts, part_tags)
+    sup = _supports(supports)
+    extra = {int(k): _supports(v) for k, v in (part_supports or {}).items()}
     if options.max_grasps < 1:
         raise InvalidInputError("max_grasps must be positive")
-    t0 = time.perf_counter()
-    sim = GraspSimulator(mesh, friction=options.friction, cone_edges=options.cone_edges)
+    t0, c0 = time.perf_counter(), time.process_time()
+    closing = ClosingOptions()
+    # The support test comes before the quality (the 6-D hull is most of a trial's cost).
+    closing.evaluate_quality = False
+    sim = GraspSimulator(mesh, closing, friction=options.friction, cone_edges=options.cone_edges)
     sampler = PartSampler(mesh, labels, seed=seed)
     origins, dirs = box_approach_rays(mesh, options.grid, options.padding)
     diag = float(np.linalg.norm(mesh.vertices.max(axis=0) - mesh.vertices.min(axis=0)))
@@ -752,41 +899,79 @@ def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, 
     pre = np.asarray(options.preshapes, dtype=np.float64).reshape(-1, 4)
     combos = [(r, k, s) for r in options.rolls for k in range(len(pre)) for s in options.standoffs]
     reach = np.array([_hand_reach(q) for q in pre])
+    roll = np.array([c[0] for c in combos])
+    kidx = np.array([c[1] for c in combos])
+    stand = np.array([c[2] for c in combos])
     bar = _progress_bar(options.max_grasps, "baseline", progress)
     got: dict[int, _Collected] = {}
-    kept = trials = fc = 0
+    kept = trials = fc = dropped = rejected_support = 0
+    wrist = options.support_wrist
     for ri in order:
         if kept >= options.max_grasps:
             break
         n = normals[ri]
-        roll = np.array([c[0] for c in combos])
-        kidx = np.array([c[1] for c in combos])
-        stand = np.array([c[2] for c in combos])
         # Roll 0 puts x_H along the world axis least aligned with the approach, made
         # perpendicular: a fixed, reproducible reference like OpenRAVE's.
         ref = np.eye(3)[int(np.argmin(np.abs(n)))]
         X = np.tile(np.eye(4), (len(combos), 1, 1))
         X[:, :3, :3] = _frames(np.tile(-n, (len(combos), 1)), np.tile(ref, (len(combos), 1)), roll)
         X[:, :3, 3] = points[ri] + (reach[kidx] + options.clearance)[:, None] * n
-        results = sim.simulate_batch(X, pre[kidx], stand)
-        for i, r in enumerate(results):
+        idx = np.arange(len(combos))
+        if sup:
+            # The start pose is the pregrasp: its open hand must clear where the object stands.
+            free = support_margins(X, pre[kidx], None, sup, approach_only=True, wrist=wrist) >= 0
+            dropped += int((~free).sum())
+            idx = idx[free]
+            if not idx.size:
+                continue
+        results = sim.simulate_batch(X[idx], pre[kidx[idx]], stand[idx])
+        clear = np.ones(len(results), dtype=bool)
+        if sup:
+            closed = [j for j, r in enumerate(results) if r.status == ClosingStatus.closed]
+            if closed:
+                Xc = np.array([results[j].X_OH for j in closed])
+                qc = np.array([results[j].joints for j in closed])
+                dc = np.array([results[j].distal for j in closed])
+                ok = (support_margins(Xc, qc, dc, sup, wrist=wrist) >= 0) & (
+                    support_margins(Xc, pre[kidx[idx[closed]]], None, sup, approach_only=True,
+                                    wrist=wrist) >= 0)
+                clear[np.asarray(closed)[~ok]] = False
+        for j, r in enumerate(results):
             if kept >= options.max_grasps:
                 break
             trials += 1
-            if r.status != ClosingStatus.closed or not r.quality.force_closure:
+            if r.status != ClosingStatus.closed:
+                continue
+            if not clear[j]:
+                rejected_support += 1
+                continue
+            vote = sampler.vote(r.contact_points)
+            more = extra.get(int(vote.part), ())
+            if more and (float(support_margins(r.X_OH, r.joints, r.distal, more,
+                                               wrist=wrist)[0]) < 0
+                         or float(support_margins(r.X_OH, r.joints_pre, None, more,
+                                                  approach_only=True, wrist=wrist)[0]) < 0):
+                rejected_support += 1
+                continue
+            quality = sim.evaluate(r.contact_points, r.contact_normals)
+            if not quality.force_closure:
                 continue
             fc += 1
-            vote = sampler.vote(r.contact_points)
+            i = idx[j]
             got.setdefault(vote.part, _Collected()).add(r, roll[i], stand[i], vote.part,
-                                                        vote.share)
+                                                        vote.share, quality)
             kept += 1
             bar(kept)
     bar(options.max_grasps)
     blocks = {pid: c.block(pid, tags[pid] if pid < len(tags) else "") for pid, c in got.items()}
-    stats = {"seconds": time.perf_counter() - t0, "rays": int(hit.sum()),
-             "rays_cast": int(len(hit)), "trials": trials, "force_closure": fc, "kept": kept,
-             "max_grasps": options.max_grasps, "reached_cap": kept >= options.max_grasps,
-             "kept_per_part": {str(pid): len(c) for pid, c in got.items()}}
+    stats = {"seconds": time.perf_counter() - t0, "cpu_seconds": time.process_time() - c0,
+             "rays": int(hit.sum()), "rays_cast": int(len(hit)), "trials": trials,
+             "force_closure": fc, "kept": kept, "max_grasps": options.max_grasps,
+             "reached_cap": kept >= options.max_grasps,
+             "kept_per_part": {str(pid): len(c) for pid, c in got.items()},
+             "supports": [s.to_dict() for s in sup],
+             "part_supports": {str(k): [x.to_dict() for x in v] for k, v in extra.items()},
+             "rejected_support_draw": dropped, "rejected_support": rejected_support}
     return GraspMap(mesh.content_hash(), tags, blocks, "baseline", stats)
 
 

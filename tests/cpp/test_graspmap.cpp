@@ -158,3 +158,72 @@ TEST(Algorithm1, RejectsBadOptions) {
                InvalidInputError);
   EXPECT_THROW(sample_part_grasps(sim, voter, 0, {V.topRows(2), P, N}, o, 1), InvalidInputError);
 }
+
+TEST(Algorithm1, SupportAwareGraspsOnABarStandingOnTheFloor) {
+  // A 15 mm bar 0.2 m tall standing on the floor z = 0: the hand (and the WAM wrist behind it)
+  // must keep 1 mm above the floor, open at the pregrasp and the grasp pose, and closed.
+  Vertices V, P, N;
+  Faces F;
+  bar(0.015, 0.0, 0.2, 32, 20, V, F);
+  side_samples(0.015, 0.0, 0.2, 2000, P, N);
+  hand::GraspSimulator sim(V, F);
+  const PartVoter voter(P, IndexVector::Zero(P.rows()));
+  PartSurface s{V, P, N};
+  SamplerOptions o;
+  o.per_part = 5;
+  o.max_trials = 600;
+  o.supports = {{-Eigen::Vector3d::UnitZ(), -0.001, true}};
+  const PartGraspResult a = sample_part_grasps(sim, voter, 0, s, o, 5);
+  ASSERT_EQ(a.kept.size(), 5u);
+  const PartGraspStats& st = a.stats;
+  EXPECT_EQ(st.draws, st.trials + st.rejected_support_draw);
+  EXPECT_GT(st.rejected_support_draw, 0);  // low targets: no roll keeps the palm off the floor
+  EXPECT_EQ(st.trials, st.start_in_collision + st.no_contact + st.rejected_support +
+                           st.closed_off_part + st.rejected_rank + st.rejected_projection +
+                           st.rejected_hull + st.force_closure);
+  for (const KeptGrasp& k : a.kept) {
+    const auto& r = k.result;
+    EXPECT_TRUE(r.quality.force_closure);
+    EXPECT_GE(support_margin(r.X_OH, r.joints, r.distal, o.supports, false, true), 0.0);
+    const hand::DistalAngles d = hand::coupled_distal(r.joints_pre);
+    EXPECT_GE(support_margin(r.X_OH, r.joints_pre, d, o.supports, true, true), 0.0);
+    Eigen::Isometry3d pre = r.X_OH;
+    pre.translation() -= r.standoff * r.X_OH.linear().col(2);
+    EXPECT_GE(support_margin(pre, r.joints_pre, d, o.supports, true, true), 0.0);
+    // The wrist sphere alone puts the hand axis >= 51 mm up for a level approach.
+    EXPECT_GT((r.X_OH.translation() - WRIST_OFFSET * r.X_OH.linear().col(2)).z(),
+              WRIST_SPHERE_RADIUS);
+  }
+  const PartGraspResult b = sample_part_grasps(sim, voter, 0, s, o, 5);
+  ASSERT_EQ(b.kept.size(), a.kept.size());
+  for (size_t i = 0; i < a.kept.size(); ++i) {
+    EXPECT_TRUE(a.kept[i].result.X_OH.matrix() == b.kept[i].result.X_OH.matrix());
+  }
+  // A support nothing can clear (the floor 1 m above the bar's top) spends the draw budget
+  // without a single simulation.
+  o.supports = {{-Eigen::Vector3d::UnitZ(), -1.2, true}};
+  o.max_draws = 200;
+  const PartGraspResult c = sample_part_grasps(sim, voter, 0, s, o, 5);
+  EXPECT_TRUE(c.kept.empty());
+  EXPECT_EQ(c.stats.draws, 200);
+  EXPECT_EQ(c.stats.trials, 0);
+  o.supports = {{Eigen::Vector3d(0, 0, 0.5), 0.0, true}};
+  EXPECT_THROW(sample_part_grasps(sim, voter, 0, s, o, 5), InvalidInputError);
+}
+
+TEST(Algorithm1, SupportMarginOfTheHand) {
+  // The open hand pointing up at the origin: the lowest point is the wrist sphere's bottom,
+  // WRIST_OFFSET + radius below the mounting face.
+  const std::vector<SupportPlane> floor = {{-Eigen::Vector3d::UnitZ(), 0.0, true}};
+  const hand::Joints q = hand::Joints::Zero();
+  const double m = support_margin(Eigen::Isometry3d::Identity(), q, hand::coupled_distal(q),
+                                  floor, false, true);
+  EXPECT_NEAR(m, -(WRIST_OFFSET + WRIST_SPHERE_RADIUS), 1e-12);
+  // Without the wrist, the palm box's bottom face (the mounting face, z = 0) is lowest.
+  EXPECT_NEAR(support_margin(Eigen::Isometry3d::Identity(), q, hand::coupled_distal(q), floor,
+                             false, false), 0.0, 1e-12);
+  // A place-only support is not an open-hand test.
+  const std::vector<SupportPlane> place = {{-Eigen::Vector3d::UnitZ(), 0.0, false}};
+  EXPECT_TRUE(std::isinf(support_margin(Eigen::Isometry3d::Identity(), q, hand::coupled_distal(q),
+                                        place, true, true)));
+}

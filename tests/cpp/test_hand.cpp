@@ -269,3 +269,42 @@ TEST(BarrettClosing, OwnTreeAnswersLikeBulletCandidates) {
   EXPECT_GT(hits, 30);
   EXPECT_LT(hits, 270);
 }
+
+TEST(BarrettClosing, FingersStopAtAWallWithoutContact) {
+  Vertices V;
+  Faces F;
+  box({5.0, 5.0, 5.0}, {5.1, 5.1, 5.1}, V, F);  // far away: only the wall is in reach
+  GraspSimulator sim(V, F);
+  auto top_of = [](const Joints& q, const DistalAngles& d) {
+    double top = -1.0;
+    for (const auto& b : collision_boxes(q, d)) {
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d s((c & 1) ? 1 : -1, (c & 2) ? 1 : -1, (c & 4) ? 1 : -1);
+        top = std::max(top, (b.X_HB * s.cwiseProduct(b.half_extents)).z());
+      }
+    }
+    return top;
+  };
+  // A ceiling 1 cm above the open hand's highest point: n = +z, the hand must keep z <= offset.
+  const double ceiling = top_of(Joints::Zero(), coupled_distal(Joints::Zero())) + 0.01;
+  const std::vector<HalfSpace> walls = {{Eigen::Vector3d::UnitZ(), ceiling}};
+  const ClosingResult r = sim.close(Eigen::Isometry3d::Identity(), Joints::Zero(), walls);
+  EXPECT_EQ(r.status, ClosingStatus::NoContact);
+  EXPECT_TRUE(r.contacts.empty());
+  // Each finger rose until a link met the ceiling, far short of its limit.
+  for (int k = 0; k < 3; ++k) EXPECT_LT(r.joints[1 + k], 60.0 * kDeg);
+  // The closed hand ends at the ceiling, past it by no more than the bisection tolerance.
+  const double top = top_of(r.joints, r.distal);
+  EXPECT_LT(top, ceiling + 0.0005);
+  EXPECT_GT(top, ceiling - 0.002);
+  // Without the wall the same closing reaches every limit; walls do not outlive their call.
+  const ClosingResult free = sim.close(Eigen::Isometry3d::Identity(), Joints::Zero());
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(free.joints[1 + k], PROXIMAL_MAX, 1e-12);
+  // The approach stops at a wall in front of the hand like at an object.
+  const std::vector<HalfSpace> front = {{Eigen::Vector3d::UnitZ(), 0.3}};
+  const ClosingResult a = sim.simulate(Eigen::Isometry3d::Identity(), Joints::Zero(), 0.0, 0.4, front);
+  EXPECT_NEAR(a.standoff, 0.3 - top_of(Joints::Zero(), coupled_distal(Joints::Zero())), 0.0005);
+  EXPECT_EQ(a.status, ClosingStatus::NoContact);
+  const std::vector<HalfSpace> bad = {{Eigen::Vector3d(0, 0, 2), 0.3}};
+  EXPECT_THROW(sim.close(Eigen::Isometry3d::Identity(), Joints::Zero(), bad), InvalidInputError);
+}

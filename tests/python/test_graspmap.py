@@ -201,3 +201,111 @@ def test_twenty_grasps_on_segmented_and_recognised_parts(name, part):
     assert ids, f"{name}: no part recognised as {part!r}: {tags}"
     gmap = compute_grasp_map(mesh, seg.face_labels, [part], part_tags=tags, seed=0)
     _check_full_blocks(gmap, ids)
+
+
+# ---- supports: maps made where the object stands ---------------------------------------------
+
+
+def _floor_check(block, X_WO, margin=0.001):
+    """Independent numpy check: every box corner of the closed hand, and of the open hand at the
+    grasp pose and at the pregrasp, is at least `margin` above the floor z_W = 0."""
+    from partgrasp.hand import collision_boxes
+
+    ok = []
+    for i in range(len(block)):
+        X = X_WO @ block.X_OH[i]
+        P = X.copy()
+        P[:3, 3] -= block.standoff[i] * X[:3, 2]
+        low = []
+        for q, d, poses in ((block.joints[i], block.distal[i], (X,)),
+                            (block.joints_pre[i], None, (X, P))):
+            C = np.concatenate([b.corners() for b in collision_boxes(q, d)])
+            low += [float((C @ Y[:3, :3].T + Y[:3, 3])[:, 2].min()) for Y in poses]
+        ok.append(min(low) >= margin - 1e-9)
+    return np.array(ok)
+
+
+def test_support_validation():
+    from partgrasp.graspmap import Support
+
+    with pytest.raises(InvalidInputError, match="unit vector"):
+        Support((0.0, 0.0, 2.0), 0.0)
+    with pytest.raises(InvalidInputError, match="finite"):
+        Support((0.0, 0.0, 1.0), np.nan)
+    X = np.eye(4)
+    X[:3, :3] = [[1, 0, 0], [0, -1, 0], [0, 0, -1]]  # upside down, 0.3 m up
+    X[2, 3] = 0.3
+    s = Support.floor(X, margin=0.001, approach=False)
+    # In the object frame the floor is z_O = 0.3: the hand must keep z_O <= 0.299.
+    assert s.normal == pytest.approx((0.0, 0.0, 1.0)) and s.offset == pytest.approx(0.299)
+    assert not s.approach
+
+
+def test_support_aware_map_on_the_cup_handle():
+    # Experiment 1's robot cup (seed 3: 70 mm tall, handle 14-64 mm above the floor) standing
+    # on the floor: a full handle block whose every grasp keeps the hand and the wrist off it.
+    from partgrasp.graspmap import Support, support_margins
+
+    obj = make_object("cup", seed=3)
+    mesh = obj.to_mesh()
+    X_WO = np.eye(4)
+    X_WO[:3, 3] = [0.5, 0.0, 0.0]
+    floor = [Support.floor(X_WO)]
+    gmap = compute_grasp_map(mesh, obj.face_parts, ["handle"], part_tags=obj.part_tags,
+                             supports=floor, seed=0)
+    b = gmap.block("handle")
+    assert len(b) == 20
+    assert np.all(b.epsilon > 0) and np.all(b.touched == 1)
+    assert _floor_check(b, X_WO).all()
+    assert np.all(support_margins(b.X_OH, b.joints, b.distal, floor) >= 0)  # with the wrist
+    st = gmap.stats["per_part"]["1"]
+    assert st["draws"] == st["trials"] + st["rejected_support_draw"]
+    assert st["rejected_support_draw"] > 0  # e.g. approaches from under the handle
+    # The same map without the floor puts hands through it.
+    alone = compute_grasp_map(mesh, obj.face_parts, ["handle"], part_tags=obj.part_tags, seed=0)
+    assert not _floor_check(alone.block("handle"), X_WO).all()
+    again = compute_grasp_map(mesh, obj.face_parts, ["handle"], part_tags=obj.part_tags,
+                              supports=floor, seed=0)
+    assert np.array_equal(again.block("handle").X_OH, b.X_OH)
+
+
+def test_baseline_with_the_floor():
+    from partgrasp.graspmap import Support
+
+    obj = make_object("cup", seed=3)
+    mesh = obj.to_mesh()
+    floor = [Support.floor(np.eye(4))]
+    gmap = compute_baseline_grasp_map(mesh, obj.face_parts, part_tags=obj.part_tags,
+                                      options=BaselineOptions(max_grasps=10), supports=floor)
+    assert len(gmap) == 10 and gmap.stats["reached_cap"]
+    assert gmap.stats["rejected_support_draw"] > 0  # rays from under the cup are not tried
+    assert _floor_check(gmap.all_grasps(), np.eye(4)).all()
+
+
+@pytest.mark.slow
+def test_scene_grasp_maps_clear_the_floor(tmp_path):
+    # The planner's experiment 1: every grasp of the maps passes the Python floor test where
+    # its object stands, and the table's (A1 turns it over) also upside down.
+    from partgrasp.planner import GraspMapSource, experiment1, scene_grasp_maps
+    from partgrasp.planner.experiment_plan import _above_floor, _cache_path, _supports, \
+        _turned_pose
+
+    scene, tpg = experiment1()
+    maps, info = scene_grasp_maps(scene, tpg, GraspMapSource(), cache_dir=tmp_path)
+    for name, gmap in maps.items():
+        obj = scene.object(name)
+        poses = [obj.X_WO] + ([_turned_pose(obj)] if name == "table" else [])
+        assert info[name]["turned_parts"] == (sorted(gmap.blocks) if name == "table" else [])
+        for pid, blk in gmap.blocks.items():
+            assert len(blk) >= 19, (name, pid, len(blk))
+            assert _above_floor(blk, poses, (0,)).all(), (name, pid)
+    # The supports are part of the cache key: the same table elsewhere is another map.
+    table = scene.object("table")
+    src = GraspMapSource()
+    here = _cache_path(tmp_path, table, src, [1, 2], _supports(table, {1, 2}))
+    import dataclasses
+
+    moved = dataclasses.replace(table, X_WO=table.X_WO @ np.diag([1.0, 1.0, 1.0, 1.0]))
+    moved.X_WO[2, 3] += 0.05
+    assert _cache_path(tmp_path, moved, src, [1, 2], _supports(moved, {1, 2})) != here
+    assert _cache_path(tmp_path, table, src, [1, 2], _supports(table, set())) != here

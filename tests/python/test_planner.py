@@ -388,12 +388,9 @@ def test_plan_experiment_reports_the_failing_action_and_why():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 6 not met: with the grasp maps of the C++ Algorithm 1 (surface-aimed trials) the "
-    "cup's handle block holds 2-3 grasps whose hand clears the floor and, with the handle "
-    "toward the chair (yaw -90), none is reachable, so B1 fails; with the earlier maps this "
-    "passed 3/3, and the experiment config (handle away from the WAM, yaw 0) succeeds"))
 def test_experiment1_with_real_part_based_grasp_maps(tmp_path):
+    # The maps are support-aware (every grasp's hand clears the floor): the cup's handle block
+    # is full and B1 is planned with the handle toward the chair too.
     # Algorithm 1's maps (20 grasps per part at most) on the scene's objects; the table is
     # grasped by a leg and turned over, the cup by its handle onto it, the chair by its back.
     from partgrasp.planner import GraspMapSource, plan_experiment

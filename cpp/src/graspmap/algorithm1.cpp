@@ -98,6 +98,19 @@ Eigen::Matrix3d hand_frame(const Eigen::Vector3d& z_in, const Eigen::Vector3d& x
   return R;
 }
 
+// u turned by angle a away from a support whose normal n points into it (toward -n), in the
+// plane of u and n; u unchanged when it is (anti)parallel to n. The turn is capped so the
+// approach never points more than straight away from the support.
+Eigen::Vector3d turned_away(const Eigen::Vector3d& u, const Eigen::Vector3d& n, double a) {
+  const Eigen::Vector3d w = -n;
+  const Eigen::Vector3d e = w - w.dot(u) * u;
+  const double en = e.norm();
+  if (en < 1e-9 || a <= 0.0) return u;
+  const double to_w = std::acos(std::clamp(u.dot(w), -1.0, 1.0));
+  const double b = std::min(a, to_w);
+  return (std::cos(b) * u + std::sin(b) * (e / en)).normalized();
+}
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -219,6 +232,61 @@ PartFrame part_frame(const Eigen::Ref<const Vertices>& points) {
   return f;
 }
 
+// ---- Supports ----------------------------------------------------------------------------------
+
+double support_margin(const Eigen::Isometry3d& X_OH, const std::vector<hand::OrientedBox>& boxes,
+                      const SupportPlane& s, bool wrist) {
+  // The support function of a convex shape along n: max n·x over the shape. A box's is its
+  // centre's plus Σ h_k |n·a_k|; a sphere's its centre's plus r; a cylinder's (axis a, half
+  // length h) its centre's plus h |n·a| + r sqrt(1 - (n·a)^2).
+  const Eigen::Vector3d& n = s.normal;
+  double top = -std::numeric_limits<double>::infinity();
+  for (const hand::OrientedBox& b : boxes) {
+    const Eigen::Isometry3d X = X_OH * b.X_HB;
+    const Eigen::Vector3d nl = X.linear().transpose() * n;
+    top = std::max(top, n.dot(X.translation()) + nl.cwiseAbs().dot(b.half_extents));
+  }
+  if (wrist) {
+    const Eigen::Vector3d z = X_OH.linear().col(2);
+    const Eigen::Vector3d w = X_OH.translation() - WRIST_OFFSET * z;  // the wrist centre
+    top = std::max(top, n.dot(w) + WRIST_SPHERE_RADIUS);
+    const double nz = n.dot(z);
+    top = std::max(top, n.dot(w + 0.5 * WRIST_OFFSET * z) + 0.5 * WRIST_OFFSET * std::abs(nz) +
+                            WRIST_CYLINDER_RADIUS * std::sqrt(std::max(0.0, 1.0 - nz * nz)));
+  }
+  return s.offset - top;
+}
+
+double support_margin(const Eigen::Isometry3d& X_OH, const hand::Joints& q,
+                      const hand::DistalAngles& distal, const std::vector<SupportPlane>& supports,
+                      bool approach_only, bool wrist) {
+  double m = std::numeric_limits<double>::infinity();
+  if (supports.empty()) return m;
+  const std::vector<hand::OrientedBox> boxes = hand::collision_boxes(q, distal);
+  for (const SupportPlane& s : supports) {
+    if (approach_only && !s.approach) continue;
+    m = std::min(m, support_margin(X_OH, boxes, s, wrist));
+  }
+  return m;
+}
+
+namespace {
+
+void check_supports(const std::vector<SupportPlane>& supports) {
+  for (size_t i = 0; i < supports.size(); ++i) {
+    const SupportPlane& s = supports[i];
+    if (!s.normal.allFinite() || !std::isfinite(s.offset)) {
+      throw InvalidInputError(cat("support ", i, " has a non-finite normal or offset"));
+    }
+    if (std::abs(s.normal.norm() - 1.0) > 1e-6) {
+      throw InvalidInputError(cat("support ", i, ": the normal must be a unit vector, its norm is ",
+                                  s.normal.norm()));
+    }
+  }
+}
+
+}  // namespace
+
 // ---- Algorithm 1 -------------------------------------------------------------------------------
 
 PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVoter& voter,
@@ -248,6 +316,46 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   if (!surface.sample_points.allFinite() || !surface.sample_normals.allFinite()) {
     throw InvalidInputError("part samples contain a non-finite value");
   }
+  check_supports(o.supports);
+  if (!(o.support_tilt_deg >= 0.0 && o.support_tilt_deg <= 90.0) || o.max_draws < 0) {
+    throw InvalidInputError(cat("support_tilt_deg must be in [0, 90] and max_draws >= 0, got ",
+                                o.support_tilt_deg, " and ", o.max_draws));
+  }
+  const bool supported = !o.supports.empty();
+  const long max_draws = o.max_draws > 0 ? o.max_draws : 20L * o.max_trials;
+  // The first approach support sets the direction the approach is turned away from.
+  const SupportPlane* lift = nullptr;
+  for (const SupportPlane& sp : o.supports) {
+    if (sp.approach) {
+      lift = &sp;
+      break;
+    }
+  }
+  // The approach supports are walls of the closing simulation: the approach and the fingers
+  // stop at them as at the table a real hand closes over. Shifted in by kWallSlack: a finger's
+  // bisection ends on its first touching angle, up to angle_tolerance past the wall (0.3 mm at
+  // the fingertip for 0.1°), and the kept closed hand must still clear the support itself.
+  constexpr double kWallSlack = 0.0005;
+  std::vector<hand::HalfSpace> walls;
+  for (const SupportPlane& sp : o.supports) {
+    if (sp.approach) walls.push_back({sp.normal, sp.offset - kWallSlack});
+  }
+  // The open hand (and wrist) at the start pose against the approach supports: exact, the start
+  // is the pregrasp. The palm (and wrist) against every support: the palm does not move while
+  // the fingers close, so where it crosses a support at the grasp no closing helps.
+  auto start_clears = [&](const Eigen::Isometry3d& X, const std::vector<hand::OrientedBox>& open) {
+    for (const SupportPlane& sp : o.supports) {
+      if (sp.approach && support_margin(X, open, sp, o.support_wrist) < 0.0) return false;
+    }
+    return true;
+  };
+  auto palm_clears = [&](const Eigen::Isometry3d& X, const std::vector<hand::OrientedBox>& open) {
+    const std::vector<hand::OrientedBox> palm(open.begin(), open.begin() + 1);
+    for (const SupportPlane& sp : o.supports) {
+      if (support_margin(X, palm, sp, o.support_wrist) < 0.0) return false;
+    }
+    return true;
+  };
   const PartFrame f = part_frame(surface.vertices);
   const Eigen::Vector3d c = f.centroid, e1 = f.axes.col(0), e2 = f.axes.col(1), e3 = f.axes.col(2);
   const double half = f.half_length, radial = f.radius;
@@ -260,8 +368,9 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   const Eigen::Index n_samples = surface.sample_points.rows();
   const double local_r2 = o.local_radius * o.local_radius;
   std::vector<Eigen::Vector3d> pts;
-  while (static_cast<int>(out.kept.size()) < o.per_part && st.trials < o.max_trials) {
-    ++st.trials;
+  while (static_cast<int>(out.kept.size()) < o.per_part && st.trials < o.max_trials &&
+         st.draws < max_draws) {
+    ++st.draws;
     // -- 1. start point and approach direction u (pointing from the part toward the hand) --
     const bool surface_mode = rng.bernoulli(o.surface_probability);
     Eigen::Vector3d target, u, across;
@@ -276,6 +385,7 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
       const Eigen::Vector3d t1 = any_perpendicular(n), t2 = n.cross(t1);
       const double tilt = o.tilt_deg * kDeg;
       u = (n + tilt * rng.normal() * t1 + tilt * rng.normal() * t2).normalized();
+      if (lift != nullptr) u = turned_away(u, lift->normal, o.support_tilt_deg * kDeg * rng.uniform());
       // Local PCA: the thinnest direction across u of the part near the target.
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
@@ -315,6 +425,7 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
         lead = half - sign * t;
       }
       u.normalize();
+      if (lift != nullptr) u = turned_away(u, lift->normal, o.support_tilt_deg * kDeg * rng.uniform());
       across = e1.cross(u);
       if (across.norm() < 1e-6) across = e2;
       across.normalize();
@@ -327,8 +438,9 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
             : rng.uniform(0.0, o.max_spread);
     // Roll 0 puts x_H (F3 against F1/F2) along `across`; the T preshape closes F1 against F2
     // along y_H, so it is turned by π/2. Either may be turned by π.
-    const double roll = kPi * double(rng.below(2)) + (tee ? kPi / 2 : 0.0) +
-                        o.roll_deg * kDeg * rng.normal();
+    const double flip = double(rng.below(2));
+    const double roll_jitter = o.roll_deg * kDeg * rng.normal();
+    double roll = kPi * flip + (tee ? kPi / 2 : 0.0) + roll_jitter;
     const double pre = rng.uniform(o.min_pre_proximal, o.max_pre_proximal);
     hand::Joints q;
     q[0] = spread;
@@ -342,10 +454,40 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     X.linear() = hand_frame(-u, across, roll);
     const double start = lead + reach + o.clearance;
     X.translation() = target + start * u;
+    if (supported) {
+      // Of the two rolls (the drawn one first), the first whose open hand clears the supports at
+      // the start (exactly the pregrasp) and whose palm clears them at the predicted grasp pose.
+      // Nothing is simulated for a draw neither clears.
+      const std::vector<hand::OrientedBox> open = hand::collision_boxes(q);
+      bool found = false;
+      for (int k = 0; k < 2 && !found; ++k) {
+        const double r = roll + kPi * k;
+        Eigen::Isometry3d Xs = Eigen::Isometry3d::Identity();
+        Xs.linear() = hand_frame(-u, across, r);
+        Xs.translation() = target + start * u;
+        if (!start_clears(Xs, open)) continue;
+        if (o.support_predict) {
+          // The predicted grasp pose: the hand's highest point at the target, where the approach
+          // ends at the earliest (it may go on past a thin part until the palm touches).
+          Eigen::Isometry3d Xg = Xs;
+          Xg.translation() = target + reach * u;
+          if (!palm_clears(Xg, open)) continue;
+        }
+        roll = r;
+        X = Xs;
+        found = true;
+      }
+      if (!found) {
+        ++st.rejected_support_draw;
+        continue;
+      }
+    }
+    ++st.trials;
     // The palm reaches the target after start - PALM_Z; beyond the part's far side it has missed.
     const double max_travel = std::max(1e-3, start - hand::PALM_Z + travel_extra);
     auto t0 = std::chrono::steady_clock::now();
-    hand::ClosingResult r = sim.simulate(X, q, offset, max_travel);
+    hand::ClosingResult r = walls.empty() ? sim.simulate(X, q, offset, max_travel)
+                                          : sim.simulate(X, q, offset, max_travel, walls);
     st.seconds_closing += seconds_since(t0);
     if (r.status == hand::ClosingStatus::StartInCollision) {
       ++st.start_in_collision;
@@ -355,7 +497,20 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
       ++st.no_contact;
       continue;
     }
-    // -- 4. vote, then quality --
+    // -- 4. supports (exact, on the hand that closed), vote, then quality --
+    if (supported) {
+      const hand::DistalAngles d_pre = hand::coupled_distal(r.joints_pre);
+      const bool closed_ok =
+          support_margin(r.X_OH, r.joints, r.distal, o.supports, false, o.support_wrist) >= 0.0;
+      const bool open_ok =
+          support_margin(r.X_OH, r.joints_pre, d_pre, o.supports, true, o.support_wrist) >= 0.0 &&
+          support_margin(X, r.joints_pre, d_pre, o.supports, true, o.support_wrist) >= 0.0;
+      if (!closed_ok || !open_ok) {
+        ++st.rejected_support;
+        if (!closed_ok) ++st.rejected_support_closed;
+        continue;
+      }
+    }
     t0 = std::chrono::steady_clock::now();
     pts.clear();
     for (const auto& ct : r.contacts) pts.push_back(ct.point);

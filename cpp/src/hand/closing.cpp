@@ -264,6 +264,22 @@ struct GraspSimulator::Impl {
   std::array<btCollisionObject, N_LINKS> links;
   ObbQueryTree tree;
   mutable int queries = 0;
+  // Half-spaces of the current simulate()/close() call (none outside one).
+  const std::vector<HalfSpace>* walls = nullptr;
+
+  // Whether a link box at X_OH crosses or touches one of the walls: the box's support function
+  // along the wall normal (centre plus Σ h_k |n·a_k|) against the offset.
+  bool wall_hit(const OrientedBox& box, const Eigen::Isometry3d& X_OH) const {
+    if (walls == nullptr) return false;
+    const Eigen::Isometry3d X = X_OH * box.X_HB;
+    for (const HalfSpace& w : *walls) {
+      const Eigen::Vector3d nl = X.linear().transpose() * w.normal;
+      if (w.normal.dot(X.translation()) + nl.cwiseAbs().dot(box.half_extents) >= w.offset) {
+        return true;
+      }
+    }
+    return false;
+  }
 
   // Poses link `l` (box in H) at X_OH and tests it against the mesh.
   bool test(Link l, const Eigen::Isometry3d& X_OH, const Eigen::Isometry3d& X_HB, double threshold,
@@ -285,6 +301,7 @@ struct GraspSimulator::Impl {
   // contact; the SAT test costs tens of nanoseconds per candidate.
   bool bullet_candidates = false;
   bool link_hits(Link l, const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d) {
+    if (walls != nullptr && wall_hit(link_box(l, q, d), X_OH)) return true;
     if (bullet_candidates) {
       BoxOverlap cb;
       return overlap(l, X_OH, q, d, 0.0, cb);
@@ -515,6 +532,44 @@ std::vector<ContactPoint> GraspSimulator::contacts(const Eigen::Isometry3d& X_OH
     }
   }
   return out;
+}
+
+namespace {
+
+void check_walls(const std::vector<HalfSpace>& walls) {
+  for (size_t i = 0; i < walls.size(); ++i) {
+    const HalfSpace& w = walls[i];
+    if (!w.normal.allFinite() || !std::isfinite(w.offset) ||
+        std::abs(w.normal.norm() - 1.0) > 1e-6) {
+      throw InvalidInputError(cat("half-space ", i, " needs a finite unit normal and a finite offset"));
+    }
+  }
+}
+
+// Sets the simulator's walls for one call and clears them however the call ends.
+struct WallScope {
+  const std::vector<HalfSpace>*& slot;
+  WallScope(const std::vector<HalfSpace>*& s, const std::vector<HalfSpace>* w) : slot(s) {
+    slot = (w != nullptr && !w->empty()) ? w : nullptr;
+  }
+  ~WallScope() { slot = nullptr; }
+};
+
+}  // namespace
+
+ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre,
+                                    const std::vector<HalfSpace>& walls) const {
+  check_walls(walls);
+  WallScope scope(impl_->walls, &walls);
+  return close(X_OH, joints_pre);
+}
+
+ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
+                                       double offset, double max_approach,
+                                       const std::vector<HalfSpace>& walls) const {
+  check_walls(walls);
+  WallScope scope(impl_->walls, &walls);
+  return simulate(X_OH_start, joints_pre, offset, max_approach);
 }
 
 ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre) const {

@@ -2,11 +2,12 @@
 Algorithm 1: the part-based grasp sampler.
 """
 from __future__ import annotations
+import collections.abc
 import numpy
 import numpy.typing
 import partgrasp._core.hand
 import typing
-__all__: list[str] = ['KeptGrasp', 'PartGraspStats', 'PartVoter', 'SamplerOptions', 'part_frame', 'sample_part_grasps']
+__all__: list[str] = ['KeptGrasp', 'PartGraspStats', 'PartVoter', 'SamplerOptions', 'SupportPlane', 'WRIST_CYLINDER_RADIUS', 'WRIST_OFFSET', 'WRIST_SPHERE_RADIUS', 'part_frame', 'sample_part_grasps', 'support_margins']
 class PartVoter:
     """
     The eq. (1)-(2) vote over a labelled surface sample (exact nearest neighbours).
@@ -21,10 +22,31 @@ class PartVoter:
         """
         (winning part, its share of the votes) of contacts (c, 3).
         """
+class SupportPlane:
+    """
+    A half-space the hand must stay in, object frame: normal . x <= offset for every hand point; `approach`: the open hand at the pregrasp and on the approach too (a pick pose), else the closed hand only.
+    """
+    approach: bool
+    def __init__(self, normal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], offset: typing.SupportsFloat | typing.SupportsIndex, approach: bool = True) -> None:
+        ...
+    @property
+    def normal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @normal.setter
+    def normal(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def offset(self) -> float:
+        ...
+    @offset.setter
+    def offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class SamplerOptions:
     """
     Sampling parameters of Algorithm 1.
     """
+    support_predict: bool
+    support_wrist: bool
     def __init__(self) -> None:
         ...
     @property
@@ -50,6 +72,12 @@ class SamplerOptions:
         ...
     @local_radius.setter
     def local_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_draws(self) -> int:
+        ...
+    @max_draws.setter
+    def max_draws(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def max_offset(self) -> float:
@@ -98,6 +126,18 @@ class SamplerOptions:
         ...
     @roll_deg.setter
     def roll_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def support_tilt_deg(self) -> float:
+        ...
+    @support_tilt_deg.setter
+    def support_tilt_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def supports(self) -> list[SupportPlane]:
+        ...
+    @supports.setter
+    def supports(self, arg0: collections.abc.Sequence[SupportPlane]) -> None:
         ...
     @property
     def surface_probability(self) -> float:
@@ -156,3 +196,10 @@ def sample_part_grasps(simulator: partgrasp._core.hand.GraspSimulator, voter: Pa
     """
     Algorithm 1 for one part: (kept grasps, stats). The GIL is released.
     """
+def support_margins(X_OH: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], distal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], supports: collections.abc.Sequence[SupportPlane], approach_only: bool = False, wrist: bool = True) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    Per hand pose X_OH (n, 4, 4) with joints (n, 4) and distal angles (n, 3): the smallest margin offset - normal . x over the supports (or the approach supports only), (n,); negative where the hand crosses one, +inf for none.
+    """
+WRIST_CYLINDER_RADIUS: float = 0.045
+WRIST_OFFSET: float = 0.06
+WRIST_SPHERE_RADIUS: float = 0.05

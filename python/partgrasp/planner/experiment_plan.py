@@ -19,7 +19,6 @@ why, seconds per phase.
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import os
 import time
@@ -58,13 +57,12 @@ class GraspMapSource:
     seed : int
         Seed of the grasp sampling.
     support_aware : bool
-        Keep only grasps whose closed hand stays above the floor
-        with the object where it stands, and, for an object an action turns over, also where it
-        rests upside down: the maps are made in the robot's environment, as OpenRAVE's grasp
-        generator works with the floor present. ``oversample`` times the nominal number is
-        generated (for both approaches alike) and the first that pass are kept.
-    oversample : int
-        Candidates generated per kept grasp when ``support_aware``.
+        Make the maps in the robot's environment, as OpenRAVE's grasp generator works with the
+        floor present: the hand must clear the floor where the object stands (open at the
+        pregrasp and on the approach, and closed) and, for the parts an action turns the object
+        over by, also the floor where it rests upside down (closed). Both generators get the
+        supports (:class:`partgrasp.graspmap.Support`) and keep sampling until they have their
+        number of grasps that clear them.
     """
 
     kind: str = "part_based"
@@ -73,14 +71,13 @@ class GraspMapSource:
     max_trials_per_part: int | None = None
     seed: int = 0
     support_aware: bool = True
-    oversample: int = 3
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
             raise InvalidInputError(
                 f"GraspMapSource.kind must be one of {', '.join(KINDS)}, got {self.kind!r}"
             )
-        for name in ("per_part", "cap", "oversample"):
+        for name in ("per_part", "cap"):
             v = getattr(self, name)
             if not isinstance(v, int) or v < 1:
                 raise InvalidInputError(f"GraspMapSource.{name} must be a positive integer")
@@ -91,7 +88,8 @@ class GraspMapSource:
         return f"baseline, {self.cap} grasps per object"
 
     def _key(self) -> str:
-        sa = f"-f{self.oversample}" if self.support_aware else ""
+        # The supports themselves (planes from the object's pose) are hashed with the mesh.
+        sa = "-sup" if self.support_aware else ""
         if self.kind == "part_based":
             return f"pb{self.per_part}-t{self.max_trials_per_part}-s{self.seed}{sa}"
         return f"bl{self.cap}-s{self.seed}{sa}"
@@ -152,13 +150,14 @@ class ExperimentPlan:
         }
 
 
-# A hand box corner this close to the floor counts as touching it (the planner's collision
-# checks reject touching; 1 mm keeps the filter from passing grazing grasps).
+# The hand keeps this far above the floor (the planner's collision checks reject touching; 1 mm
+# keeps the maps from holding grazing grasps).
 _FLOOR_MARGIN = 0.001
 
 
 def _turned_pose(obj: SceneObject) -> np.ndarray:
-    """The object's pose upside down (180 degrees about its x axis) resting on the floor."""
+    """The object's pose upside down (180 degrees about its x axis) resting on the floor, as the
+    planner's goal poses turn it (partgrasp.planner.manipulation.goal_poses)."""
     X = obj.X_WO.copy()
     X[:3, :3] = X[:3, :3] @ np.diag([1.0, -1.0, -1.0])
     V = obj.vertices @ X[:3, :3].T
@@ -166,47 +165,42 @@ def _turned_pose(obj: SceneObject) -> np.ndarray:
     return X
 
 
-def _above_floor(block: Any, poses: list[np.ndarray]) -> np.ndarray:
-    """(n,) bool: the closed hand at the grasp clears the floor in every pose.
+def _above_floor(block: Any, poses: list[np.ndarray], open_poses: tuple[int, ...] = ()) -> np.ndarray:
+    """(n,) bool: the closed hand at the grasp clears the floor in every pose of ``poses``, and
+    the open hand at the pregrasp and at the grasp pose in the poses indexed by ``open_poses``.
 
-    The open hand at the pregrasp is not tested: the planner backs a colliding pregrasp off
-    along the approach line with shorter standoffs, so only the grasp itself is a hard limit.
+    An independent check of the support-aware maps (hand box corners in numpy; the wrist is not
+    included): every grasp they return passes it.
     """
     from partgrasp.hand import collision_boxes
 
     ok = np.ones(len(block), dtype=bool)
     for i in range(len(block)):
-        corners_H = np.concatenate(
+        closed_H = np.concatenate(
             [b.corners() for b in collision_boxes(block.joints[i], block.distal[i])])
-        for X_WO in poses:
-            X_WH = X_WO @ np.asarray(block.X_OH[i])
-            if float((corners_H @ X_WH[2, :3] + X_WH[2, 3]).min()) < _FLOOR_MARGIN:
-                ok[i] = False
-                break
+        open_H = np.concatenate([b.corners() for b in collision_boxes(block.joints_pre[i])])
+        X_OH = np.asarray(block.X_OH[i])
+        X_OP = X_OH.copy()
+        X_OP[:3, 3] -= float(block.standoff[i]) * X_OH[:3, 2]
+        for k, X_WO in enumerate(poses):
+            tests = [(closed_H, X_OH)] + ([(open_H, X_OH), (open_H, X_OP)] if k in open_poses
+                                          else [])
+            for corners_H, X in tests:
+                X_WH = X_WO @ X
+                if float((corners_H @ X_WH[2, :3] + X_WH[2, 3]).min()) < _FLOOR_MARGIN - 1e-9:
+                    ok[i] = False
     return ok
 
 
-def _support_filter(gmap: Any, obj: SceneObject, turned: bool, keep: int,
-                    per_block: bool) -> Any:
-    """``gmap`` with the grasps the floor allows, the first ``keep`` per block (or in all)."""
-    poses = [obj.X_WO] + ([_turned_pose(obj)] if turned else [])
-    passing = {pid: np.flatnonzero(_above_floor(blk, poses))
-               for pid, blk in sorted(gmap.blocks.items())}
-    total = sum(len(i) for i in passing.values())
-    quota = {pid: len(idx) for pid, idx in passing.items()}
-    if not per_block and total > keep:
-        # The baseline's per-object cap: each part keeps its share of the passing grasps
-        # (blocks no longer hold the generation order), largest remainders rounding up.
-        share = {pid: keep * n / total for pid, n in quota.items()}
-        quota = {pid: int(np.floor(v)) for pid, v in share.items()}
-        short = keep - sum(quota.values())
-        for pid in sorted(share, key=lambda p: quota[p] - share[p])[:short]:
-            quota[pid] += 1
-    blocks = {pid: gmap.blocks[pid].take(idx[: keep if per_block else quota[pid]])
-              for pid, idx in passing.items()}
-    stats = dict(gmap.stats, support_filter={"kept": sum(len(b) for b in blocks.values()),
-                                             "generated": len(gmap)})
-    return dataclasses.replace(gmap, blocks=blocks, stats=stats)
+def _supports(obj: SceneObject, turned_parts: set[int]) -> tuple[tuple[Any, ...],
+                                                                 dict[int, tuple[Any, ...]]]:
+    """The floor where ``obj`` stands (pick pose: open and closed hand) for every part, and the
+    floor it rests on upside down (closed hand) for the parts an action turns it by."""
+    from partgrasp.graspmap import Support
+
+    floor = (Support.floor(obj.X_WO, _FLOOR_MARGIN),)
+    turned = (Support.floor(_turned_pose(obj), _FLOOR_MARGIN, approach=False),)
+    return floor, {p: turned for p in sorted(turned_parts)}
 
 
 def _parts_of_interest(obj: SceneObject, tags: set[str]) -> list[int]:
@@ -215,12 +209,19 @@ def _parts_of_interest(obj: SceneObject, tags: set[str]) -> list[int]:
     return [p for p in ids if np.any(obj.face_parts == p)]
 
 
-def _cache_path(cache_dir: Path, obj: SceneObject, source: GraspMapSource, parts: list[int]) -> Path:
+def _cache_path(cache_dir: Path, obj: SceneObject, source: GraspMapSource, parts: list[int],
+                supports: Any = None) -> Path:
     h = hashlib.sha256()
     h.update(np.ascontiguousarray(obj.vertices, dtype=np.float64).tobytes())
     h.update(np.ascontiguousarray(obj.faces, dtype=np.int64).tobytes())
     h.update(np.ascontiguousarray(obj.face_parts, dtype=np.int64).tobytes())
     h.update(repr((obj.part_tags, parts)).encode())
+    if supports is not None:
+        # The supports come from the object's pose: a map made where the object stood
+        # elsewhere (or for other turned parts) is another map.
+        floor, extra = supports
+        h.update(repr(([s.to_dict() for s in floor],
+                       {k: [s.to_dict() for s in v] for k, v in sorted(extra.items())})).encode())
     return cache_dir / f"{obj.name}-{source._key()}-{h.hexdigest()[:16]}.npz"
 
 
@@ -261,11 +262,11 @@ def scene_grasp_maps(
     say = progress or (lambda msg: None)
     tpg = as_task_graph(tpg)
     interest: dict[str, set[str]] = {}
-    turned: set[str] = set()
+    turned: dict[str, set[str]] = {}
     for a in tpg.actions:
         interest.setdefault(a.object, set()).update({str(a.part), str(a.part_class)})
         if a.turned:
-            turned.add(a.object)
+            turned.setdefault(a.object, set()).update({str(a.part), str(a.part_class)})
     cache = None if cache_dir is None else Path(cache_dir)
     if cache is not None:
         cache.mkdir(parents=True, exist_ok=True)
@@ -276,7 +277,10 @@ def scene_grasp_maps(
         parts = _parts_of_interest(obj, tags)
         mesh = Mesh(obj.vertices, obj.faces, source=obj.source or name)
         t = time.perf_counter()
-        path = None if cache is None else _cache_path(cache, obj, source, parts)
+        sup = (_supports(obj, set(_parts_of_interest(obj, turned.get(name, set()))))
+               if source.support_aware else None)
+        floor, extra = sup if sup is not None else ((), {})
+        path = None if cache is None else _cache_path(cache, obj, source, parts, sup)
         cached = path is not None and path.exists()
         if cached:
             gmap = GraspMap.load(path, mesh)
@@ -285,27 +289,21 @@ def scene_grasp_maps(
                 raise InvalidInputError(
                     f"{name}: no part tagged {', '.join(sorted(tags))} (tags: {obj.part_tags})"
                 )
-            n = source.per_part * (source.oversample if source.support_aware else 1)
-            opts = PartBasedOptions(per_part=n)
+            opts = PartBasedOptions(per_part=source.per_part)
             if source.max_trials_per_part is not None:
                 opts = PartBasedOptions(
-                    per_part=n, max_trials_per_part=source.max_trials_per_part
+                    per_part=source.per_part, max_trials_per_part=source.max_trials_per_part
                 )
             gmap = compute_grasp_map(
                 mesh, obj.face_parts, parts, part_tags=obj.part_tags, options=opts,
-                seed=source.seed,
+                seed=source.seed, supports=floor, part_supports=extra,
             )
         else:
-            n = source.cap * (source.oversample if source.support_aware else 1)
             gmap = compute_baseline_grasp_map(
                 mesh, obj.face_parts, part_tags=obj.part_tags,
-                options=BaselineOptions(max_grasps=n), seed=source.seed,
+                options=BaselineOptions(max_grasps=source.cap), seed=source.seed,
+                supports=floor, part_supports=extra,
             )
-        if source.support_aware and not cached:
-            gmap = _support_filter(
-                gmap, obj, name in turned,
-                source.per_part if source.kind == "part_based" else source.cap,
-                per_block=source.kind == "part_based")
         if path is not None and not cached:
             gmap.save(path)
         dt = time.perf_counter() - t
@@ -314,7 +312,10 @@ def scene_grasp_maps(
             "grasps": {str(k): len(b) for k, b in sorted(gmap.blocks.items())},
             "grasps_on_parts_of_interest": int(sum(len(gmap.block(p)) for p in parts)),
             "seconds": dt,
+            "cpu_seconds": float(gmap.stats.get("cpu_seconds", 0.0)) if not cached else 0.0,
             "cached": cached,
+            "support_aware": source.support_aware,
+            "turned_parts": sorted(extra),
         }
         say(f"grasp map ({source.describe()}): {name}: {len(gmap)} grasps, {dt:.1f} s")
     return maps, info

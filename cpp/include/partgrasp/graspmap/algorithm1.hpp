@@ -30,6 +30,28 @@
 ///    wrench_hull_quality). Force-closure grasps are kept until `per_part` are found or the
 ///    trial budget is spent.
 ///
+/// @par Supports (the robot's environment)
+/// A map is made for an object standing on something: the floor where it stands and, for an
+/// action that turns it over, the floor where it is put down. Each support is a half-space in
+/// the object frame, given as a plane: every point x of the hand must keep n·x <= d
+/// (SupportPlane). A support with `approach` set is where the object is picked: the open hand at
+/// the pregrasp (the trial's start pose, which the planner's pregrasp is), the open hand at the
+/// grasp pose (the end of the straight approach; the hand's distance to a plane is linear along a
+/// translation, so the two ends bound the whole approach) and the closed hand must clear it; a
+/// support without it (a place pose) only concerns the closed hand, which is how the hand arrives
+/// there. The hand is its seven boxes plus, optionally, the WAM wrist behind it (the planner's
+/// link-6 housing sphere and link-7 cylinder, see `SamplerOptions::support_wrist`).
+/// With supports, a trial is drawn so that it can clear them, and checked twice:
+/// - before any collision query: the approach is turned away from the first approach support by
+///   up to `support_tilt_deg` (a leg is taken from slightly above, the palm and wrist high), of
+///   the two wrist rolls that put the closing fingers across the part the ones whose open hand
+///   clears the supports at the start pose and at the predicted grasp pose (the palm surface at
+///   the target) are kept, and a draw with none left is dropped without simulating it (counted
+///   in `rejected_support_draw`, not as a trial);
+/// - after closing, before the vote and the quality: the exact tests above on the hand that
+///   closed (`rejected_support`).
+/// `max_trials` bounds the simulated trials, `max_draws` all draws.
+///
 /// Randomness comes from one seeded generator per call (SplitMix64 seeding a xoshiro256**
 /// stream, own uniform and normal draws): the same seed gives the same grasps on every platform.
 
@@ -73,6 +95,36 @@ class PartVoter {
   std::vector<int> order_;
 };
 
+/// @brief A half-space the hand must stay in, in the object frame: n·x <= d for every point x of
+/// the hand. `normal` points into the support (for the floor under an object at X_WO with rows
+/// r1 r2 r3 and translation t: n = -r3, d = t_z - margin).
+struct SupportPlane {
+  Eigen::Vector3d normal = -Eigen::Vector3d::UnitZ();
+  double offset = 0.0;
+  /// The object is picked here: the open hand at the pregrasp and on its approach must clear it
+  /// too, not only the closed hand.
+  bool approach = true;
+};
+
+/// @brief Smallest margin d - n·x of a set of hand boxes posed at X_OH (and, with `wrist`, the
+/// WAM wrist behind the hand), for one support: negative where the hand crosses it.
+double support_margin(const Eigen::Isometry3d& X_OH, const std::vector<hand::OrientedBox>& boxes,
+                      const SupportPlane& support, bool wrist);
+
+/// @brief The hand at (X_OH, q, distal) against the supports: the smallest margin over all of
+/// them, or with `approach_only` over the approach supports only (the open hand's test); +inf
+/// when none applies.
+double support_margin(const Eigen::Isometry3d& X_OH, const hand::Joints& q,
+                      const hand::DistalAngles& distal, const std::vector<SupportPlane>& supports,
+                      bool approach_only, bool wrist);
+
+/// @brief The WAM wrist behind the hand, in H (the planner's wam_link_shapes(): the wrist
+/// housing sphere of link 6 at the wrist centre, d7 = 0.06 m behind the mounting face, and the
+/// link-7 cylinder from there to the face).
+inline constexpr double WRIST_SPHERE_RADIUS = 0.05;
+inline constexpr double WRIST_CYLINDER_RADIUS = 0.045;
+inline constexpr double WRIST_OFFSET = 0.06;
+
 /// @brief Sampling parameters of Algorithm 1 (see the file comment for their roles).
 struct SamplerOptions {
   int per_part = 20;                 ///< Force-closure grasps wanted.
@@ -91,6 +143,18 @@ struct SamplerOptions {
   double zero_offset_probability = 0.5;
   double max_offset = 0.02;
   double clearance = 0.01;
+  /// Half-spaces the hand must stay in (see the file comment); empty: the object alone.
+  std::vector<SupportPlane> supports;
+  /// Largest turn of the approach away from the first approach support, degrees (uniform in
+  /// [0, support_tilt_deg]; used only with supports).
+  double support_tilt_deg = 30.0;
+  /// Test the WAM wrist behind the hand against the supports too.
+  bool support_wrist = true;
+  /// Drop a draw before simulating it when its open hand at the predicted grasp pose (the palm
+  /// surface at the target) crosses an approach support or its palm crosses any support.
+  bool support_predict = true;
+  /// Budget of all draws (simulated or dropped by the support pre-check); 0: 20 * max_trials.
+  int max_draws = 0;
 };
 
 /// @brief The part a map is built for: its vertices (centroid and PCA axes, Algorithm 1 lines
@@ -122,9 +186,13 @@ struct KeptGrasp {
 
 /// @brief Where the trials of one part ended.
 struct PartGraspStats {
-  int trials = 0;
+  int draws = 0;                  ///< Trials drawn, including those dropped before simulating.
+  int rejected_support_draw = 0;  ///< Dropped: no roll keeps the open hand off the supports.
+  int trials = 0;                 ///< Simulated trials (approach and close).
   int start_in_collision = 0;
   int no_contact = 0;
+  int rejected_support = 0;    ///< Closed, but the hand crosses a support (open or closed).
+  int rejected_support_closed = 0;  ///< Of those, the closed hand crosses one.
   int closed_off_part = 0;     ///< Closed, but the contacts voted for another part.
   int rejected_rank = 0;       ///< On the part; wrench rank < 6.
   int rejected_projection = 0; ///< On the part; a 3-D projection excludes the origin.
@@ -144,7 +212,8 @@ struct PartGraspResult {
 };
 
 /// @brief Algorithm 1 for one part: trials until `per_part` force-closure grasps whose contacts
-/// vote for `part` are found, or `max_trials` are spent. Deterministic for a seed.
+/// vote for `part` (and whose hand clears the supports) are found, or `max_trials` simulated
+/// trials or `max_draws` draws are spent. Deterministic for a seed.
 /// @throws InvalidInputError for an empty part, non-finite input or bad options.
 PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVoter& voter,
                                    Index part, const PartSurface& surface,

@@ -71,6 +71,16 @@ struct ClosingOptions {
   bool bullet_candidates = false;
 };
 
+/// @brief A half-space the hand may not leave while it approaches and closes: n·x <= d for every
+/// point x of its links, in the object frame (the floor or table the object stands on). A link
+/// that would cross the plane is blocked there, as by the object, but makes no contact: the
+/// approach stops at it, a finger stops at it (a blocked proximal link breaks away and its
+/// distal link closes on), as a real hand's fingers stop on the table.
+struct HalfSpace {
+  Eigen::Vector3d normal = -Eigen::Vector3d::UnitZ();  ///< Unit, pointing out of the free side.
+  double offset = 0.0;
+};
+
 /// @brief How an approach-and-close trial ended.
 enum class ClosingStatus : int {
   Closed = 0,            ///< The hand approached, closed and has contacts (maybe not closure).
@@ -115,8 +125,16 @@ class GraspSimulator {
   /// sampler that knows where the part is stops an approach that has passed it.
   ClosingResult simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
                          double offset, double max_approach) const;
+  /// @brief simulate() with half-spaces the links stop at (see HalfSpace); the open hand at the
+  /// start pose must already be inside them (else StartInCollision).
+  ClosingResult simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
+                         double offset, double max_approach,
+                         const std::vector<HalfSpace>& walls) const;
   /// @brief Close at a fixed hand pose (no approach) and evaluate.
   ClosingResult close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre) const;
+  /// @brief close() with half-spaces the fingers stop at.
+  ClosingResult close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre,
+                      const std::vector<HalfSpace>& walls) const;
   /// @brief Whether any link of the hand at (X_OH, q, distal) touches or penetrates the object.
   bool in_collision(const Eigen::Isometry3d& X_OH, const Joints& q,
                     const DistalAngles& distal) const;
