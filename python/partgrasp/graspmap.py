@@ -37,6 +37,12 @@ on the faces of the object's bounding box padded by 1 cm (faces in OpenRAVE's or
 OpenRAVE's three BarrettHand preshapes and standoffs 0 and 2.5 cm, tried in that order until a cap
 of force-closure grasps per object is reached (90 and 270 in the paper's tables).
 
+Both generators can work where the object stands (``supports=``: half-spaces in the object
+frame, :class:`Support`, e.g. :meth:`Support.floor` of the object's pose): a kept grasp's hand,
+closed, and open at the pregrasp and the grasp pose, and the WAM wrist behind it clear every
+support; the sampler keeps drawing until it has its number of such grasps (see
+``cpp/include/partgrasp/graspmap/algorithm1.hpp``).
+
 Maps are saved as ``.npz`` files that record the object's :meth:`~partgrasp.mesh.Mesh.content_hash`;
 :meth:`GraspMap.load` refuses a map for a different mesh.
 """

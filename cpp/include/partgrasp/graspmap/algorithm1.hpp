@@ -43,13 +43,16 @@
 /// link-6 housing sphere and link-7 cylinder, see `SamplerOptions::support_wrist`).
 /// With supports, a trial is drawn so that it can clear them, and checked twice:
 /// - before any collision query: the approach is turned away from the first approach support by
-///   up to `support_tilt_deg` (a leg is taken from slightly above, the palm and wrist high), of
-///   the two wrist rolls that put the closing fingers across the part the ones whose open hand
-///   clears the supports at the start pose and at the predicted grasp pose (the palm surface at
-///   the target) are kept, and a draw with none left is dropped without simulating it (counted
-///   in `rejected_support_draw`, not as a trial);
+///   up to `support_tilt_deg` (a leg is taken from slightly above, the palm and wrist high); of
+///   the two wrist rolls that put the closing fingers across the part, the first whose open
+///   hand clears the approach supports at the start pose and whose palm (and wrist) clears every
+///   support at the predicted grasp pose (the hand's highest point at the target: the earliest
+///   the approach can end) is taken, and a draw with neither is dropped without simulating it
+///   (counted in `rejected_support_draw`, not as a trial);
+/// - while simulating: the approach supports are walls (hand::HalfSpace) the approach and the
+///   closing fingers stop at, as a real hand's fingers stop on the table;
 /// - after closing, before the vote and the quality: the exact tests above on the hand that
-///   closed (`rejected_support`).
+///   closed (`rejected_support`; the wrist is not in the simulation, the turned floor neither).
 /// `max_trials` bounds the simulated trials, `max_draws` all draws.
 ///
 /// Randomness comes from one seeded generator per call (SplitMix64 seeding a xoshiro256**
@@ -150,8 +153,8 @@ struct SamplerOptions {
   double support_tilt_deg = 30.0;
   /// Test the WAM wrist behind the hand against the supports too.
   bool support_wrist = true;
-  /// Drop a draw before simulating it when its open hand at the predicted grasp pose (the palm
-  /// surface at the target) crosses an approach support or its palm crosses any support.
+  /// Drop a draw before simulating it when its palm (and wrist) at the predicted grasp pose (the
+  /// hand's highest point at the target) crosses a support.
   bool support_predict = true;
   /// Budget of all draws (simulated or dropped by the support pre-check); 0: 20 * max_trials.
   int max_draws = 0;
