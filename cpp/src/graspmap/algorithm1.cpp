@@ -455,13 +455,15 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     const double start = lead + reach + o.clearance;
     X.translation() = target + start * u;
     if (supported) {
-      // Of the two rolls (the drawn one first), the first whose open hand clears the supports at
-      // the start (exactly the pregrasp) and whose palm clears them at the predicted grasp pose.
-      // Nothing is simulated for a draw neither clears.
+      // Of the rolls (the drawn one first, then turned by π), the first whose open hand clears
+      // the supports at the start (exactly the pregrasp) and whose palm clears them at the
+      // predicted grasp pose. Nothing is simulated for a draw none clears.
       const std::vector<hand::OrientedBox> open = hand::collision_boxes(q);
       bool found = false;
-      for (int k = 0; k < 2 && !found; ++k) {
-        const double r = roll + kPi * k;
+      // Then the two quarter turns: the fingers closing along the part's other direction (a
+      // body's length instead of its height keeps F1 and F2 off the floor); no new draws.
+      for (int k = 0; k < 4 && !found; ++k) {
+        const double r = roll + (k < 2 ? kPi * k : kPi * (k - 2) + kPi / 2);
         Eigen::Isometry3d Xs = Eigen::Isometry3d::Identity();
         Xs.linear() = hand_frame(-u, across, r);
         Xs.translation() = target + start * u;

@@ -44,7 +44,8 @@
 /// With supports, a trial is drawn so that it can clear them, and checked twice:
 /// - before any collision query: the approach is turned away from the first approach support by
 ///   up to `support_tilt_deg` (a leg is taken from slightly above, the palm and wrist high); of
-///   the two wrist rolls that put the closing fingers across the part, the first whose open
+///   the two wrist rolls that put the closing fingers across the part (then, failing both, the
+///   two that close them along it), the first whose open
 ///   hand clears the approach supports at the start pose and whose palm (and wrist) clears every
 ///   support at the predicted grasp pose (the hand's highest point at the target: the earliest
 ///   the approach can end) is taken, and a draw with neither is dropped without simulating it
