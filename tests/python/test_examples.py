@@ -39,6 +39,8 @@ def test_example_runs(path, capsys, tmp_path):
         edges, steps = EXPERIMENTS[path.stem]
         assert result["tpg_edges"] == edges
         assert (tmp_path / "report.md").is_file() and (tmp_path / "report.json").is_file()
+        table = "II" if path.stem.startswith("experiment2") else "I"
+        assert f"The paper's Table {table} for comparison" in (tmp_path / "report.md").read_text()
         # Issue 8 asks for success with the demonstrated parts: experiments 1 (with and without
         # the obstacles) and 2 have it.
         must = ("experiment1", "experiment1_obstacles", "experiment2")

@@ -290,3 +290,15 @@ def test_an_impossible_placement_is_a_reported_failure(tmp_path: Path) -> None:
     assert data["phase_table"]["total_s"] is None
     assert "| demonstration | failed: demonstration 1: step A" in (
         tmp_path / "out" / "report.md").read_text()
+
+
+def test_paper_tables_follow_the_experiment_a_config_reproduces() -> None:
+    from partgrasp.experiments.runner import paper_table
+
+    assert paper_table("experiment1_obstacles")["table"] == "I"
+    t1 = paper_table("experiment1")["columns"]
+    assert t1["part_based"]["grasp_maps_s"] == 39.0 and t1["baseline_270"]["planning_s"] == 81.0
+    t2 = paper_table("experiment2_shrec")["columns"]
+    assert t2["part_based"]["planning_s"] == 73.0 and t2["baseline_90"]["planning_s"] == "dnf"
+    assert t2["baseline_90"]["segmentation_s"] is None
+    assert paper_table("my_task") is None

@@ -30,8 +30,9 @@ import numpy as np
 from partgrasp.errors import InvalidInputError
 from partgrasp.experiments.config import ExperimentConfig, ObjectSpec
 
-__all__ = ["REST_CLEARANCE", "ExperimentReport", "PerceivedObject", "build_mesh", "phase_table",
-           "run_experiment", "support_height", "upright_rotation", "without_timings"]
+__all__ = ["REST_CLEARANCE", "ExperimentReport", "PerceivedObject", "build_mesh", "paper_table",
+           "phase_table", "run_experiment", "support_height", "upright_rotation",
+           "without_timings"]
 
 Progress = Callable[[str], None]
 
@@ -577,8 +578,40 @@ def phase_table(report: ExperimentReport) -> dict[str, Any]:
         total = (st["perception"]["seconds"]
                  + st["demonstration"]["seconds"] - phases["synthesis"]
                  + st["grasp_maps"]["seconds"] + st["planning"]["seconds"])
-    return {"columns": columns, "demonstration_length_s": demo_len,
-            "demonstration_synthesis_s": synth, "total_s": total}
+    out = {"columns": columns, "demonstration_length_s": demo_len,
+           "demonstration_synthesis_s": synth, "total_s": total}
+    paper = paper_table(report.config.name)
+    if paper is not None:
+        out["paper"] = paper
+    return out
+
+
+# The paper's Tables I and II as printed (seconds, Intel 2.16 GHz): part-based with 20 grasps
+# per part, the OpenRAVE generator with 90 and 270 per object; None where the table has "-".
+_PAPER = {
+    "I": {"part_based": (120.0, 0.8, 45.0, 39.0, 68.0),
+          "baseline_90": (None, None, 45.0, 87.0, "dnf"),
+          "baseline_270": (None, None, 45.0, 237.0, 81.0)},
+    "II": {"part_based": (95.0, 0.8, 48.0, 51.0, 73.0),
+           "baseline_90": (None, None, 48.0, 90.0, "dnf"),
+           "baseline_270": (None, None, 48.0, 246.0, 95.0)},
+}
+_PHASE_KEYS = ("segmentation_s", "recognition_s", "demonstration_run_s", "grasp_maps_s",
+               "planning_s")
+
+
+def paper_table(name: str) -> dict[str, Any] | None:
+    """The paper's table for the experiment a config reproduces, or None.
+
+    Configs named ``experiment1*`` (with obstacles, SHREC'07 meshes) are experiment 1 (Table I),
+    ``experiment2*`` are experiment 2 (Table II); any other config has no paper figures.
+    """
+    key = "I" if name.startswith("experiment1") else "II" if name.startswith("experiment2") \
+        else None
+    if key is None:
+        return None
+    return {"table": key, "machine": "Intel 2.16 GHz",
+            "columns": {a: dict(zip(_PHASE_KEYS, v)) for a, v in _PAPER[key].items()}}
 
 
 _KEEP = {"duration_s", "demonstration_length_s"}
@@ -619,6 +652,16 @@ def to_markdown(report: ExperimentReport) -> str:
             ("manipulation planning", "planning_s")]
     for title, key in rows:
         lines.append(f"| {title} | " + " | ".join(cell(c[key]) for c in cols.values()) + " |")
+    paper = table.get("paper")
+    if paper is not None:
+        pcols = paper["columns"]
+        lines += ["", f"The paper's Table {paper['table']} for comparison (seconds as printed, on "
+                  f"the paper's {paper['machine']}):", "",
+                  "| phase | " + " | ".join(a.replace("_", " ") for a in cols) + " |",
+                  "|---|" + "---|" * len(cols)]
+        for title, key in rows:
+            lines.append(f"| {title.split(':')[0].split(' (')[0]} | "
+                         + " | ".join(cell(pcols.get(a, {}).get(key)) for a in cols) + " |")
     lines += ["", "| approach | plan | message |", "|---|---|---|"]
     for a, c in cols.items():
         lines.append(f"| {a.replace('_', ' ')} | {c['plan_status'] or '-'} | "
