@@ -36,6 +36,7 @@ from partgrasp.graspmap import (
     compute_baseline_grasp_map,
     compute_grasp_map,
 )
+from partgrasp.mesh import Mesh
 from partgrasp.objects import make_object
 
 DEFAULT = "table:leg,cup:handle,chair:back,plier:handle,fourleg:leg"
@@ -58,8 +59,11 @@ def _turned(vertices: np.ndarray) -> np.ndarray:
     return X
 
 
-def _experiment_objects(names: Sequence[str]) -> list[tuple[str, object, str, bool]]:
-    """(label, built-in object, part tag, turned) per step of the configs' robot scenes."""
+def _experiment_objects(names: Sequence[str]) -> list[tuple[str, object, str, bool, float]]:
+    """(label, built-in object, part tag, turned, scale) per step of the configs' robot scenes.
+
+    The scale is the config's (the runner makes the robot's mesh as the object's vertices times
+    it: experiment 2's cup, plier and horse are 1.4, 1.8 and 2 times the built-in size)."""
     from partgrasp.experiments import builtin_config
 
     out = []
@@ -69,7 +73,8 @@ def _experiment_objects(names: Sequence[str]) -> list[tuple[str, object, str, bo
         for st in cfg.steps:
             o = specs[st.object]
             obj = make_object(o.kind, seed=o.seed, **dict(o.params))
-            out.append((f"{exp}:{st.label}:{st.object}:{st.part}", obj, st.part, bool(st.turned)))
+            out.append((f"{exp}:{st.label}:{st.object}:{st.part}", obj, st.part, bool(st.turned),
+                        float(o.scale)))
     return out
 
 
@@ -80,10 +85,12 @@ def run(objects: Sequence[str], per_part: int, max_trials: int, caps: Sequence[i
     todo = []
     for spec in objects:
         name, _, part = spec.partition(":")
-        todo.append((spec, make_object(name), part, False))
+        todo.append((spec, make_object(name), part, False, 1.0))
     todo += _experiment_objects(experiments)
-    for spec, obj, part, turned in todo:
+    for spec, obj, part, turned, scale in todo:
         mesh = obj.to_mesh()
+        if scale != 1.0:
+            mesh = Mesh(mesh.vertices * scale, mesh.faces, source=mesh.source)
         sup, extra = [], {}
         if floor or experiments:
             sup = [Support.floor(np.eye(4))]
@@ -179,7 +186,7 @@ def main(argv: Sequence[str] | None = None) -> dict:
     exps = [e for e in args.experiments.split(",") if e]
     objects = args.objects if args.objects is not None else ("" if exps else DEFAULT)
     report = run([o for o in objects.split(",") if o], args.per_part, args.max_trials,
-                 [int(c) for c in args.caps.split(",")], args.seed, exps, args.floor)
+                 [int(c) for c in args.caps.split(",") if c], args.seed, exps, args.floor)
     # The paper's finding (Table I): at 90 grasps per object the baseline puts none on thin legs.
     legs = {k: v["baseline"].get("90", {}).get("grasps_on_part_of_interest")
             for k, v in report["objects"].items() if k.endswith(":leg")}
