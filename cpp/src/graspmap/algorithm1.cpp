@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <utility>
+#include <vector>
 
 #include "partgrasp/common/errors.hpp"
 #include "partgrasp/grasp/quality.hpp"
@@ -450,46 +452,54 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     const double offset = rng.bernoulli(o.zero_offset_probability) ? 0.0 : rng.uniform(0.0, o.max_offset);
     // -- 3. start pose, approach, close --
     const double reach = hand_reach(q);
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = hand_frame(-u, across, roll);
     const double start = lead + reach + o.clearance;
-    X.translation() = target + start * u;
-    if (supported) {
-      // Of the rolls (the drawn one first, then turned by π), the first whose open hand clears
-      // the supports at the start (exactly the pregrasp) and whose palm clears them at the
-      // predicted grasp pose. Nothing is simulated for a draw none clears.
-      const std::vector<hand::OrientedBox> open = hand::collision_boxes(q);
-      bool found = false;
-      // Then the two quarter turns: the fingers closing along the part's other direction (a
-      // body's length instead of its height keeps F1 and F2 off the floor); no new draws.
-      for (int k = 0; k < 4 && !found; ++k) {
-        const double r = roll + (k < 2 ? kPi * k : kPi * (k - 2) + kPi / 2);
-        Eigen::Isometry3d Xs = Eigen::Isometry3d::Identity();
-        Xs.linear() = hand_frame(-u, across, r);
-        Xs.translation() = target + start * u;
+    // The drawn roll first, then turned by π, then the two quarter turns (the fingers closing
+    // along the part's other direction: a body's length instead of its height keeps F1 and F2
+    // off the floor); no new random draws. With supports, only the rolls whose open hand clears
+    // them at the start (exactly the pregrasp) and whose palm clears them at the predicted grasp
+    // pose; nothing is simulated for a draw none clears.
+    std::vector<std::pair<double, Eigen::Isometry3d>> rolls;
+    const std::vector<hand::OrientedBox> open =
+        supported ? hand::collision_boxes(q) : std::vector<hand::OrientedBox>{};
+    for (int k = 0; k < 4; ++k) {
+      const double rk = roll + (k < 2 ? kPi * k : kPi * (k - 2) + kPi / 2);
+      Eigen::Isometry3d Xs = Eigen::Isometry3d::Identity();
+      Xs.linear() = hand_frame(-u, across, rk);
+      Xs.translation() = target + start * u;
+      if (supported) {
         if (!start_clears(Xs, open)) continue;
         if (o.support_predict) {
-          // The predicted grasp pose: the hand's highest point at the target, where the approach
-          // ends at the earliest (it may go on past a thin part until the palm touches).
+          // The predicted grasp pose: the hand's highest point at the target, where the
+          // approach ends at the earliest (it may go on past a thin part until the palm touches).
           Eigen::Isometry3d Xg = Xs;
           Xg.translation() = target + reach * u;
           if (!palm_clears(Xg, open)) continue;
         }
-        roll = r;
-        X = Xs;
-        found = true;
       }
-      if (!found) {
-        ++st.rejected_support_draw;
-        continue;
-      }
+      rolls.emplace_back(rk, Xs);
+    }
+    if (rolls.empty()) {
+      ++st.rejected_support_draw;
+      continue;
     }
     ++st.trials;
     // The palm reaches the target after start - PALM_Z; beyond the part's far side it has missed.
     const double max_travel = std::max(1e-3, start - hand::PALM_Z + travel_extra);
     auto t0 = std::chrono::steady_clock::now();
-    hand::ClosingResult r = walls.empty() ? sim.simulate(X, q, offset, max_travel)
-                                          : sim.simulate(X, q, offset, max_travel, walls);
+    // One trial, rolls tried in order until the open hand starts free of the object: between a
+    // horse's legs and under its body the drawn roll's open fingers often start inside a
+    // neighbouring part, where a turned hand fits (experiment 2: most leg trials started in
+    // collision). A start in collision is found before any closing, so this costs little; the
+    // trial is the first roll that starts free, judged by every check as before.
+    hand::ClosingResult r;
+    Eigen::Isometry3d X = rolls.front().second;
+    for (const auto& [rk, Xs] : rolls) {
+      r = walls.empty() ? sim.simulate(Xs, q, offset, max_travel)
+                        : sim.simulate(Xs, q, offset, max_travel, walls);
+      roll = rk;
+      X = Xs;
+      if (r.status != hand::ClosingStatus::StartInCollision) break;
+    }
     st.seconds_closing += seconds_since(t0);
     if (r.status == hand::ClosingStatus::StartInCollision) {
       ++st.start_in_collision;
