@@ -108,7 +108,7 @@ TEST(Algorithm1, BarGetsForceClosureGraspsDeterministically) {
   const PartGraspResult a = sample_part_grasps(sim, voter, 0, s, o, 11);
   ASSERT_EQ(a.kept.size(), 5u);
   EXPECT_EQ(a.stats.force_closure, 5);
-  EXPECT_LE(a.stats.trials, o.max_trials);
+  EXPECT_LE(a.stats.trials - a.stats.start_in_collision, o.max_trials);
   EXPECT_EQ(a.stats.trials, a.stats.start_in_collision + a.stats.no_contact +
                                 a.stats.closed_off_part + a.stats.rejected_rank +
                                 a.stats.rejected_projection + a.stats.rejected_hull +

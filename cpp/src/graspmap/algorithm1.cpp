@@ -370,8 +370,13 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   const Eigen::Index n_samples = surface.sample_points.rows();
   const double local_r2 = o.local_radius * o.local_radius;
   std::vector<Eigen::Vector3d> pts;
-  while (static_cast<int>(out.kept.size()) < o.per_part && st.trials < o.max_trials &&
-         st.draws < max_draws) {
+  // The trial budget counts trials whose open hand starts free (approached and closed): a start
+  // in collision is found by one collision test before any motion, like the support pre-check
+  // of a draw, and costs as little. Between a horse's legs and under its body most draws start
+  // in collision (experiment 2: 60% of leg trials); counting them spent the budget of the front
+  // legs before 20 grasps. max_draws still bounds every draw.
+  while (static_cast<int>(out.kept.size()) < o.per_part &&
+         st.trials - st.start_in_collision < o.max_trials && st.draws < max_draws) {
     ++st.draws;
     // -- 1. start point and approach direction u (pointing from the part toward the hand) --
     const bool surface_mode = rng.bernoulli(o.surface_probability);

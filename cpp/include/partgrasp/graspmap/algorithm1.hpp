@@ -54,7 +54,8 @@
 ///   closing fingers stop at, as a real hand's fingers stop on the table;
 /// - after closing, before the vote and the quality: the exact tests above on the hand that
 ///   closed (`rejected_support`; the wrist is not in the simulation, the turned floor neither).
-/// `max_trials` bounds the simulated trials, `max_draws` all draws.
+/// `max_trials` bounds the simulated trials whose open hand starts free of the object (a start in
+/// collision is one collision test, no motion), `max_draws` all draws.
 ///
 /// Randomness comes from one seeded generator per call (SplitMix64 seeding a xoshiro256**
 /// stream, own uniform and normal draws): the same seed gives the same grasps on every platform.
@@ -132,7 +133,7 @@ inline constexpr double WRIST_OFFSET = 0.06;
 /// @brief Sampling parameters of Algorithm 1 (see the file comment for their roles).
 struct SamplerOptions {
   int per_part = 20;                 ///< Force-closure grasps wanted.
-  int max_trials = 600;              ///< Trial budget.
+  int max_trials = 600;              ///< Budget of trials that start free (see above).
   double surface_probability = 0.5;  ///< Share of trials aimed at a surface sample.
   double local_radius = 0.03;        ///< Neighbourhood of the surface mode's local PCA, m.
   double axis_fraction = 0.7;
@@ -217,7 +218,7 @@ struct PartGraspResult {
 
 /// @brief Algorithm 1 for one part: trials until `per_part` force-closure grasps whose contacts
 /// vote for `part` (and whose hand clears the supports) are found, or `max_trials` simulated
-/// trials or `max_draws` draws are spent. Deterministic for a seed.
+/// trials that start free or `max_draws` draws are spent. Deterministic for a seed.
 /// @throws InvalidInputError for an empty part, non-finite input or bad options.
 PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVoter& voter,
                                    Index part, const PartSurface& surface,
