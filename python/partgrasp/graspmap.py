@@ -617,6 +617,9 @@ class PartBasedOptions:
     ``end_approach_probability``). ``tilt_deg`` and ``roll_deg`` are normal deviations of the
     approach and the wrist roll. ``n_samples`` is the size of the eq. (1)-(2) surface sample;
     ``open_length`` the free ray length a surface target needs along its normal.
+    ``max_trials_per_part`` bounds the trials whose open hand starts free of the object (a draw
+    whose every roll starts in collision is found by a collision test alone, like a support
+    pre-check, and counts as ``start_in_collision`` but not against the budget).
 
     With supports (:func:`compute_grasp_map`'s ``supports``): ``support_tilt_deg`` is the
     largest turn of an approach away from the support the object is picked from (uniform),

@@ -269,6 +269,29 @@ def test_support_aware_map_on_the_cup_handle():
     assert np.array_equal(again.block("handle").X_OH, b.X_OH)
 
 
+def test_every_leg_of_the_experiment2_horse_on_the_floor():
+    """Experiment 2's robot horse (scale 2): most draws at its legs start with the open hand in
+    the neighbouring leg or under the body; they must not spend the trial budget (issue 5)."""
+    from partgrasp.graspmap import Support, support_margins
+
+    obj = make_object("fourleg", seed=3, leg_length=0.08)
+    m = obj.to_mesh()
+    mesh = Mesh(m.vertices * 2.0, m.faces)
+    floor = [Support.floor(np.eye(4))]
+    gmap = compute_grasp_map(mesh, obj.face_parts, ["leg"], part_tags=obj.part_tags,
+                             supports=floor, seed=0)
+    legs = [i for i, t in enumerate(obj.part_tags) if t == "leg"]
+    assert len(legs) == 4
+    for pid in legs:
+        b = gmap.block(pid)
+        st = gmap.stats["per_part"][str(pid)]
+        assert len(b) == 20, (pid, st)
+        assert np.all(b.touched == pid) and np.all(b.epsilon > 0)
+        assert np.all(support_margins(b.X_OH, b.joints, b.distal, floor) >= 0)
+        assert st["trials"] - st["start_in_collision"] <= PartBasedOptions().max_trials_per_part
+        assert st["start_in_collision"] > 0
+
+
 def test_baseline_with_the_floor():
     from partgrasp.graspmap import Support
 
