@@ -159,6 +159,36 @@ TEST(WamWorld, HomeIsValidAndFloorCollides) {
   EXPECT_TRUE(self);
 }
 
+TEST(WamWorld, UpperArmClearsBaseOverJoint2Range) {
+  // Joint 2's +-2.0 rad limits are the real arm's mechanical stops and its documented home
+  // rests at q2 = -2 (DESIGN.md section 4): the upper arm (link 3) must not meet the base (0) or
+  // the shoulder yoke (1) anywhere in that range, whatever q1, q3 and the elbow. The shapes of
+  // session 4 met them beyond |q2| = 1.8 (yoke) and 1.9 (base).
+  WamWorld w(Eigen::Isometry3d::Identity(), false);
+  int checked = 0;
+  for (double q1 = -2.6; q1 <= 2.6 + 1e-9; q1 += 0.26) {
+    for (double q2 = -2.0; q2 <= 2.0 + 1e-9; q2 += 0.1) {
+      for (double q3 = -2.8; q3 <= 2.8 + 1e-9; q3 += 1.4) {
+        for (double q4 : {-0.9, 0.0, 1.5, 3.1}) {
+          for (const auto& c : w.contacts(joints(q1, q2, q3, q4, 0, 0, 0))) {
+            const bool arm = c.first == "link:link3" || c.second == "link:link3";
+            const bool base = c.first == "link:link0" || c.first == "link:link1" ||
+                              c.second == "link:link0" || c.second == "link:link1";
+            EXPECT_FALSE(arm && base) << c.first << "/" << c.second << " at q1 " << q1 << " q2 "
+                                      << q2 << " q3 " << q3 << " q4 " << q4;
+          }
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 4000);
+  // The home posture: the upper arm at the stop, the forearm folded back along it.
+  for (const auto& c : w.contacts(WamArm::home())) {
+    EXPECT_NE(c.second == "link:link3" || c.first == "link:link3", true) << c.first << "/" << c.second;
+  }
+}
+
 namespace {
 // A wall across y = 0 in front of the arm, from the floor to 1 m.
 void add_wall(WamWorld& w) { w.add_box("wall", {0.6, 0.04, 1.0}, at(0.7, 0, 0.5)); }

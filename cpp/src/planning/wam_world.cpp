@@ -51,12 +51,18 @@ std::vector<std::vector<Shape>> wam_link_shapes() {
   const Eigen::Vector3d Wc = X[5].translation();         // wrist centre
   const Eigen::Vector3d o7 = X[7].translation();
   std::vector<std::vector<Shape>> world(8);
+  // Base and shoulder yoke stay below the upper arm's sweep over joint 2's whole range: the
+  // +-2.0 rad limits are the real arm's mechanical stops, and its documented home (0, -2, 0,
+  // 3.13, 0, 0, 0) rests there (DESIGN.md §4), so the upper arm must not meet links 0 and 1 at
+  // |q2| <= 2.0 for any q1, q3. At q2 = 2.0 the upper arm points 24.6 deg below horizontal: its
+  // 45 mm capsule (from 0.12 m along the axis) passes 0.251 m above the base at 0.109 m out
+  // and 0.212 m above the base box's corner (0.184 m out). Hence the yoke's top at 0.25 m
+  // (0.28 m met the capsule beyond |q2| = 1.8) and the base box's top at 0.20 m (0.24 m met it
+  // beyond 1.9); both tested in test_planning.cpp (UpperArmClearsBaseOverJoint2Range).
   Eigen::Isometry3d base_box = Eigen::Isometry3d::Identity();
-  base_box.translation() = Eigen::Vector3d(0, 0, 0.12);
-  world[0].push_back(Shape::box({0.26, 0.26, 0.24}, base_box));
-  // The shoulder yoke stays below the upper arm's sweep (capsule bottom at 0.346 - 0.045 m when
-  // the upper arm is horizontal) so that non-adjacent links 1 and 3 only meet when folded.
-  world[1].push_back(Shape::cylinder(0.09, {0, 0, 0.20}, {0, 0, 0.28}));
+  base_box.translation() = Eigen::Vector3d(0, 0, 0.10);
+  world[0].push_back(Shape::box({0.26, 0.26, 0.20}, base_box));
+  world[1].push_back(Shape::cylinder(0.09, {0, 0, 0.20}, {0, 0, 0.25}));
   world[2].push_back(Shape::sphere(0.09, S));
   world[3].push_back(Shape::capsule(0.045, S + 0.12 * z2, E - 0.06 * z2));
   world[4].push_back(Shape::sphere(0.05, 0.5 * (o3 + o4)));
