@@ -420,3 +420,48 @@ def test_experiment1_with_real_part_based_grasp_maps(tmp_path):
                             cache_dir=tmp_path)
     assert all(m["cached"] for m in again.maps.values())
     assert again.status == "success"
+
+
+def test_retreat_goes_straight_up_when_the_approach_line_leaves_the_reach():
+    # A hand placed low and far out, pointing back at the base with the wrist at joint 6's limit
+    # (baseline-270 leg grasps of experiment 1): the straight line back along -z_H is not
+    # trackable, straight up is, and it is checked against the placed object all along.
+    import partgrasp.planner.manipulation as M
+    from types import SimpleNamespace
+
+    scene, tpg = experiment1()
+    p = M._Planner(scene, tpg, stand_in_grasp_maps(scene), PlanRequest(), None)
+    world = scene.build_world()
+    col = world.collision
+    away = np.eye(4)
+    away[0, 3] = -2.0
+    for n in ("table", "chair"):
+        col.set_object_pose(col.object_id(n), away @ np.asarray(col.object_pose(col.object_id(n))))
+    q_p = np.array([-1.605, -1.76, 1.856, 1.412, 0.142, 1.549, -1.263])
+    assert abs(q_p[5]) > 1.5  # joint 6 near its 1.6 rad limit
+    X_p = np.asarray(world.arm.fk(q_p))
+    blk = SimpleNamespace(
+        joints_pre=np.array([[0.0, 0.5, 0.5, 0.5]]),
+        joints=np.array([[0.0, 1.2, 1.2, 1.2]]),
+        standoff=np.array([0.0]),
+    )
+    world.set_hand_joints(blk.joints_pre[0])
+    assert world.is_valid(q_p)
+    with pytest.raises(M._Fail, match="reach"):
+        p.line(world, q_p, X_p @ M._tz(-0.05), "retreat")
+    oid = col.object_id("cup")
+    opened, retreat = p.release(world, q_p, oid, blk, 0)
+    moved = np.asarray(world.arm.fk(retreat[-1]))[:3, 3] - X_p[:3, 3]
+    np.testing.assert_allclose(moved, [0.0, 0.0, 0.05], atol=2e-3)
+    world.set_hand_joints(opened)
+    assert all(world.is_valid(q) for q in retreat)
+    # A lid just above the hand blocks the way up: the failure reported is the one along the
+    # approach line.
+    lid = np.eye(4)
+    lid[:3, 3] = X_p[:3, 3] + [0.0, 0.0, 0.16]
+    world.add_box("lid", [0.4, 0.4, 0.02], lid)
+    world.set_hand_joints(opened)
+    assert world.is_valid(q_p) and not all(world.is_valid(q) for q in retreat)
+    with pytest.raises(M._Fail, match="reach") as err:
+        p.release(world, q_p, oid, blk, 0)
+    assert err.value.primitive == "retreat"

@@ -815,29 +815,40 @@ class _Planner:
         dirs = [back]
         if back[2] < -0.05 and np.linalg.norm(back[:2]) > 0.3:
             dirs.append(np.array([back[0], back[1], 0.0]) / np.linalg.norm(back[:2]))
+        # Straight up as a last resort, after every opening along the approach line: a hand
+        # placed low and far out with its wrist at joint 6's +-1.6 rad limit (a table-leg grasp
+        # approached horizontally towards the base) cannot track the straight line back along
+        # -z_H, although the arm reaches above the place pose. Off the approach line the open
+        # hand must clear the placed object all along (checked, not allowed).
+        up = np.array([0.0, 0.0, 1.0])
+        tries = [(o, d, False) for o in choices for d in dirs]
+        if abs(float(back[2])) < 0.9:
+            tries += [(o, up, True) for o in choices]
         dist = max(float(blk.standoff[gi]), 0.05)
-        for opened in choices:
+        along_failure = None
+        for opened, d, strict in tries:
+            if strict and along_failure is None:
+                along_failure = last
             world.set_hand_joints(opened)
-            world.set_hand_object_allowed(oid, True)
-            if not world.is_valid(q_p):
-                world.set_hand_object_allowed(oid, False)
-                continue
-            for d in dirs:
+            world.set_hand_object_allowed(oid, not strict)
+            try:
+                if not world.is_valid(q_p):
+                    continue
                 X_back = X_p.copy()
                 X_back[:3, 3] += dist * d
-                world.set_hand_object_allowed(oid, True)
                 try:
                     retreat = self.line(world, q_p, X_back, "retreat")
                 except _Fail as f:
                     last = f
                     continue
-                finally:
-                    world.set_hand_object_allowed(oid, False)
-                if not world.is_valid(retreat[-1]):
-                    last = _Fail("no_path", "retreat", "the hand still touches the placed object")
-                    continue
-                return np.asarray(opened, dtype=np.float64), retreat
-        raise last
+            finally:
+                world.set_hand_object_allowed(oid, False)
+            if not world.is_valid(retreat[-1]):
+                last = _Fail("no_path", "retreat", "the hand still touches the placed object")
+                continue
+            return np.asarray(opened, dtype=np.float64), retreat
+        # The reason reported is the one along the approach line (the usual retreat).
+        raise along_failure or last
 
     def plan_action(
         self, world: Any, poses: dict[str, np.ndarray], q: np.ndarray, action: AugmentedAction
