@@ -465,3 +465,20 @@ def test_retreat_goes_straight_up_when_the_approach_line_leaves_the_reach():
     with pytest.raises(M._Fail, match="reach") as err:
         p.release(world, q_p, oid, blk, 0)
     assert err.value.primitive == "retreat"
+
+
+def test_pregrasp_failures_say_whether_the_arm_reaches_the_pose():
+    # The table 1.6 m out: no posture of the arm reaches a leg's pregrasp, collisions or not,
+    # and the failure says so (Table I's reasons distinguish reach from collision).
+    import dataclasses
+
+    scene, tpg = experiment1()
+    table = scene.objects["table"]
+    X = table.X_WO.copy()
+    X[:2, 3] *= 1.6 / np.linalg.norm(X[:2, 3])
+    scene.objects["table"] = dataclasses.replace(table, X_WO=X)
+    maps = stand_in_grasp_maps(scene, per_part=2)
+    res = plan_task(scene, TaskGraph((tpg.action("A1"),)), maps, PlanRequest(time_limit=20.0))
+    assert res.status == "no_ik"
+    pre = [f for f in res.failures if f["primitive"] == "pregrasp"]
+    assert pre and all("out of the arm's reach" in f["message"] for f in pre), res.failures[:2]

@@ -473,6 +473,7 @@ class _Planner:
         self.progress = progress or (lambda msg: None)
         self.clock = _Clock(request.time_limit)
         self.rng_seed = request.seed
+        self.ik_converged = 0
         self.budget = request.rrt_checks  # RRT check budget of the current pass
         self.blocks: dict[tuple[str, int], GraspBlockArrays | None] = {}
 
@@ -513,6 +514,8 @@ class _Planner:
         r.seed = self.rng_seed
         res = world.solve_ik(r) if collision else _pl.solve_ik(world.arm, r)
         self.clock.add("ik", t)
+        # Attempts that reached the pose before the collision filter: 0 means out of reach.
+        self.ik_converged = int(res.converged)
         return np.asarray(res.solutions)
 
     def rrt(
@@ -687,12 +690,21 @@ class _Planner:
         # a shorter standoff on the same approach line may be reached: the closing simulation's
         # approach was free of the object all along it.
         q_pres = np.zeros((0, 7))
+        reached = 0
         for standoff in standoffs:
             q_pres = self.ik(world, X_grasp @ _tz(-standoff), q)
+            reached += self.ik_converged
             if len(q_pres):
                 break
         if not len(q_pres):
-            raise _Fail("no_ik", "pregrasp", "no collision-free IK solution at the pregrasp")
+            # Whether the arm reaches the pregrasp at all (the paper's failure is of grasps the
+            # arm cannot take, not of an over-conservative collision model): Table I's reasons.
+            raise _Fail(
+                "no_ik",
+                "pregrasp",
+                "no collision-free IK solution at the pregrasp ("
+                + ("every posture reaching it collides)" if reached else "out of the arm's reach)"),
+            )
         # Every IK solution of the pregrasp whose straight approach is free is a goal of one
         # RRTConnect query (a multi-goal search): an arm posture the search cannot reach, in a
         # pocket of the free space, may have a sibling it reaches at once.
