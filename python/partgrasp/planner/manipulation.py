@@ -473,6 +473,7 @@ class _Planner:
         self.progress = progress or (lambda msg: None)
         self.clock = _Clock(request.time_limit)
         self.rng_seed = request.seed
+        self.ik_converged = 0
         self.budget = request.rrt_checks  # RRT check budget of the current pass
         self.blocks: dict[tuple[str, int], GraspBlockArrays | None] = {}
 
@@ -513,6 +514,8 @@ class _Planner:
         r.seed = self.rng_seed
         res = world.solve_ik(r) if collision else _pl.solve_ik(world.arm, r)
         self.clock.add("ik", t)
+        # Attempts that reached the pose before the collision filter: 0 means out of reach.
+        self.ik_converged = int(res.converged)
         return np.asarray(res.solutions)
 
     def rrt(
@@ -687,12 +690,21 @@ class _Planner:
         # a shorter standoff on the same approach line may be reached: the closing simulation's
         # approach was free of the object all along it.
         q_pres = np.zeros((0, 7))
+        reached = 0
         for standoff in standoffs:
             q_pres = self.ik(world, X_grasp @ _tz(-standoff), q)
+            reached += self.ik_converged
             if len(q_pres):
                 break
         if not len(q_pres):
-            raise _Fail("no_ik", "pregrasp", "no collision-free IK solution at the pregrasp")
+            # Whether the arm reaches the pregrasp at all (the paper's failure is of grasps the
+            # arm cannot take, not of an over-conservative collision model): Table I's reasons.
+            raise _Fail(
+                "no_ik",
+                "pregrasp",
+                "no collision-free IK solution at the pregrasp ("
+                + ("every posture reaching it collides)" if reached else "out of the arm's reach)"),
+            )
         # Every IK solution of the pregrasp whose straight approach is free is a goal of one
         # RRTConnect query (a multi-goal search): an arm posture the search cannot reach, in a
         # pocket of the free space, may have a sibling it reaches at once.
@@ -815,29 +827,40 @@ class _Planner:
         dirs = [back]
         if back[2] < -0.05 and np.linalg.norm(back[:2]) > 0.3:
             dirs.append(np.array([back[0], back[1], 0.0]) / np.linalg.norm(back[:2]))
+        # Straight up as a last resort, after every opening along the approach line: a hand
+        # placed low and far out with its wrist at joint 6's +-1.6 rad limit (a table-leg grasp
+        # approached horizontally towards the base) cannot track the straight line back along
+        # -z_H, although the arm reaches above the place pose. Off the approach line the open
+        # hand must clear the placed object all along (checked, not allowed).
+        up = np.array([0.0, 0.0, 1.0])
+        tries = [(o, d, False) for o in choices for d in dirs]
+        if abs(float(back[2])) < 0.9:
+            tries += [(o, up, True) for o in choices]
         dist = max(float(blk.standoff[gi]), 0.05)
-        for opened in choices:
+        along_failure = None
+        for opened, d, strict in tries:
+            if strict and along_failure is None:
+                along_failure = last
             world.set_hand_joints(opened)
-            world.set_hand_object_allowed(oid, True)
-            if not world.is_valid(q_p):
-                world.set_hand_object_allowed(oid, False)
-                continue
-            for d in dirs:
+            world.set_hand_object_allowed(oid, not strict)
+            try:
+                if not world.is_valid(q_p):
+                    continue
                 X_back = X_p.copy()
                 X_back[:3, 3] += dist * d
-                world.set_hand_object_allowed(oid, True)
                 try:
                     retreat = self.line(world, q_p, X_back, "retreat")
                 except _Fail as f:
                     last = f
                     continue
-                finally:
-                    world.set_hand_object_allowed(oid, False)
-                if not world.is_valid(retreat[-1]):
-                    last = _Fail("no_path", "retreat", "the hand still touches the placed object")
-                    continue
-                return np.asarray(opened, dtype=np.float64), retreat
-        raise last
+            finally:
+                world.set_hand_object_allowed(oid, False)
+            if not world.is_valid(retreat[-1]):
+                last = _Fail("no_path", "retreat", "the hand still touches the placed object")
+                continue
+            return np.asarray(opened, dtype=np.float64), retreat
+        # The reason reported is the one along the approach line (the usual retreat).
+        raise along_failure or last
 
     def plan_action(
         self, world: Any, poses: dict[str, np.ndarray], q: np.ndarray, action: AugmentedAction
