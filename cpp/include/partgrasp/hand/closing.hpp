@@ -97,7 +97,8 @@ struct ClosingResult {
   Joints joints = Joints::Zero();  ///< Final (spread, θ1, θ2, θ3).
   DistalAngles distal = DistalAngles::Zero();  ///< Final distal angles.
   std::array<bool, N_FINGERS> breakaway{};     ///< Proximal link blocked, distal closed on.
-  std::array<bool, N_FINGERS> finger_contact{};  ///< The finger stopped on the object.
+  /// The finger stopped: on the object, or on a wall (HalfSpace) when walls are given.
+  std::array<bool, N_FINGERS> finger_contact{};
   std::vector<ContactPoint> contacts;
   grasp::Quality quality;
   int n_queries = 0;  ///< Collision queries spent (for benchmarks).
