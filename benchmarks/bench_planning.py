@@ -192,7 +192,7 @@ def _runner_runs(config: str, runs: int, cache: str) -> dict:
         with open(stash + ".tmp", "wb") as f:
             pickle.dump((scene, tpg), f)
         os.replace(stash + ".tmp", stash)
-    source = GraspMapSource("part_based", per_part=cfg.grasps_per_part, seed=cfg.seed)
+    source = R._sources(cfg, False)["part_based"]
     maps, info = scene_grasp_maps(scene, tpg, source, cache_dir=cache)
     # The FCL models of the meshes are built once per process (the runner builds them in its
     # first plan too); a warm-up world keeps that one-off 0.2 s out of the medians.
@@ -201,7 +201,7 @@ def _runner_runs(config: str, runs: int, cache: str) -> dict:
     build_cpu = time.process_time() - t
     out = []
     for _ in range(runs):
-        req = PlanRequest(seed=cfg.seed, time_limit=cfg.time_limit * len(cfg.steps))
+        req = R.plan_request(cfg)
         cpu0 = time.process_time()
         row = plan_experiment(scene, tpg, source, req, maps=maps)
         cpu = time.process_time() - cpu0

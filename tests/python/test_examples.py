@@ -41,16 +41,10 @@ def test_example_runs(path, capsys, tmp_path):
         assert (tmp_path / "report.md").is_file() and (tmp_path / "report.json").is_file()
         table = "II" if path.stem.startswith("experiment2") else "I"
         assert f"The paper's Table {table} for comparison" in (tmp_path / "report.md").read_text()
-        # Issue 8 asks for success with the demonstrated parts: experiments 1 (with and without
-        # the obstacles) and 2 have it.
-        must = ("experiment1", "experiment1_obstacles", "experiment2")
-        if path.stem in must or result["plan_status"] == "success":
-            assert result["plan_status"] == "success", result
-            assert result["steps"] == steps
-            assert result["dense_check_ok"]
-        else:
-            assert result["plan_status"] in {"no_ik", "no_path", "timeout", "infeasible"}
-            assert result["failed_action"] in steps and result["reason"]
+        # Issue 8 asks for success with the demonstrated parts: every experiment has it.
+        assert result["plan_status"] == "success", result
+        assert result["steps"] == steps
+        assert result["dense_check_ok"]
     if path.stem == "mesh_preprocessing":
         assert result["genus_before"] == result["genus_after"] == 0
     if path.stem == "segment_objects":

@@ -519,9 +519,10 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
       const hand::DistalAngles d_pre = hand::coupled_distal(r.joints_pre);
       const bool closed_ok =
           support_margin(r.X_OH, r.joints, r.distal, o.supports, false, o.support_wrist) >= 0.0;
+      // The open hand at the start pose X passed start_clears() before simulating (the same
+      // boxes: joints_pre is the preshape q); only its pose at the grasp is new.
       const bool open_ok =
-          support_margin(r.X_OH, r.joints_pre, d_pre, o.supports, true, o.support_wrist) >= 0.0 &&
-          support_margin(X, r.joints_pre, d_pre, o.supports, true, o.support_wrist) >= 0.0;
+          support_margin(r.X_OH, r.joints_pre, d_pre, o.supports, true, o.support_wrist) >= 0.0;
       if (!closed_ok || !open_ok) {
         ++st.rejected_support;
         if (!closed_ok) ++st.rejected_support_closed;

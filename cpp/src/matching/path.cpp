@@ -183,6 +183,14 @@ class Assignment {
   std::vector<Index> remaining_;
 };
 
+void check_finite(const Eigen::Ref<const Matrix>& cost) {
+  for (Index i = 0; i < cost.rows(); ++i)
+    for (Index j = 0; j < cost.cols(); ++j)
+      if (!std::isfinite(cost(i, j)))
+        throw InvalidInputError(
+            cat("cost must be finite; cost[", i, ", ", j, "] is ", format_double(cost(i, j))));
+}
+
 }  // namespace
 
 IndexVector linear_assignment(const Eigen::Ref<const Matrix>& cost, bool maximize) {
@@ -190,11 +198,7 @@ IndexVector linear_assignment(const Eigen::Ref<const Matrix>& cost, bool maximiz
   if (rows > cols)
     throw InvalidInputError(cat("cost must have at most as many rows as columns, got shape (",
                                 rows, ", ", cols, ")"));
-  for (Index i = 0; i < rows; ++i)
-    for (Index j = 0; j < cols; ++j)
-      if (!std::isfinite(cost(i, j)))
-        throw InvalidInputError(
-            cat("cost must be finite; cost[", i, ", ", j, "] is ", format_double(cost(i, j))));
+  check_finite(cost);
   // Column-major storage of the transpose is the row-major layout the solver scans.
   const Matrix transposed = maximize ? Matrix(-cost.transpose()) : Matrix(cost.transpose());
   IndexVector out;
@@ -208,11 +212,7 @@ IndexVector linear_assignment_warm(const Eigen::Ref<const Matrix>& cost, Assignm
   if (cost.cols() != n)
     throw InvalidInputError(cat("a warm-started assignment needs a square cost, got shape (", n,
                                 ", ", cost.cols(), ")"));
-  for (Index i = 0; i < n; ++i)
-    for (Index j = 0; j < n; ++j)
-      if (!std::isfinite(cost(i, j)))
-        throw InvalidInputError(
-            cat("cost must be finite; cost[", i, ", ", j, "] is ", format_double(cost(i, j))));
+  check_finite(cost);
   const bool warm = state.v.size() == n && state.col4row.size() == n;
   if (warm) {
     // Only a permutation can be kept; anything else starts cold.

@@ -266,7 +266,7 @@ MotionResult plan_motion(WamWorld& world, const MotionRequest& req) {
       ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(req.time_limit), out_of_checks));
   result.seconds_plan = since(t0);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    const bool spent = budget > 0 && world.n_checks() - checks0 >= budget;
+    const bool spent = out_of_checks();
     if (status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
       // RRTConnect reports an approximate solution (the trees' closest pair) when it stops
       // without connecting them: for a bidirectional search that is a stop on its limit.

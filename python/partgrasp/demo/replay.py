@@ -546,16 +546,15 @@ class Replayer:
         self.grasps.append(GraspEvent(so.name, i, t, links, pos_O, nrm_O, vote, X_WO, quality))
 
     def _try_release(self, i: int, t: float, c: dict[str, np.ndarray], flexion: float) -> None:
-        links, pos, nrm = self._object_contacts(c, self.held)
-        # The grasp ends when the hand *opens*: the contacts stop holding while the fingers
-        # extend. Contacts flickering under tremor with the hand still closed do not drop it.
-        opening = flexion < self._onset_flexion - self.options.open_by
+        # Deduplication never empties a contact set, so "touching" needs no voxel keys.
+        touching = bool(np.any(c["object"] == self.held))
         # The grasp ends when the hand opens (paper §IV-A), whatever the contacts still do: the
         # links push nothing, so fingers left resting in a cup's handle as the hand opens must
-        # not keep it held. The onset needed force closure with ε >= onset_epsilon over
-        # onset_samples; the end needs the fingers extended by open_by over release_samples:
-        # tremor moving contacts across the closure boundary changes neither.
-        if len(links) > 0 and not opening:
+        # not keep it held, and contacts flickering under tremor with the hand still closed do
+        # not drop it. The onset needed force closure with ε >= onset_epsilon over
+        # onset_samples; the end needs the fingers extended by open_by over release_samples.
+        opening = flexion < self._onset_flexion - self.options.open_by
+        if touching and not opening:
             self._fail_run = 0
             return
         self._fail_run += 1

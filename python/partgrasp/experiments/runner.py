@@ -31,7 +31,7 @@ from partgrasp.errors import InvalidInputError
 from partgrasp.experiments.config import ExperimentConfig, ObjectSpec
 
 __all__ = ["REST_CLEARANCE", "ExperimentReport", "PerceivedObject", "build_mesh", "paper_table",
-           "phase_table", "run_experiment", "support_height", "upright_rotation",
+           "phase_table", "plan_request", "run_experiment", "support_height", "upright_rotation",
            "without_timings"]
 
 Progress = Callable[[str], None]
@@ -383,6 +383,13 @@ def _sources(cfg: ExperimentConfig, baseline: bool) -> dict[str, Any]:
     return out
 
 
+def plan_request(cfg: ExperimentConfig) -> Any:
+    """The planner request of a run of ``cfg``: its seed, and its time limit per step."""
+    from partgrasp.planner import PlanRequest
+
+    return PlanRequest(seed=cfg.seed, time_limit=cfg.time_limit * len(cfg.steps))
+
+
 def _grasp_maps(cfg: ExperimentConfig, report: ExperimentReport, scene: Any, progress: Progress,
                 sources: dict[str, Any], pictures_on: bool) -> dict[str, dict[str, Any]]:
     """Grasp maps of every object the task moves, per approach (§IV-B).
@@ -430,14 +437,12 @@ def _plan(cfg: ExperimentConfig, report: ExperimentReport, scene: Any,
           pictures_on: bool) -> None:
     """The manipulation planner on the robot scene with the learned TPG (§IV-C), per approach."""
     from partgrasp._io import atomic_write_json
-    from partgrasp.planner import PlanRequest, plan_experiment
+    from partgrasp.planner import plan_experiment
 
     stage: dict[str, Any] = {"approaches": {}}
+    request = plan_request(cfg)
     for approach, maps in all_maps.items():
-        row = plan_experiment(scene, report.tpg, sources[approach],
-                              PlanRequest(seed=cfg.seed,
-                                          time_limit=cfg.time_limit * len(cfg.steps)),
-                              maps=maps)
+        row = plan_experiment(scene, report.tpg, sources[approach], request, maps=maps)
         result = row.result
         suffix = "" if approach == "part_based" else f"_{approach}"
         atomic_write_json(report.out_dir / f"plan{suffix}.json",
