@@ -17,6 +17,24 @@ generators get the floor as a support (the hand, open at the pregrasp and the gr
 closed, and the WAM wrist keep 1 mm above it) and, for the parts an action turns the object
 over by, also the floor where it rests upside down (closed hand). ``--floor`` puts the
 ``--objects`` on the floor the same way.
+
+With ``--shrec DIR`` (the SHREC'07 watertight development split; skipped with a message when the
+folder is absent) the objects are every dev model of the issue's classes, with the parts
+``partgrasp run`` gives them: ``segment`` with its defaults, then ``recognize`` with the class
+given (as a config's ``class`` override does). Each model is turned upright (``SHREC_MODELS``:
+the mesh axis that points up, read off the models once), centred on its footprint, put on
+z = 0 and scaled by a rule fixed per class before any grasp was computed (``SHREC_SIZES``: the
+same extent as the experiments' procedural object of the class: a table's and a fourleg's
+longest horizontal extent, not the height, a cup's longest horizontal extent with its handle,
+a chair's height, a plier's longest extent). Tables, cups, chairs and fourlegs stand on the
+floor (a support, as above); a plier is free (no support: in experiment 2 it lies on a stand
+with its handles overhanging, which the floor would not model). Per model and part: grasps kept,
+the least and the mean share of a kept grasp's contacts on the intended part (every kept grasp's
+vote went to it), CPU seconds, trials and where they ended. ``--cache DIR`` keeps each model's
+segmentation labels and tags (keyed by the mesh's content hash) so reruns time the grasp maps
+only.
+
+    python benchmarks/bench_graspmap.py --shrec ../shared/data/shrec07-dev [--classes cup,table]
 """
 
 from __future__ import annotations
@@ -36,10 +54,146 @@ from partgrasp.graspmap import (
     compute_baseline_grasp_map,
     compute_grasp_map,
 )
-from partgrasp.mesh import Mesh
+from partgrasp.mesh import Mesh, load_mesh
 from partgrasp.objects import make_object
 
 DEFAULT = "table:leg,cup:handle,chair:back,plier:handle,fourleg:leg"
+
+#: class -> (part of interest, stands on the floor, {model id: mesh axis pointing up}).
+#: The up axes were read off pictures of the models (the configs' ``up``).
+SHREC_MODELS = {
+    "table": ("leg", True, {141: "-z", 142: "+y", 143: "+y", 144: "+y", 145: "+y"}),
+    "cup": ("handle", True, {21: "+y", 22: "+y", 23: "+y", 24: "+y", 25: "+y"}),
+    "chair": ("back", True, {101: "+y", 102: "+y", 103: "+y", 104: "+z", 105: "+z"}),
+    "plier": ("handle", False, {201: "+y", 202: "+y", 203: "+y", 204: "+y", 205: "+y"}),
+    "fourleg": ("leg", True, {381: "+y", 382: "+z", 383: "+z", 384: "-z", 385: "+y"}),
+}
+
+#: class -> (extent, metres): the size rule, fixed per class before any grasp was computed. The
+#: extent is the same as the experiments' procedural object of the class (experiment 1's table
+#: 0.32 m long, cup 0.085 m across with its handle, chair 0.24 m tall; experiment 2's plier
+#: 0.29 m long and horse 0.35 m long). "horizontal": the longest extent in x or y once upright;
+#: "height": z; "longest": any axis. A table is sized by its length, not its height: SHREC's
+#: coffee tables are 3-6 times longer than tall (0.30 m tall they would be 1-2 m long).
+SHREC_SIZES = {"table": ("horizontal", 0.32), "cup": ("horizontal", 0.085),
+               "chair": ("height", 0.24), "plier": ("longest", 0.29),
+               "fourleg": ("horizontal", 0.35)}
+
+
+def shrec_mesh(path: str, up: str, cls: str) -> Mesh:
+    """The model upright (``up`` to +z), centred on its footprint, on z = 0, sized by
+    ``SHREC_SIZES[cls]`` (the runner's ``build_mesh`` with this sizing rule)."""
+    from partgrasp.experiments.runner import upright_rotation
+
+    m = load_mesh(path)
+    V = m.vertices @ upright_rotation(up).T
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    V = V - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
+    ext = hi - lo
+    kind, size = SHREC_SIZES[cls]
+    measure = {"horizontal": max(ext[0], ext[1]), "height": ext[2], "longest": ext.max()}[kind]
+    return Mesh(V * (size / float(measure)), m.faces, source=str(path))
+
+
+def shrec_parts(mesh: Mesh, cls: str, cache: str | None = None) -> tuple[np.ndarray, list[str]]:
+    """Face labels and part tags from ``segment`` (defaults) and ``recognize`` with the class
+    given, as ``partgrasp run`` perceives a config's object; cached by content hash."""
+    from pathlib import Path
+
+    from partgrasp.recognition import recognize
+    from partgrasp.segmentation import segment
+
+    file = None
+    if cache:
+        file = Path(cache) / f"shrec_parts_{cls}_{mesh.content_hash()[:16]}.npz"
+        if file.is_file():
+            with np.load(file) as z:
+                return np.asarray(z["labels"]), [str(t) for t in z["tags"]]
+    seg = segment(mesh)
+    rec = recognize(seg, override={"class": cls})
+    labels = np.asarray(seg.face_labels, dtype=np.int64)
+    tags = [rec.tag(k) or "" for k in range(seg.n_parts)]
+    if file is not None:
+        from partgrasp._io import atomic_write_bytes
+        import io
+
+        buf = io.BytesIO()
+        np.savez(buf, labels=labels, tags=np.array(tags))
+        file.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_bytes(file, buf.getvalue())
+    return labels, tags
+
+
+_OUTCOMES = ("rejected_support_draw", "start_in_collision", "no_contact", "rejected_support",
+             "closed_off_part", "rejected_rank", "rejected_projection", "rejected_hull",
+             "force_closure")
+
+
+def run_shrec(root: str, classes: Sequence[str], per_part: int, max_trials: int, seed: int,
+              cache: str | None = None) -> dict:
+    """Algorithm 1 on every dev model of ``classes`` (see the module docstring)."""
+    from pathlib import Path
+
+    report: dict = {"shrec": str(root), "per_part": per_part, "sizes": {
+        c: {"extent": SHREC_SIZES[c][0], "metres": SHREC_SIZES[c][1]} for c in classes},
+        "models": {}}
+    for cls in classes:
+        tag, floor, models = SHREC_MODELS[cls]
+        for mid, up in models.items():
+            path = Path(root) / "off" / f"{mid}.off"
+            mesh = shrec_mesh(str(path), up, cls)
+            c0 = time.process_time()
+            labels, tags = shrec_parts(mesh, cls, cache)
+            perceive = time.process_time() - c0
+            key = f"{cls}:{mid}"
+            entry: dict = {"class": cls, "part": tag, "up": up, "floor": floor,
+                           "extent_m": np.round(mesh.vertices.max(0) - mesh.vertices.min(0),
+                                                3).tolist(),
+                           "tags": tags, "perception_cpu_seconds": round(perceive, 2)}
+            if tag not in tags:
+                entry["error"] = f"no part tagged {tag!r}"
+                report["models"][key] = entry
+                print(f"{key}: no part tagged {tag} ({tags})", file=sys.stderr)
+                continue
+            sup = [Support.floor(np.eye(4))] if floor else None
+            gm = compute_grasp_map(mesh, labels, [tag], part_tags=tags, seed=seed,
+                                   options=PartBasedOptions(per_part=per_part,
+                                                            max_trials_per_part=max_trials),
+                                   supports=sup)
+            s = gm.stats
+            parts = {}
+            for pid, ps in s["per_part"].items():
+                b = gm.blocks[int(pid)]
+                parts[pid] = {
+                    "kept": ps["kept"], "trials": ps["trials"], "draws": ps["draws"],
+                    # Share of each kept grasp's contacts nearest the intended part (eq. 1-2;
+                    # the part won the vote of every kept grasp, a plurality).
+                    "min_contact_share": round(float(b.share.min()), 4) if len(b) else None,
+                    "mean_contact_share": round(float(b.share.mean()), 4) if len(b) else None,
+                    "cpu_seconds": round(ps["cpu_seconds"], 3),
+                    "outcomes": {k: ps[k] for k in _OUTCOMES},
+                }
+            entry.update({
+                "cpu_seconds": round(s["cpu_seconds"], 3),
+                "under_1s_cpu": s["cpu_seconds"] < 1.0,
+                "met_target": all(v["kept"] >= per_part for v in parts.values()),
+                "kept": s["kept"], "trials": s["trials"], "draws": s["draws"],
+                "parts": parts,
+                "outcomes": {k: sum(v["outcomes"][k] for v in parts.values()) for k in _OUTCOMES},
+            })
+            report["models"][key] = entry
+            print(f"{key}: {[v['kept'] for v in parts.values()]} in {entry['cpu_seconds']} s CPU",
+                  file=sys.stderr)
+    ms = [m for m in report["models"].values()]
+    report["summary"] = {
+        "models": len(ms),
+        "met_target": sum(1 for m in ms if m.get("met_target")),
+        "under_1s_cpu": sum(1 for m in ms if m.get("under_1s_cpu")),
+        "short": sorted(k for k, m in report["models"].items() if not m.get("met_target")),
+        "slow": sorted(k for k, m in report["models"].items()
+                       if "cpu_seconds" in m and not m["under_1s_cpu"]),
+    }
+    return report
 
 
 def _shares(gmap, tags) -> dict:
@@ -182,7 +336,25 @@ def main(argv: Sequence[str] | None = None) -> dict:
     p.add_argument("--max-trials", type=int, default=2000, help="trial budget per part")
     p.add_argument("--caps", default="90,270")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--shrec", default=None, metavar="DIR",
+                   help="the SHREC'07 dev folder (off/<id>.off): run its models instead")
+    p.add_argument("--classes", default=",".join(SHREC_MODELS),
+                   help="with --shrec: the classes to run")
+    p.add_argument("--cache", default=None, metavar="DIR",
+                   help="with --shrec: keep segmentation and recognition results here")
     args = p.parse_args(argv)
+    if args.shrec is not None:
+        from pathlib import Path
+
+        if not (Path(args.shrec) / "off").is_dir():
+            print(f"SHREC'07 data not found at {args.shrec} (expected {args.shrec}/off): skipped",
+                  file=sys.stderr)
+            report = {"shrec": args.shrec, "skipped": "data not found"}
+        else:
+            report = run_shrec(args.shrec, [c for c in args.classes.split(",") if c],
+                               args.per_part, args.max_trials, args.seed, args.cache)
+        print(json.dumps(report, indent=2))
+        return report
     exps = [e for e in args.experiments.split(",") if e]
     objects = args.objects if args.objects is not None else ("" if exps else DEFAULT)
     report = run([o for o in objects.split(",") if o], args.per_part, args.max_trials,
