@@ -45,8 +45,15 @@ void bind_grasp(py::module_ m) {
       py::arg("points"), py::arg("normals"), py::arg("friction") = 0.4, py::arg("cone_edges") = 8,
       py::arg_v("center", Eigen::Vector3d::Zero(), "numpy.zeros(3)"),
       py::arg("torque_scale") = 1.0, "Primitive wrenches (k, 6) of friction-cone edges.");
-  m.def("wrench_hull_quality", &wrench_hull_quality, py::arg("wrenches"),
-        py::call_guard<py::gil_scoped_release>(), "Quality of the convex hull of (k, 6) wrenches.");
+  m.def(
+      "wrench_hull_quality",
+      [](const Eigen::Ref<const Wrenches>& wrenches, int separation_iterations) {
+        return wrench_hull_quality(wrenches, separation_iterations);
+      },
+      py::arg("wrenches"), py::arg("separation_iterations") = SEPARATION_ITERATIONS,
+      py::call_guard<py::gil_scoped_release>(),
+      "Quality of the convex hull of (k, 6) wrenches (separation_iterations of the exact "
+      "rejection before qhull; 0: qhull alone, the same outcome).");
   m.def(
       "evaluate_contacts",
       [](const VertexRef& points, const VertexRef& normals, double friction, int cone_edges,

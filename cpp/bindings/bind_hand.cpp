@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <pybind11/eigen.h>
 
+#include <cmath>
 #include <optional>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
@@ -239,7 +240,23 @@ void bind_hand(py::module_ m) {
             return s.in_collision(checked_pose(X, "X_OH"), q, distal ? *distal : coupled_distal(q));
           },
           py::arg("X_OH"), py::arg("joints"), py::arg("distal") = py::none(),
-          "Whether the hand touches the object.");
+          "Whether the hand touches the object.")
+      .def(
+          "contacts",
+          [](const GraspSimulator& s, const Eigen::Matrix4d& X, const Joints& q,
+             std::optional<DistalAngles> distal, std::optional<double> max_distance) {
+            const double d = max_distance ? *max_distance : s.options().contact_distance;
+            if (!(d >= 0.0) || !std::isfinite(d)) {
+              throw InvalidInputError(detail::cat("max_distance must be finite and >= 0, got ", d));
+            }
+            const ContactArrays a = arrays_of(
+                s.contacts(checked_pose(X, "X_OH"), q, distal ? *distal : coupled_distal(q), d));
+            return py::make_tuple(a.points, a.normals, a.links);
+          },
+          py::arg("X_OH"), py::arg("joints"), py::arg("distal") = py::none(),
+          py::arg("max_distance") = py::none(),
+          "Contacts of the hand at a fixed configuration: (points (c, 3), inward normals (c, 3), "
+          "links (c,)); links within max_distance (default: the closing's contact_distance).");
 }
 
 }  // namespace partgrasp::bindings

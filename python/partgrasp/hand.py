@@ -255,6 +255,16 @@ class GraspSimulator:
         return self._sim.close(np.asarray(X_OH, dtype=np.float64),
                                _joints(joints_pre, "joints_pre"))
 
+    def contacts(self, X_OH: ArrayLike, joints: ArrayLike, distal: ArrayLike | None = None,
+                 max_distance: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Contacts of the hand at a fixed configuration, nothing moved: points (c, 3), inward
+        normals (c, 3) and link indices (c,) of every link within `max_distance` (default the
+        closing's ``contact_distance``) of the object, as the closing reports them."""
+        d = None if distal is None else np.asarray(distal, dtype=np.float64).reshape(3)
+        points, normals, links = self._sim.contacts(np.asarray(X_OH, dtype=np.float64),
+                                                    _joints(joints), d, max_distance)
+        return np.asarray(points), np.asarray(normals), np.asarray(links)
+
     def in_collision(self, X_OH: ArrayLike, joints: ArrayLike,
                      distal: ArrayLike | None = None) -> bool:
         """Whether any link of the hand touches the object."""

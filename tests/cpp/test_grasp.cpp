@@ -145,3 +145,45 @@ TEST(GraspQuality, RejectsBadInput) {
   EXPECT_THROW(evaluate_contacts(bad, N, {}), InvalidInputError);
   EXPECT_THROW(evaluate_contacts(P, Vertices(2, 3), {}), InvalidInputError);
 }
+
+// The separation pre-check only spares qhull the sets qhull rejects: on random contact sets of a
+// sphere (2-6 contacts, some with one-sided normals, friction 0.1-0.6) every outcome, stage, ε
+// and volume equals qhull's alone (separation_iterations = 0), and both closure and rejections
+// at the 3-D projections and at the 6-D hull occur, so each path is exercised.
+TEST(GraspQuality, SeparationPreCheckKeepsQhullsOutcome) {
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::uniform_int_distribution<int> K(2, 6);
+  int closure = 0, stage2 = 0, stage3 = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int k = K(gen);
+    Vertices P(k, 3), N(k, 3);
+    const bool one_sided = trial % 3 == 0;
+    for (int i = 0; i < k; ++i) {
+      Eigen::Vector3d p(U(gen), U(gen), U(gen));
+      if (one_sided) p.z() = -std::abs(p.z()) - 0.2;  // every contact on the lower half
+      p.normalize();
+      P.row(i) = p.transpose();
+      // Inward normals tilted by up to ~0.3 rad: off-centre pushes like a closing finger's.
+      const Eigen::Vector3d n = (-p + 0.3 * Eigen::Vector3d(U(gen), U(gen), U(gen))).normalized();
+      N.row(i) = n.transpose();
+    }
+    QualityOptions o;
+    o.friction = 0.1 + 0.5 * (U(gen) + 1.0) / 2.0;
+    const Wrenches W = primitive_wrenches(P, N, o);
+    const Quality a = wrench_hull_quality(W, 0);
+    const Quality b = wrench_hull_quality(W);
+    ASSERT_EQ(a.force_closure, b.force_closure) << "trial " << trial;
+    ASSERT_EQ(a.stage, b.stage) << "trial " << trial;
+    ASSERT_EQ(a.rank, b.rank);
+    ASSERT_EQ(a.epsilon, b.epsilon);
+    ASSERT_EQ(a.volume, b.volume);
+    closure += a.force_closure;
+    stage2 += a.stage == 2;
+    stage3 += a.stage == 3;
+  }
+  EXPECT_GT(closure, 10);
+  EXPECT_GT(stage2, 10);
+  EXPECT_GT(stage3, 3);
+  EXPECT_THROW(wrench_hull_quality(Wrenches(8, 6), -1), InvalidInputError);
+}

@@ -3,7 +3,9 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <limits>
 #include <vector>
@@ -84,9 +86,74 @@ Hull origin_distance(const double* data, int dim, int n, bool want_volume) {
   return h;
 }
 
+// Gilbert's minimum-norm-point iteration (E. G. Gilbert, "An iterative procedure for computing
+// the minimum of a quadratic form on a convex set", SIAM J. Control 4(1), 1966) over the convex
+// hull of n points (rows of `stride` doubles, the first `dim` used), stopped as soon as its
+// iterate x certifies that the origin is OUTSIDE the closed hull: min_i x·w_i > 0 puts every
+// point, hence the hull, in the open half-space {y : x·y > 0}. A certificate is an exact
+// rejection whatever the iteration count; no certificate within max_iter (the origin inside,
+// or too close to the boundary for the iteration to settle) decides nothing and the caller
+// runs qhull as before. So the outcome of every set, and ε and the volume of every closure set,
+// are qhull's: the iteration only spares qhull the sets it would reject.
+//
+// Why it agrees with qhull: with the certificate the origin's signed distance to the hull is
+// at most -min_i x·w_i / |x| < 0, and qhull's joggle (QJ, ~1e-11 relative) cannot turn that
+// into the kRelTol (1e-9) margin "strictly inside" needs. The test's own round-off (a dot
+// product of O(1) values, ~1e-15) is covered by demanding min_i x·w_i > 1e-12 |x| scale.
+bool separated_from_origin(const double* data, int stride, int dim, int n, double scale,
+                           int max_iter) {
+  if (n == 0) return true;
+  auto row = [&](int i) { return data + static_cast<std::ptrdiff_t>(i) * stride; };
+  auto dot = [&](const double* a, const double* b) {
+    double d = 0.0;
+    for (int k = 0; k < dim; ++k) d += a[k] * b[k];
+    return d;
+  };
+  // Start at the point nearest the origin.
+  double x[6];
+  int first = 0;
+  double first_norm = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    const double d = dot(row(i), row(i));
+    if (d < first_norm) {
+      first_norm = d;
+      first = i;
+    }
+  }
+  for (int k = 0; k < dim; ++k) x[k] = row(first)[k];
+  for (int it = 0; it < max_iter; ++it) {
+    const double xx = dot(x, x);
+    // The origin (nearly) in the hull: no separating direction to find.
+    if (xx <= 1e-24 * scale * scale) return false;
+    int s = 0;
+    double lo = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const double d = dot(x, row(i));
+      if (d < lo) {
+        lo = d;
+        s = i;
+      }
+    }
+    if (lo > 1e-12 * std::sqrt(xx) * scale) return true;
+    // Closest point to the origin on the segment from x to the support point w_s.
+    double dvec[6];
+    for (int k = 0; k < dim; ++k) dvec[k] = row(s)[k] - x[k];
+    const double dd = dot(dvec, dvec);
+    if (dd <= 0.0) return false;
+    const double t = std::clamp(-dot(x, dvec) / dd, 0.0, 1.0);
+    if (t <= 0.0) return false;  // x is already the minimum-norm point and not separating
+    for (int k = 0; k < dim; ++k) x[k] += t * dvec[k];
+  }
+  return false;
+}
+
 }  // namespace
 
 bool projections_contain_origin(const Eigen::Ref<const Wrenches>& W) {
+  return projections_contain_origin(W, SEPARATION_ITERATIONS);
+}
+
+bool projections_contain_origin(const Eigen::Ref<const Wrenches>& W, int separation_iterations) {
   if (W.rows() < 4) return false;
   const double scale = std::max(1.0, W.cwiseAbs().maxCoeff());
   for (int part = 0; part < 2; ++part) {
@@ -96,6 +163,10 @@ bool projections_contain_origin(const Eigen::Ref<const Wrenches>& W) {
     const Eigen::RowVector3d mean = P.colwise().mean();
     Eigen::JacobiSVD<Eigen::MatrixXd> svd((P.rowwise() - mean).eval());
     if (svd.singularValues()[2] <= kRelTol * scale * std::sqrt(double(P.rows()))) return false;
+    if (separated_from_origin(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
+                              separation_iterations)) {
+      return false;
+    }
     const Hull h = origin_distance(P.data(), 3, static_cast<int>(P.rows()), false);
     if (!h.ok || !(h.distance > kRelTol * scale)) return false;
   }
@@ -147,6 +218,13 @@ Wrenches primitive_wrenches(const Eigen::Ref<const Vertices>& points,
 }
 
 Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W) {
+  return wrench_hull_quality(W, SEPARATION_ITERATIONS);
+}
+
+Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W, int separation_iterations) {
+  if (separation_iterations < 0) {
+    throw InvalidInputError(cat("separation_iterations must be >= 0, got ", separation_iterations));
+  }
   Quality q;
   q.n_wrenches = static_cast<int>(W.rows());
   if (W.rows() == 0) return q;
@@ -166,8 +244,13 @@ Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W) {
     return q;
   }
 
-  if (!projections_contain_origin(W)) {
+  if (!projections_contain_origin(W, separation_iterations)) {
     q.stage = 2;
+    return q;
+  }
+  if (separated_from_origin(W.data(), 6, 6, static_cast<int>(W.rows()), scale,
+                            separation_iterations)) {
+    q.stage = 3;
     return q;
   }
   const Hull hull = origin_distance(W.data(), 6, static_cast<int>(W.rows()), true);

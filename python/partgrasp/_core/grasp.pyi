@@ -37,7 +37,7 @@ def primitive_wrenches(points: typing.Annotated[numpy.typing.NDArray[numpy.float
     """
     Primitive wrenches (k, 6) of friction-cone edges.
     """
-def wrench_hull_quality(wrenches: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]", "flags.c_contiguous"]) -> Quality:
+def wrench_hull_quality(wrenches: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]", "flags.c_contiguous"], separation_iterations: typing.SupportsInt | typing.SupportsIndex = 1000) -> Quality:
     """
-    Quality of the convex hull of (k, 6) wrenches.
+    Quality of the convex hull of (k, 6) wrenches (separation_iterations of the exact rejection before qhull; 0: qhull alone, the same outcome).
     """

@@ -237,6 +237,10 @@ class GraspSimulator:
         """
         Close at a fixed pose and evaluate.
         """
+    def contacts(self, X_OH: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"], joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], distal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] | None = None, max_distance: typing.SupportsFloat | typing.SupportsIndex | None = None) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"], typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]]:
+        """
+        Contacts of the hand at a fixed configuration: (points (c, 3), inward normals (c, 3), links (c,)); links within max_distance (default: the closing's contact_distance).
+        """
     def in_collision(self, X_OH: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"], joints: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], distal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"] | None = None) -> bool:
         """
         Whether the hand touches the object.

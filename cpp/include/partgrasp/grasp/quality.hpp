@@ -59,9 +59,32 @@ Wrenches primitive_wrenches(const Eigen::Ref<const Vertices>& points,
 /// the 6-D hull, and rejects most non-closure contact sets of a grasp sampler.
 bool projections_contain_origin(const Eigen::Ref<const Wrenches>& wrenches);
 
+/// @brief Iterations of the exact rejection that runs before each qhull call: Gilbert's
+/// minimum-norm-point iteration (SIAM J. Control 1966) over the points, stopped at the first
+/// iterate x with min_i x·w_i > 0 (a hyperplane through the origin with every point on one side:
+/// the origin is outside the hull, so qhull would reject the set). Without such a certificate
+/// qhull decides as before, so outcomes, ε and volumes are qhull's; the iteration only spares
+/// qhull (milliseconds in 6-D) the sets it would reject (microseconds each). 0 turns it off.
+/// 1000: on 900 closing trials' contact sets of SHREC'07 chair 101, table 145 and plier 204 the
+/// mean cost per set fell from 1.16 ms (qhull alone) to 0.63 ms at 200 iterations, 0.54 ms at
+/// 1000 and no further at 5000 (the rest is the closure sets' 6-D hulls, which qhull must build
+/// for ε and the volume); a set whose origin is inside costs 1000 iterations of ~100 wrenches,
+/// ~0.2 ms, against ~5 ms for its hull.
+inline constexpr int SEPARATION_ITERATIONS = 1000;
+
+/// @brief projections_contain_origin() with a given number of separation iterations (0: qhull
+/// alone).
+bool projections_contain_origin(const Eigen::Ref<const Wrenches>& wrenches,
+                                int separation_iterations);
+
 /// @brief Force closure, ε and volume of the hull of the given wrenches (any number of rows).
 /// Rank and the 3-D projections are checked first; only sets passing both pay for the 6-D hull.
 Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& wrenches);
+
+/// @brief wrench_hull_quality() with a given number of separation iterations before each qhull
+/// call (0: qhull alone; the outcome is the same, only the cost differs). Throws
+/// InvalidInputError when negative.
+Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& wrenches, int separation_iterations);
 
 /// @brief primitive_wrenches() then wrench_hull_quality(): the quality of a contact set.
 Quality evaluate_contacts(const Eigen::Ref<const Vertices>& points,
