@@ -31,11 +31,14 @@ preshape at zero offset gave the most force-closure grasps per trial on every pa
 experiments; those are the defaults, and every other choice stays available in
 :class:`PartBasedOptions`.
 
-The baseline is OpenRAVE's standard generator as the paper used it: approach rays from a 2 cm grid
-on the faces of the object's bounding box padded by 1 cm (faces in OpenRAVE's order: +z, -z, +y,
--y, +x, -x), the hand approaching along the inward surface normal at each ray's hit, four rolls,
-OpenRAVE's three BarrettHand preshapes and standoffs 0 and 2.5 cm, tried in that order until a cap
-of force-closure grasps per object is reached (90 and 270 in the paper's tables).
+The baseline is OpenRAVE's standard generator as the paper used it (checked against OpenRAVE's
+``databases/grasping.py`` and grasper planner: ``third_party_notes.md``): approach rays from
+OpenRAVE's 2 cm grid on the faces of the object's bounding box padded by 1 cm (faces in its order:
++z, -z, +y, -y, +x, -x), the hand approaching along the inward surface normal at each ray's hit,
+oriented as OpenRAVE's grasper does (roll about the palm axis, then the shortest turn onto the
+approach), started with the tool point on the hit and backed out of the object in 5 cm steps; four
+rolls, OpenRAVE's three BarrettHand preshapes and standoffs 0 and 2.5 cm, tried in OpenRAVE's order
+until a cap of force-closure grasps per object is reached (90 and 270 in the paper's tables).
 
 Both generators can work where the object stands (``supports=``: half-spaces in the object
 frame, :class:`Support`, e.g. :meth:`Support.floor` of the object's pose): a kept grasp's hand,
@@ -576,10 +579,10 @@ class _Collected:
     rows: dict[str, list] = field(default_factory=lambda: {k: [] for k in _ARRAY_FIELDS})
 
     def add(self, r: Any, roll: float, offset: float, touched: int, share: float,
-            quality: Any = None) -> None:
+            quality: Any = None, standoff: float | None = None) -> None:
         q = r.quality if quality is None else quality
         self.rows["X_OH"].append(np.asarray(r.X_OH))
-        self.rows["standoff"].append(r.standoff)
+        self.rows["standoff"].append(r.standoff if standoff is None else standoff)
         self.rows["joints_pre"].append(np.asarray(r.joints_pre))
         self.rows["joints"].append(np.asarray(r.joints))
         self.rows["distal"].append(np.asarray(r.distal))
@@ -814,9 +817,21 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
 # ---------------------------------------------------------------------------------------------
 
 
+#: OpenRAVE's BarrettWAM manipulator "arm": tool point 0.16 m along +z of link 7 (the hand's
+#: mounting face, H's origin), the approach direction +z (src/robots/barrettwam.robot.xml).
+OPENRAVE_TOOL_Z = 0.16
+#: OpenRAVE's grasper backs the hand out of the target in steps of 5 cm before approaching
+#: (plugins/grasper/grasperplanner.h, ``step_size``).
+OPENRAVE_BACKUP_STEP = 0.05
+
+
 @dataclass(frozen=True)
 class BaselineOptions:
-    """Parameters of the OpenRAVE-style generator."""
+    """Parameters of the OpenRAVE-style generator (OpenRAVE's defaults for the BarrettWAM).
+
+    ``clearance`` places the stored pregrasp (the planner's start of the straight approach): the
+    open hand's highest point that far outside the ray's hit, on the simulated approach line.
+    """
 
     max_grasps: int = 90
     grid: float = 0.02
@@ -831,12 +846,22 @@ class BaselineOptions:
     support_wrist: bool = True
 
 
+def _grid_coords(ext: float, delta: float) -> np.ndarray:
+    """OpenRAVE's grid on one side of a box face: from the padded edge -ext in steps of delta up
+    to -delta/4, then 0, then delta, 2·delta, ... below ext (computeBoxApproachRays: not
+    symmetric about the face's centre unless ext is a multiple of delta)."""
+    return np.concatenate([np.arange(-ext, -0.25 * delta, delta), [0.0],
+                           np.arange(delta, ext, delta)])
+
+
 def box_approach_rays(mesh: Mesh, grid: float = 0.02,
                       padding: float = 0.01) -> tuple[np.ndarray, np.ndarray]:
     """Ray origins and directions from a grid on the faces of the padded bounding box.
 
-    Faces in OpenRAVE's order (+z, -z, +y, -y, +x, -x), each ray pointing into the box; grid
-    coordinates are symmetric about each face's centre and include it.
+    OpenRAVE's ``GraspingModel.computeBoxApproachRays``: faces in its order (+z, -z, +y, -y,
+    +x, -x), each ray pointing into the box from the face's plane; on each face the first
+    in-plane axis (x for the z faces, x for the y faces, y for the x faces) varies fastest and
+    each axis's coordinates are OpenRAVE's (:func:`_grid_coords`: from the padded edge).
     """
     lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
     p = 0.5 * (lo + hi)
@@ -845,12 +870,8 @@ def box_approach_rays(mesh: Mesh, grid: float = 0.02,
     for axis in (2, 1, 0):
         for sign in (1.0, -1.0):
             a1, a2 = [k for k in (0, 1, 2) if k != axis]
-
-            def coords(ext: float) -> np.ndarray:
-                pos = np.arange(grid, ext, grid)
-                return np.concatenate([-pos[::-1], [0.0], pos])
-
-            XX, YY = np.meshgrid(coords(e[a1]), coords(e[a2]), indexing="xy")
+            XX, YY = np.meshgrid(_grid_coords(e[a1], grid), _grid_coords(e[a2], grid),
+                                 indexing="xy")
             o = np.tile(p, (XX.size, 1))
             o[:, axis] += sign * e[axis]
             o[:, a1] += XX.ravel()
@@ -860,6 +881,27 @@ def box_approach_rays(mesh: Mesh, grid: float = 0.02,
             origins.append(o)
             dirs.append(d)
     return np.vstack(origins), np.vstack(dirs)
+
+
+def _openrave_frames(direction: np.ndarray, rolls: np.ndarray) -> np.ndarray:
+    """Hand rotations (n, 3, 3) for one approach direction (3,) and n rolls, as OpenRAVE's
+    grasper orients the hand: the roll about the manipulator direction z_H first, then the
+    shortest rotation taking z_H onto the direction (``quatRotateDirection``; a direction
+    opposite to z_H turns about x_H made perpendicular to z_H by π)."""
+    from scipy.spatial.transform import Rotation
+
+    z = np.array([0.0, 0.0, 1.0])
+    d = direction / np.linalg.norm(direction)
+    axis = np.cross(z, d)
+    s, c = float(np.linalg.norm(axis)), float(z @ d)
+    if s > 0.0:
+        R0 = Rotation.from_rotvec(axis / s * math.atan2(s, c)).as_matrix()
+    elif c < 0.0:
+        R0 = Rotation.from_rotvec(np.array([math.pi, 0.0, 0.0])).as_matrix()
+    else:
+        R0 = np.eye(3)
+    Rz = Rotation.from_rotvec(np.outer(rolls, z)).as_matrix()
+    return R0[None] @ Rz
 
 
 def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, *,
@@ -874,13 +916,20 @@ def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, 
     on each part can be compared with the part-based map. ``stats`` adds the rays, trials and
     time to the cap.
 
-    With `supports` the generator works in the object's environment, as OpenRAVE's does with
-    the floor present (its grasper moves the hand in the whole scene and drops a grasp whose
-    hand collides with anything): a ray/roll/preshape/standoff combination whose open hand at
-    the start pose crosses an approach support is not tried (the rays from under the object
-    never are), and a closed grasp whose hand (closed, or open at the grasp pose on its
-    approach) crosses a support is dropped before its quality is evaluated, exactly the tests
-    of the part-based sampler. `part_supports` adds supports for the grasps whose contacts
+    Each trial is OpenRAVE's grasper: the tool point (:data:`OPENRAVE_TOOL_Z` along z_H) on the
+    ray's hit, the hand backed out of the object in :data:`OPENRAVE_BACKUP_STEP` steps, then
+    the approach until contact, the standoff and the closing. The stored standoff puts the
+    pregrasp on that collision-free approach line with the open hand's highest point
+    ``options.clearance`` outside the hit (or nearer the grasp), as for the part-based map.
+
+    OpenRAVE generates a grasp set with every other body disabled, so its map has grasps whose
+    hand meets the floor (the planner screens them out). With `supports` the generator keeps
+    only grasps that clear where the object stands, so the cap counts usable grasps — a
+    superset of what OpenRAVE's first `max_grasps` would leave after the planner's screen: a
+    ray/roll/preshape/standoff combination whose open hand at the pregrasp crosses an approach
+    support is not tried (the rays from under the object never are), and a closed grasp whose
+    hand (closed, or open at the grasp pose on its approach) crosses a support is dropped
+    before its quality is evaluated, exactly the tests of the part-based sampler. `part_supports` adds supports for the grasps whose contacts
     vote for a given part (tested after the vote, before the quality). The cap then counts only
     grasps that clear the supports. Unlike the part-based sampler the generator's rays, rolls
     and preshapes are fixed (OpenRAVE's), so nothing is biased toward the supports.
@@ -895,10 +944,15 @@ def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, 
     closing = ClosingOptions()
     # The support test comes before the quality (the 6-D hull is most of a trial's cost).
     closing.evaluate_quality = False
+    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    diag = float(np.linalg.norm(hi - lo))
+    # OpenRAVE's grasper gives up once the hand's box has passed the target's bounding sphere;
+    # from a start backed out of the object that is at most its diameter plus the hand's
+    # (~0.3 m across, open) beyond the start's distance, which the travel limit covers.
+    closing.max_approach = OPENRAVE_TOOL_Z + 2.0 * (diag + 0.3)
     sim = GraspSimulator(mesh, closing, friction=options.friction, cone_edges=options.cone_edges)
     sampler = PartSampler(mesh, labels, seed=seed)
     origins, dirs = box_approach_rays(mesh, options.grid, options.padding)
-    diag = float(np.linalg.norm(mesh.vertices.max(axis=0) - mesh.vertices.min(axis=0)))
     hit, points, normals, _ = sim._sim.raycast(origins, dirs, 2.0 * diag + 4 * options.padding)
     hit = np.asarray(hit, dtype=bool)
     points, normals = np.asarray(points)[hit], np.asarray(normals)[hit]
@@ -906,29 +960,48 @@ def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, 
     if options.shuffle:
         order = np.random.default_rng(seed).permutation(len(points))
     pre = np.asarray(options.preshapes, dtype=np.float64).reshape(-1, 4)
+    # OpenRAVE's loop order per ray: roll, preshape, standoff (itertools.product).
     combos = [(r, k, s) for r in options.rolls for k in range(len(pre)) for s in options.standoffs]
     reach = np.array([_hand_reach(q) for q in pre])
     roll = np.array([c[0] for c in combos])
     kidx = np.array([c[1] for c in combos])
     stand = np.array([c[2] for c in combos])
+    # The stored pregrasp: the open hand's highest point `clearance` outside the hit (distance
+    # of H's origin from the hit along the approach line), for both generators alike.
+    pre_dist = reach[kidx] + options.clearance
     bar = _progress_bar(options.max_grasps, "baseline", progress)
     got: dict[int, _Collected] = {}
-    kept = trials = fc = dropped = rejected_support = 0
+    kept = trials = fc = dropped = rejected_support = backups = 0
     wrist = options.support_wrist
     for ri in order:
         if kept >= options.max_grasps:
             break
         n = normals[ri]
-        # Roll 0 puts x_H along the world axis least aligned with the approach, made
-        # perpendicular: a fixed, reproducible reference like OpenRAVE's.
-        ref = np.eye(3)[int(np.argmin(np.abs(n)))]
+        R = _openrave_frames(-n, roll)
+        # OpenRAVE's start: the tool point on the ray's hit, then backed out of the object in
+        # 5 cm steps along the approach line (only the object: the other bodies are disabled
+        # while OpenRAVE generates a grasp set).
+        dist = np.full(len(combos), OPENRAVE_TOOL_Z)
+        for i in range(len(combos)):
+            X_i = np.eye(4)
+            X_i[:3, :3] = R[i]
+            while True:
+                X_i[:3, 3] = points[ri] + dist[i] * n
+                if not sim.in_collision(X_i, pre[kidx[i]]):
+                    break
+                dist[i] += OPENRAVE_BACKUP_STEP
+                backups += 1
         X = np.tile(np.eye(4), (len(combos), 1, 1))
-        X[:, :3, :3] = _frames(np.tile(-n, (len(combos), 1)), np.tile(ref, (len(combos), 1)), roll)
-        X[:, :3, 3] = points[ri] + (reach[kidx] + options.clearance)[:, None] * n
+        X[:, :3, :3] = R
+        X[:, :3, 3] = points[ri] + dist[:, None] * n
+        Xpre = X.copy()
+        Xpre[:, :3, 3] = points[ri] + pre_dist[:, None] * n
         idx = np.arange(len(combos))
         if sup:
-            # The start pose is the pregrasp: its open hand must clear where the object stands.
-            free = support_margins(X, pre[kidx], None, sup, approach_only=True, wrist=wrist) >= 0
+            # The pregrasp's open hand must clear where the object stands (the start itself is
+            # OpenRAVE's, in a scene of the object alone).
+            free = support_margins(Xpre, pre[kidx], None, sup, approach_only=True,
+                                   wrist=wrist) >= 0
             dropped += int((~free).sum())
             idx = idx[free]
             if not idx.size:
@@ -967,8 +1040,14 @@ def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, 
                 continue
             fc += 1
             i = idx[j]
+            # The simulated approach was free of the object from the start to the grasp, so the
+            # pregrasp on it is too: the stored standoff is the travel back to the pregrasp
+            # distance, at most the simulated travel (and at least the planner's 1 cm).
+            travel = float(r.standoff)
+            back = travel - (dist[i] - pre_dist[i])
+            standoff = min(travel, max(back, 0.01))
             got.setdefault(vote.part, _Collected()).add(r, roll[i], stand[i], vote.part,
-                                                        vote.share, quality)
+                                                        vote.share, quality, standoff)
             kept += 1
             bar(kept)
     bar(options.max_grasps)
@@ -980,7 +1059,8 @@ def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, 
              "kept_per_part": {str(pid): len(c) for pid, c in got.items()},
              "supports": [s.to_dict() for s in sup],
              "part_supports": {str(k): [x.to_dict() for x in v] for k, v in extra.items()},
-             "rejected_support_draw": dropped, "rejected_support": rejected_support}
+             "rejected_support_draw": dropped, "rejected_support": rejected_support,
+             "start_backups": backups}
     return GraspMap(mesh.content_hash(), tags, blocks, "baseline", stats)
 
 

@@ -19,6 +19,7 @@ from partgrasp.graspmap import (
     pregrasp_pose,
     render_grasp_map,
 )
+from partgrasp.hand import GraspSimulator
 from partgrasp.mesh import Mesh
 from partgrasp.objects import make_object
 
@@ -118,6 +119,66 @@ def test_box_rays_follow_openrave_layout(plier):
     # Grid spacing 2 cm, the face centre included.
     top = o[d[:, 2] < 0]
     assert np.any(np.all(np.isclose(top[:, :2], 0.5 * (lo[:2] + hi[:2])), axis=1))
+
+
+def test_box_ray_grid_is_openraves():
+    # computeBoxApproachRays: per face axis r_[arange(-e, -delta/4, delta), 0, arange(delta, e,
+    # delta)], e the padded half extent: anchored at the padded edge, not symmetric.
+    from partgrasp.graspmap import _grid_coords
+
+    g = _grid_coords(0.07, 0.02)
+    assert np.allclose(g, [-0.07, -0.05, -0.03, -0.01, 0.0, 0.02, 0.04, 0.06])
+    box = make_object("box")
+    mesh = box.to_mesh()
+    o, d = box_approach_rays(mesh, 0.02, 0.01)
+    lo, hi = mesh.vertices.min(axis=0) - 0.01, mesh.vertices.max(axis=0) + 0.01
+    top = o[d[:, 2] < 0]
+    ex = 0.5 * (hi[0] - lo[0])
+    xs = np.unique(np.round(top[:, 0] - 0.5 * (lo[0] + hi[0]), 9))
+    assert np.isclose(xs[0], -ex) and xs[-1] < ex
+    assert len(top) == len(_grid_coords(ex, 0.02)) * len(_grid_coords(0.5 * (hi[1] - lo[1]), 0.02))
+    # x varies fastest on the top face (numpy meshgrid flattened row-major).
+    assert top[1, 0] > top[0, 0] and np.isclose(top[1, 1], top[0, 1])
+
+
+def test_openrave_hand_frames():
+    from partgrasp.graspmap import _openrave_frames
+
+    rolls = np.array([0.0, 0.5 * np.pi, np.pi, 1.5 * np.pi])
+    for d in ([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.6, -0.8, 0.0],
+              [0.3, 0.4, -0.866]):
+        d = np.asarray(d) / np.linalg.norm(d)
+        R = _openrave_frames(d, rolls)
+        assert np.allclose(R @ R.transpose(0, 2, 1), np.eye(3)) and np.allclose(
+            np.linalg.det(R), 1.0)
+        assert np.allclose(R[:, :, 2], d)  # the palm normal is the approach
+        # Roll turns the hand about the approach: x_H of roll k+1 is x_H of roll k turned by 90°.
+        assert np.allclose(np.cross(R[:-1, :, 0], R[1:, :, 0]), d)
+    # quatRotateDirection: the shortest turn, so a side approach keeps x_H's component along the
+    # turn axis; the opposite direction turns about x_H by pi.
+    R = _openrave_frames(np.array([-1.0, 0.0, 0.0]), np.zeros(1))[0]
+    assert np.allclose(R[:, 1], [0.0, 1.0, 0.0])
+    R = _openrave_frames(np.array([0.0, 0.0, -1.0]), np.zeros(1))[0]
+    assert np.allclose(R, np.diag([1.0, -1.0, -1.0]))
+
+
+def test_baseline_backs_the_start_out_of_the_object():
+    # OpenRAVE's grasper puts the tool point (0.16 m along z_H) on the ray's hit and backs the
+    # hand out of the object in 5 cm steps: no trial starts in collision, and on the cup (hand
+    # starts that meet its body or handle) some are backed out. The stored pregrasp is on the
+    # simulated approach line (free of the object), the open hand 1 cm outside the hit or closer.
+    obj = make_object("cup", seed=3)
+    mesh = obj.to_mesh()
+    gmap = compute_baseline_grasp_map(mesh, obj.face_parts, part_tags=obj.part_tags,
+                                      options=BaselineOptions(max_grasps=40))
+    assert gmap.stats["start_backups"] > 0
+    sim = GraspSimulator(mesh)
+    b = gmap.all_grasps()
+    assert np.all(b.standoff >= 0.0) and np.all(b.standoff <= 0.2)
+    for i in range(len(b)):
+        X = b.X_OH[i].copy()
+        X[:3, 3] -= b.standoff[i] * X[:3, 2]
+        assert not sim.in_collision(X, b.joints_pre[i])
 
 
 def test_baseline_stops_at_its_cap():
