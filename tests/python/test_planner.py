@@ -133,6 +133,12 @@ def test_experiment1_plans_by_the_demonstrated_parts():
     assert recheck(scene, res, 0.005)
     for s in res.steps:
         names = [g.primitive for g in s.segments]
+        # The hand takes the grasp's preshape along a checked path, before or after the move.
+        assert names.count("preshape") <= 1 and names.index("approach") in (1, 2)
+        if "preshape" in names:
+            pre = s.segments[names.index("preshape")]
+            np.testing.assert_allclose(pre.hand_end, s.segments[names.index("approach")].hand)
+        names = [n for n in names if n != "preshape"]
         assert names == [
             "move_to_pregrasp",
             "approach",
@@ -482,3 +488,68 @@ def test_pregrasp_failures_say_whether_the_arm_reaches_the_pose():
     assert res.status == "no_ik"
     pre = [f for f in res.failures if f["primitive"] == "pregrasp"]
     assert pre and all("out of the arm's reach" in f["message"] for f in pre), res.failures[:2]
+
+
+def test_hand_takes_its_preshape_along_a_checked_path_from_home():
+    # At the WAM's documented home posture the hand points at the shoulder: open (fingers
+    # upright) it meets the shoulder housing, folded it clears it. A grasp whose preshape is the
+    # open hand cannot unfold there: the arm moves to the pregrasp with the hand folded and the
+    # hand takes its preshape there, each hand motion checked along its joint path.
+    import dataclasses
+
+    from partgrasp import _core
+    from partgrasp.planner.manipulation import hand_motion_free
+    from partgrasp.planner.scene import HOME_HAND
+
+    pl = _core.planning
+    scene, tpg = experiment1()
+    home = dataclasses.replace(scene, start=np.asarray(pl.WamArm.home()),
+                               start_hand=np.asarray(HOME_HAND))
+    upright = np.asarray(pl.open_hand())
+    world = home.build_world()
+    world.set_hand_joints(upright)
+    assert not world.is_valid(home.start)
+    world.set_hand_joints(np.asarray(HOME_HAND))
+    assert world.is_valid(home.start)
+    assert not hand_motion_free(world, home.start, np.asarray(HOME_HAND), upright)
+    back = home.objects["chair"].parts_tagged("back")[0]
+    blk = stand_in_grasp_maps(home)["chair"].block(back)
+    blk = dataclasses.replace(blk, joints_pre=np.tile(upright, (len(blk), 1)))
+    one = TaskGraph([tpg.action("C1")], [])
+    res = plan_task(home, one, {"chair": {back: blk}}, PlanRequest(seed=0))
+    assert res.status == "success", (res.message, res.failures[-3:])
+    segs = res.steps[0].segments
+    assert [g.primitive for g in segs][:3] == ["move_to_pregrasp", "preshape", "approach"]
+    np.testing.assert_allclose(segs[0].hand, HOME_HAND)
+    np.testing.assert_allclose(segs[1].hand_end, upright)
+    np.testing.assert_allclose(segs[1].path[0], segs[0].path[-1])
+    assert res.dense_check_ok and recheck(home, res, 0.005)
+    # The same plan replayed as if the hand had unfolded at home fails the re-check.
+    unfolded = dataclasses.replace(home, start_hand=upright)
+    assert not recheck(unfolded, res, 0.005)
+    bad = plan_task(unfolded, one, {"chair": {back: blk}}, PlanRequest(seed=0))
+    assert bad.status == "infeasible" and "start configuration is invalid" in bad.message
+
+
+def test_scene_start_hand(tmp_path):
+    from partgrasp.planner.scene import HOME_HAND
+
+    text = """
+[robot]
+start = "{start}"
+{hand}
+[[objects]]
+name = "cup"
+builtin = "cup"
+position = [0.5, 0.0, 0.0]
+"""
+    p = tmp_path / "s.toml"
+    p.write_text(text.format(start="home", hand=""))
+    np.testing.assert_allclose(load_scene(p).start_hand, HOME_HAND)
+    p.write_text(text.format(start="ready", hand=""))
+    np.testing.assert_allclose(load_scene(p).start_hand, [0.0] + [np.pi / 2] * 3)
+    p.write_text(text.format(start="home", hand="hand = [0.0, 1.0, 1.0, 1.0]"))
+    np.testing.assert_allclose(load_scene(p).start_hand, [0.0, 1.0, 1.0, 1.0])
+    p.write_text(text.format(start="home", hand="hand = [0.0, 1.0, 3.0, 1.0]"))
+    with pytest.raises(InvalidInputError, match=r"s.toml: \[robot\] hand\[2\]"):
+        load_scene(p)

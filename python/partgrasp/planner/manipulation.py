@@ -211,6 +211,32 @@ class PlanResult:
 _MIN_STANDOFF = 0.01
 
 
+# Hand joint step (rad) of a checked hand motion at a fixed arm posture (preshaping before an
+# action, opening after a place): 0.05 rad moves a fingertip (~0.12 m from its knuckle) 6 mm,
+# well under the thinnest hand link (16 mm), so a finger cannot step through a thin part.
+_HAND_STEP = 0.05
+
+
+def hand_motion_free(
+    world: Any, q: np.ndarray, hand_from: np.ndarray, hand_to: np.ndarray, step: float = _HAND_STEP
+) -> bool:
+    """Whether the hand moving from joints ``hand_from`` to ``hand_to`` (straight in joint space)
+    with the arm at ``q`` stays collision-free (the world's allowances as set). The world's hand
+    joints are restored."""
+    h0 = np.asarray(hand_from, dtype=np.float64)
+    h1 = np.asarray(hand_to, dtype=np.float64)
+    keep = np.asarray(world.hand_joints, dtype=np.float64).copy()
+    n = max(1, int(np.ceil(float(np.max(np.abs(h1 - h0))) / step)))
+    try:
+        for t in np.linspace(0.0, 1.0, n + 1):
+            world.set_hand_joints(h0 + t * (h1 - h0))
+            if not world.is_valid(q):
+                return False
+        return True
+    finally:
+        world.set_hand_joints(keep)
+
+
 def _tz(d: float) -> np.ndarray:
     X = np.eye(4)
     X[2, 3] = d
@@ -679,6 +705,8 @@ class _Planner:
         X_OH = blk.X_OH[gi]
         X_grasp = X_WO @ X_OH
         j_pre, j_close = blk.joints_pre[gi], blk.joints[gi]
+        # The hand as the previous action left it (opened at its place), or as at the start.
+        hand_now = np.asarray(world.hand_joints, dtype=np.float64).copy()
         # Cheap screens first: the lone hand at the grasp, pregrasp and place poses against the
         # scene, IK without collisions at the place poses; only then collision-aware IK and RRT.
         standoffs = self.screen_pick(world, X_grasp, blk, gi, oid)
@@ -720,13 +748,41 @@ class _Planner:
                 world.set_hand_object_allowed(oid, False)
         if not approaches:
             raise last
-        to_pre, k = self.rrt(world, q, [a[0] for a in approaches], "move_to_pregrasp")
-        approach = approaches[k]
+        # The hand takes the grasp's preshape along a checked path: where the arm is (the
+        # previous action's end), else at the pregrasp, the arm moving there with the hand as it
+        # is. At an action's end the new preshape can meet the object just placed or the floor
+        # (a wide spread beside a turned table), at "home" the open hand meets the shoulder;
+        # the open hand at the pregrasp was screened free.
+        segs = []
+        if np.allclose(hand_now, j_pre) or hand_motion_free(world, q, hand_now, j_pre):
+            if not np.allclose(hand_now, j_pre):
+                segs.append(Segment("preshape", q[None].copy(), hand_now.copy(), None, j_pre.copy()))
+            to_pre, k = self.rrt(world, q, [a[0] for a in approaches], "move_to_pregrasp")
+            approach = approaches[k]
+            segs.append(Segment("move_to_pregrasp", to_pre, j_pre.copy()))
+        else:
+            there = [i for i, a in enumerate(approaches)
+                     if hand_motion_free(world, a[0], hand_now, j_pre)]
+            if not there:
+                raise _Fail(
+                    "no_path",
+                    "preshape",
+                    "the hand cannot take its preshape where the arm is nor at the pregrasp",
+                )
+            world.set_hand_joints(hand_now)
+            try:
+                to_pre, k = self.rrt(
+                    world, q, [approaches[i][0] for i in there], "move_to_pregrasp"
+                )
+            finally:
+                world.set_hand_joints(j_pre)
+            approach = approaches[there[k]]
+            segs.append(Segment("move_to_pregrasp", to_pre, hand_now.copy()))
+            segs.append(
+                Segment("preshape", to_pre[-1:].copy(), hand_now.copy(), None, j_pre.copy())
+            )
         world.set_hand_object_allowed(oid, True)
-        segs = [
-            Segment("move_to_pregrasp", to_pre, j_pre.copy()),
-            Segment("approach", approach, j_pre.copy()),
-        ]
+        segs.append(Segment("approach", approach, j_pre.copy()))
         q_g = approach[-1]
         # Close and attach; contacts the object has now (its support) are allowed while lifting.
         world.set_hand_joints(j_close)
@@ -842,8 +898,13 @@ class _Planner:
             if strict and along_failure is None:
                 along_failure = last
             world.set_hand_joints(opened)
-            world.set_hand_object_allowed(oid, not strict)
             try:
+                # The fingers open from the grasp along a checked path (an arc between two free
+                # ends can still sweep through the support), leaving the placed object's surface.
+                world.set_hand_object_allowed(oid, True)
+                if not hand_motion_free(world, q_p, j_close, opened):
+                    continue
+                world.set_hand_object_allowed(oid, not strict)
                 if not world.is_valid(q_p):
                     continue
                 X_back = X_p.copy()
@@ -1066,7 +1127,7 @@ def plan_task(
             if col.attached_link(oid) >= 0:
                 world.detach(oid)
             col.set_object_pose(oid, o.X_WO)
-        world.set_hand_joints(np.asarray(_pl.open_hand()))
+        world.set_hand_joints(np.asarray(scene.start_hand, dtype=np.float64))
         if not world.is_valid(start):
             contacts = ", ".join(f"{c.first}/{c.second}" for c in world.contacts(start))
             result.status, result.message = (
@@ -1151,6 +1212,9 @@ def recheck(scene: Scene, result: PlanResult, resolution: float, world: Any = No
             world.detach(oid)
         col.set_object_pose(oid, o.X_WO)
         world.set_hand_object_allowed(oid, False)
+    world.set_hand_joints(np.asarray(scene.start_hand, dtype=np.float64))
+    if not world.is_valid(np.asarray(scene.start, dtype=np.float64)):
+        return False
     poses = {n: o.X_WO.copy() for n, o in scene.objects.items()}
     for step in result.steps:
         oid = col.object_id(step.action.object)
@@ -1159,17 +1223,20 @@ def recheck(scene: Scene, result: PlanResult, resolution: float, world: Any = No
             support.append(col.object_id(step.action.target))
         for seg in step.segments:
             world.set_hand_joints(seg.hand)
-            world.set_hand_object_allowed(oid, seg.primitive != "move_to_pregrasp")
+            world.set_hand_object_allowed(oid, seg.primitive not in ("move_to_pregrasp", "preshape"))
             if seg.primitive == "lift":
                 world.set_configuration(seg.path[0])
                 world.attach(oid)
             touching = seg.primitive in ("lift", "place")
             for o in support:
                 col.set_object_pair_allowed(oid, o, touching)
-            if (
-                seg.primitive not in ("close", "open")
-                and world.first_invalid(seg.path, resolution) >= 0
-            ):
+            if seg.primitive in ("preshape", "open"):
+                # A hand motion at a fixed arm posture: its joints' path, densely.
+                if not hand_motion_free(
+                    world, seg.path[0], seg.hand, seg.hand_end, step=_HAND_STEP / 4
+                ):
+                    return False
+            elif seg.primitive != "close" and world.first_invalid(seg.path, resolution) >= 0:
                 return False
             if seg.primitive == "place":
                 world.set_configuration(seg.path[-1])

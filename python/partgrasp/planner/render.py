@@ -49,7 +49,7 @@ def frames(scene: Scene, result: PlanResult, per_segment: int = 2) -> list[dict[
     poses = {n: o.X_WO.copy() for n, o in scene.objects.items()}
     q0 = np.asarray(scene.start, dtype=np.float64)
     out = [
-        {"q": q0, "hand": np.asarray(_pl.open_hand()), "poses": dict(poses), "label": "start", "primitive": "start"}
+        {"q": q0, "hand": np.asarray(scene.start_hand), "poses": dict(poses), "label": "start", "primitive": "start"}
     ]
     for step in result.steps:
         X_HO = None

@@ -5,6 +5,8 @@ A scene file is TOML::
     [robot]
     base = [0.0, 0.0, 0.0]          # WAM base position on the floor (metres)
     start = "ready"                 # "ready", "home" or seven joint angles (radians)
+    hand = [0.0, 1.571, 1.571, 1.571]  # optional: the hand's joints at the start (spread,
+                                    # θ1, θ2, θ3); default: open (upright), folded at "home"
 
     [[objects]]
     name = "table"
@@ -49,7 +51,11 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
-__all__ = ["Goal", "Obstacle", "Scene", "SceneObject", "load_scene", "pose_xyz_yaw"]
+__all__ = ["HOME_HAND", "Goal", "Obstacle", "Scene", "SceneObject", "load_scene", "pose_xyz_yaw"]
+
+#: The hand's joints (spread, θ1, θ2, θ3) at the start when the arm starts at "home": fingers
+#: folded 2.4 rad (the BH8-280's proximal stop is 140° = 2.44 rad), which clears the shoulder.
+HOME_HAND = (0.0, 2.4, 2.4, 2.4)
 
 
 def pose_xyz_yaw(position: Any, yaw_deg: float = 0.0) -> np.ndarray:
@@ -129,6 +135,9 @@ class Scene:
     goals: dict[str, Goal] = field(default_factory=dict)
     planner: dict[str, Any] = field(default_factory=dict)
     source: str = ""
+    #: Hand joints (spread, θ1, θ2, θ3) at the start; the first action's preshape segment opens
+    #: the hand from them along a checked path.
+    start_hand: np.ndarray = field(default_factory=lambda: np.asarray(_core.planning.open_hand()))
 
     def object(self, name: str) -> SceneObject:
         try:
@@ -265,7 +274,7 @@ def scene_from_dict(
     base_dir = base_dir or Path(".")
     _check_keys(data, {"robot", "objects", "obstacles", "goals", "planner"}, source)
     robot = data.get("robot", {})
-    _check_keys(robot, {"base", "start", "yaw"}, f"{source}: [robot]")
+    _check_keys(robot, {"base", "start", "yaw", "hand"}, f"{source}: [robot]")
     X_WB = pose_xyz_yaw(
         _vec(robot, "base", 3, f"{source}: [robot]", [0, 0, 0]),
         _number(robot, "yaw", f"{source}: [robot]", 0.0),
@@ -276,6 +285,22 @@ def scene_from_dict(
         start = np.asarray(arm.ready() if start_raw == "ready" else arm.home())
     else:
         start = _vec(robot, "start", 7, f"{source}: [robot]")
+    if "hand" in robot:
+        start_hand = _vec(robot, "hand", 4, f"{source}: [robot]")
+        limits = np.array([_core.hand.SPREAD_MAX] + [_core.hand.PROXIMAL_MAX] * 3)
+        bad = np.flatnonzero((start_hand < 0.0) | (start_hand > limits))
+        if bad.size:
+            i = int(bad[0])
+            raise InvalidInputError(
+                f"{source}: [robot] hand[{i}] = {start_hand[i]} is outside [0, {limits[i]:.3f}]"
+            )
+    elif start_raw == "home":
+        # At the documented home posture the forearm folds back along the upper arm and the hand
+        # points at the shoulder: open (fingers upright) it meets the shoulder housing, folded
+        # it clears it (the arm's rest posture with the fingers closed).
+        start_hand = np.asarray(HOME_HAND)
+    else:
+        start_hand = np.asarray(_core.planning.open_hand())
     objects: dict[str, SceneObject] = {}
     for i, od in enumerate(data.get("objects", [])):
         o = _load_object(od, f"{source}: objects[{i}]", base_dir)
@@ -311,4 +336,4 @@ def scene_from_dict(
             _number(gd, "yaw", where, 0.0) if "yaw" in gd else None,
         )
     planner = dict(data.get("planner", {}))
-    return Scene(objects, obstacles, X_WB, start, goals, planner, source)
+    return Scene(objects, obstacles, X_WB, start, goals, planner, source, start_hand)
