@@ -133,12 +133,16 @@ def test_experiment1_plans_by_the_demonstrated_parts():
     assert recheck(scene, res, 0.005)
     for s in res.steps:
         names = [g.primitive for g in s.segments]
-        # The hand takes the grasp's preshape along a checked path, before or after the move.
-        assert names.count("preshape") <= 1 and names.index("approach") in (1, 2)
+        # The hand takes the grasp's preshape along a checked path: where the arm is, after
+        # rising straight up from there, or at the pregrasp.
+        assert names.count("preshape") <= 1 and names.count("raise") <= 1
+        assert names.index("approach") <= 3
         if "preshape" in names:
             pre = s.segments[names.index("preshape")]
             np.testing.assert_allclose(pre.hand_end, s.segments[names.index("approach")].hand)
-        names = [n for n in names if n != "preshape"]
+        if "raise" in names:
+            assert names.index("raise") == 0 and names[1] == "preshape"
+        names = [n for n in names if n not in ("preshape", "raise")]
         assert names == [
             "move_to_pregrasp",
             "approach",
@@ -553,3 +557,4 @@ position = [0.5, 0.0, 0.0]
     p.write_text(text.format(start="home", hand="hand = [0.0, 1.0, 3.0, 1.0]"))
     with pytest.raises(InvalidInputError, match=r"s.toml: \[robot\] hand\[2\]"):
         load_scene(p)
+

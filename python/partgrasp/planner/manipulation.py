@@ -237,6 +237,11 @@ def hand_motion_free(
         world.set_hand_joints(keep)
 
 
+# Metres the hand rises straight up, as it is, when the next grasp's preshape meets the scene
+# where the previous action ended (fingers opened beside the object just placed).
+_RESHAPE_RAISE = 0.10
+
+
 def _tz(d: float) -> np.ndarray:
     X = np.eye(4)
     X[2, 3] = d
@@ -754,10 +759,33 @@ class _Planner:
         # (a wide spread beside a turned table), at "home" the open hand meets the shoulder;
         # the open hand at the pregrasp was screened free.
         segs = []
-        if np.allclose(hand_now, j_pre) or hand_motion_free(world, q, hand_now, j_pre):
-            if not np.allclose(hand_now, j_pre):
-                segs.append(Segment("preshape", q[None].copy(), hand_now.copy(), None, j_pre.copy()))
-            to_pre, k = self.rrt(world, q, [a[0] for a in approaches], "move_to_pregrasp")
+        same = bool(np.allclose(hand_now, j_pre))
+        here = same or hand_motion_free(world, q, hand_now, j_pre)
+        raised = None
+        if not here:
+            # Next, straight up from there with the hand as it is (out of the placed object's
+            # way: the previous hand opened beside it), where the preshape may be free.
+            world.set_hand_joints(hand_now)
+            try:
+                # _tz pre-multiplied: a translation along the world's +z.
+                up = self.line(world, q, _tz(_RESHAPE_RAISE) @ np.asarray(world.arm.fk(q)),
+                               "preshape")
+                if hand_motion_free(world, up[-1], hand_now, j_pre):
+                    raised = up
+            except _Fail:
+                pass
+            finally:
+                world.set_hand_joints(j_pre)
+        if here or raised is not None:
+            q_from = q
+            if raised is not None:
+                segs.append(Segment("raise", raised, hand_now.copy()))
+                q_from = raised[-1]
+            if not same:
+                segs.append(
+                    Segment("preshape", q_from[None].copy(), hand_now.copy(), None, j_pre.copy())
+                )
+            to_pre, k = self.rrt(world, q_from, [a[0] for a in approaches], "move_to_pregrasp")
             approach = approaches[k]
             segs.append(Segment("move_to_pregrasp", to_pre, j_pre.copy()))
         else:
@@ -767,7 +795,8 @@ class _Planner:
                 raise _Fail(
                     "no_path",
                     "preshape",
-                    "the hand cannot take its preshape where the arm is nor at the pregrasp",
+                    "the hand cannot take its preshape where the arm is, above it, nor at "
+                    "the pregrasp",
                 )
             world.set_hand_joints(hand_now)
             try:
@@ -1223,7 +1252,9 @@ def recheck(scene: Scene, result: PlanResult, resolution: float, world: Any = No
             support.append(col.object_id(step.action.target))
         for seg in step.segments:
             world.set_hand_joints(seg.hand)
-            world.set_hand_object_allowed(oid, seg.primitive not in ("move_to_pregrasp", "preshape"))
+            world.set_hand_object_allowed(
+                oid, seg.primitive not in ("raise", "preshape", "move_to_pregrasp")
+            )
             if seg.primitive == "lift":
                 world.set_configuration(seg.path[0])
                 world.attach(oid)
