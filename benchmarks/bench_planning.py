@@ -36,6 +36,7 @@ recorded.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import pickle
@@ -180,10 +181,15 @@ def _runner_runs(config: str, runs: int, cache: str) -> dict:
     # benchmark's own cache): perception and two demonstration replays cost more than planning.
     os.makedirs(cache, exist_ok=True)
     stash = os.path.join(cache, f"runner-{config}-scene.pickle")
+    scene = None
     if os.path.exists(stash):
         with open(stash, "rb") as f:
             scene, tpg = pickle.load(f)
-    else:
+        # A stash pickled by an older Scene (a field added since: unpickling restores the old
+        # attributes only) is rebuilt.
+        if not all(hasattr(scene, fl.name) for fl in dataclasses.fields(scene)):
+            scene = None
+    if scene is None:
         with tempfile.TemporaryDirectory() as tmp:
             rep = R.ExperimentReport(cfg, Path(tmp))
             R._perceive(cfg, rep, lambda _m: None, False)
