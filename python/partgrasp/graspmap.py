@@ -929,9 +929,10 @@ def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, 
     ray/roll/preshape/standoff combination whose open hand at the pregrasp crosses an approach
     support is not tried (the rays from under the object never are), and a closed grasp whose
     hand (closed, or open at the grasp pose on its approach) crosses a support is dropped
-    before its quality is evaluated, exactly the tests of the part-based sampler. `part_supports` adds supports for the grasps whose contacts
-    vote for a given part (tested after the vote, before the quality). The cap then counts only
-    grasps that clear the supports. Unlike the part-based sampler the generator's rays, rolls
+    before its quality is evaluated, exactly the tests of the part-based sampler.
+    `part_supports` adds supports for the grasps whose contacts vote for a given part (tested
+    after the vote, before the quality). The cap then counts only grasps that clear the
+    supports. Unlike the part-based sampler the generator's rays, rolls
     and preshapes are fixed (OpenRAVE's), so nothing is biased toward the supports.
     """
     mesh.check()
