@@ -558,3 +558,40 @@ position = [0.5, 0.0, 0.0]
     with pytest.raises(InvalidInputError, match=r"s.toml: \[robot\] hand\[2\]"):
         load_scene(p)
 
+
+
+def test_hand_rises_before_its_preshape_when_it_cannot_open_where_it_is():
+    # A slab 17 cm below the mounting face of the hand at the start posture (palm down): the
+    # folded fingers clear it, fingers unfolding to upright would sweep into it. The hand first
+    # rises 10 cm straight up as it is, takes its preshape there, then moves on.
+    import dataclasses
+
+    from partgrasp import _core
+    from partgrasp.planner.manipulation import hand_motion_free
+    from partgrasp.planner.scene import Obstacle, pose_xyz_yaw
+
+    pl = _core.planning
+    scene, tpg = experiment1()
+    q0 = np.asarray(scene.start)
+    arm = pl.WamArm(scene.X_WB)
+    X = np.asarray(arm.fk(q0))
+    folded, upright = np.array([0.0, 2.4, 2.4, 2.4]), np.asarray(pl.open_hand())
+    slab = Obstacle("slab", (0.10, 0.10, 0.01), pose_xyz_yaw(X[:3, 3] + 0.17 * X[:3, 2], 0.0))
+    sc = dataclasses.replace(scene, obstacles=[slab], start_hand=folded)
+    world = sc.build_world()
+    world.set_hand_joints(folded)
+    assert world.is_valid(q0) and not hand_motion_free(world, q0, folded, upright)
+    back = sc.objects["chair"].parts_tagged("back")[0]
+    blk = stand_in_grasp_maps(sc)["chair"].block(back)
+    blk = dataclasses.replace(blk, joints_pre=np.tile(upright, (len(blk), 1)))
+    res = plan_task(sc, TaskGraph([tpg.action("C1")], []), {"chair": {back: blk}},
+                    PlanRequest(seed=0))
+    assert res.status == "success", (res.message, res.failures[-3:])
+    segs = res.steps[0].segments
+    assert [g.primitive for g in segs][:4] == ["raise", "preshape", "move_to_pregrasp",
+                                               "approach"]
+    rise = np.asarray(arm.fk(segs[0].path[-1]))[:3, 3] - X[:3, 3]
+    np.testing.assert_allclose(rise, [0.0, 0.0, 0.10], atol=2e-3)
+    np.testing.assert_allclose(segs[0].hand, folded)
+    np.testing.assert_allclose(segs[1].hand_end, upright)
+    assert res.dense_check_ok and recheck(sc, res, 0.005)
