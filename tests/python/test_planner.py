@@ -595,3 +595,28 @@ def test_hand_rises_before_its_preshape_when_it_cannot_open_where_it_is():
     np.testing.assert_allclose(segs[0].hand, folded)
     np.testing.assert_allclose(segs[1].hand_end, upright)
     assert res.dense_check_ok and recheck(sc, res, 0.005)
+
+
+def test_no_path_when_the_search_cannot_get_past_a_wall_within_its_budget():
+    # A wall between the arm and the chair, open below 0.45 m: with 50 configuration checks per
+    # RRTConnect query (no deeper pass) the arm's way under it is not found for any grasp whose
+    # pregrasp it reaches, and the task's status is the action's "no_path" (never an
+    # exception); with 500 checks the same task is planned.
+    import dataclasses
+
+    from partgrasp.planner.manipulation import STATUSES
+    from partgrasp.planner.scene import Obstacle, pose_xyz_yaw
+
+    scene, tpg = experiment1()
+    wall = Obstacle("wall", (0.04, 1.2, 0.6), pose_xyz_yaw([0.40, 0.0, 0.75], 0.0))
+    sc = dataclasses.replace(scene, obstacles=[wall])
+    one = TaskGraph([tpg.action("C1")], [])
+    maps = stand_in_grasp_maps(sc, per_part=20)
+    res = plan_task(sc, one, maps, PlanRequest(seed=0, rrt_checks=50, rrt_checks_retry=0))
+    assert res.status == "no_path" and not res.steps, res.message
+    assert "action C1 failed (no_path)" in res.message
+    assert all(f["status"] in STATUSES for f in res.failures)
+    assert any(f["primitive"] == "move_to_pregrasp" and f["status"] == "no_path"
+               for f in res.failures)
+    ok = plan_task(sc, one, maps, PlanRequest(seed=0, rrt_checks=500, rrt_checks_retry=0))
+    assert ok.status == "success" and ok.dense_check_ok
