@@ -813,6 +813,11 @@ class _Planner:
         world.set_hand_object_allowed(oid, True)
         segs.append(Segment("approach", approach, j_pre.copy()))
         q_g = approach[-1]
+        # The closing simulation knew the object (and its supports) only: the fingers closing
+        # on it must not sweep through anything else (a neighbour, an obstacle).
+        if not hand_motion_free(world, q_g, j_pre, j_close):
+            raise _Fail("no_path", "close", "the closing fingers hit "
+                        + self._hit_names(world, X_grasp, j_close, [oid]))
         # Close and attach; contacts the object has now (its support) are allowed while lifting.
         world.set_hand_joints(j_close)
         segs.append(Segment("close", approach[-1:], j_pre.copy(), None, j_close.copy()))
@@ -1261,13 +1266,13 @@ def recheck(scene: Scene, result: PlanResult, resolution: float, world: Any = No
             touching = seg.primitive in ("lift", "place")
             for o in support:
                 col.set_object_pair_allowed(oid, o, touching)
-            if seg.primitive in ("preshape", "open"):
+            if seg.primitive in ("preshape", "close", "open"):
                 # A hand motion at a fixed arm posture: its joints' path, densely.
                 if not hand_motion_free(
                     world, seg.path[0], seg.hand, seg.hand_end, step=_HAND_STEP / 4
                 ):
                     return False
-            elif seg.primitive != "close" and world.first_invalid(seg.path, resolution) >= 0:
+            elif world.first_invalid(seg.path, resolution) >= 0:
                 return False
             if seg.primitive == "place":
                 world.set_configuration(seg.path[-1])
