@@ -81,10 +81,11 @@ class PlanRequest:
     # budget; a cheap first pass over all grasps, then a deeper one over those that ran out.
     rrt_checks: int = 40_000
     rrt_checks_retry: int = 250_000
-    # OMPL's simplifier keeps shortcutting until no round helps (at most simplify_rounds rounds;
-    # simplify_time caps it on the wall clock): this removes most detours of an RRTConnect path
-    # in this 7-D space.
-    simplify_time: float = 0.2
+    # OMPL's simplifier keeps shortcutting until no round helps (at most simplify_rounds rounds):
+    # this removes most detours of an RRTConnect path in this 7-D space. simplify_time is a
+    # wall-clock safety cap only, like rrt_time: at 0.2 s a loaded machine cut rounds short, and
+    # the same seed gave other paths and check counts (test_same_seed_same_plan...).
+    simplify_time: float = 10.0
     resolution: float = 0.01
     grasps_per_part: int | None = None
     lift: float = 0.08
