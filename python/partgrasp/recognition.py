@@ -47,8 +47,12 @@ __all__ = [
     "DESCRIPTOR_VERTICES",
     "ExemplarSet",
     "GRAPH_CHANNEL",
+    "KERNEL_GAMMAS",
+    "KERNEL_LAMBDAS",
+    "KernelClassifier",
     "builtin_exemplars",
     "channel_distances",
+    "fit_kernel_classifier",
     "intrinsic_descriptors",
     "intrinsic_descriptors_of",
     "PartAnnotation",
@@ -346,6 +350,215 @@ def match_part_graphs(obj: PartGraph, other: PartGraph | PrototypeGraph,
     return _Match(perm, float(res.distance), geometric, float(score))
 
 
+KERNEL_GAMMAS: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0, 4.0)
+"""Kernel widths :func:`fit_kernel_classifier` chooses from: at the training set's median fused
+distance the kernel is exp(-1/γ), from 0.02 (only near neighbours count) to 0.78 (nearly every
+exemplar counts). The grid is fixed a priori; the choice within it is made by leave-one-out on
+the training exemplars."""
+
+KERNEL_LAMBDAS: tuple[float, ...] = (1e-3, 1e-2, 1e-1, 1.0)
+"""Ridge terms :func:`fit_kernel_classifier` chooses from (the kernel's diagonal is 1)."""
+
+
+@dataclass(frozen=True)
+class KernelClassifier:
+    """Kernel ridge regression over the exemplars' fused channel distances.
+
+    A regularised least-squares classifier (one-vs-rest targets +1 / −1/(C−1), Rifkin &
+    Lippert 2007; LS-SVM, Suykens & Vandewalle 1999) on the kernel
+    K(a, b) = exp(−d̄(a, b)/γ), where d̄ is the mean over :attr:`channels` of the symmetrised
+    distance (d(a, b) + d(b, a))/2 divided by that channel's median over the training pairs
+    (:attr:`scales`). Unlike the nearest neighbour it weighs every exemplar of a class, so a
+    class whose few members are each unlike the others (SHREC'07's vases: an amphora, a vase on
+    a plinth, a flask, a kylix, a jug) is still pulled together by what they share. Fitted by
+    :func:`fit_kernel_classifier`; an :class:`ExemplarSet` carries one for :func:`recognize`.
+
+    Attributes
+    ----------
+    channels : tuple of str
+    scales : (c,) float
+        Per channel, the median symmetrised distance over the training pairs.
+    gamma, lam : float
+        Kernel width and ridge term.
+    classes : tuple of str
+        The classes, in the column order of :attr:`coef`.
+    coef : (n, C) float
+        Dual coefficients, one row per exemplar of the set it was fitted on.
+    loo_accuracy : float
+        Leave-one-out accuracy on the training exemplars at (gamma, lam).
+    """
+
+    channels: tuple[str, ...]
+    scales: np.ndarray
+    gamma: float
+    lam: float
+    classes: tuple[str, ...]
+    coef: np.ndarray
+    loo_accuracy: float = float("nan")
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "channels", tuple(str(c) for c in self.channels))
+        object.__setattr__(self, "classes", tuple(str(c) for c in self.classes))
+        scales = np.asarray(self.scales, dtype=np.float64)
+        coef = np.asarray(self.coef, dtype=np.float64)
+        if not self.channels or scales.shape != (len(self.channels),):
+            raise InvalidInputError("kernel classifier: needs one scale per channel "
+                                    f"({len(self.channels)} channels, scales {scales.shape})")
+        if coef.ndim != 2 or coef.shape[1] != len(self.classes) or len(self.classes) < 2:
+            raise InvalidInputError(f"kernel classifier: coef must have shape (n, "
+                                    f"{len(self.classes)}) for two or more classes, got "
+                                    f"{coef.shape}")
+        if not (np.all(np.isfinite(scales)) and np.all(scales > 0) and np.all(np.isfinite(coef))
+                and self.gamma > 0 and self.lam > 0):
+            raise InvalidInputError("kernel classifier: scales, gamma and lam must be positive, "
+                                    "coef finite")
+        object.__setattr__(self, "scales", frozen(scales, np.float64))
+        object.__setattr__(self, "coef", frozen(coef, np.float64))
+        object.__setattr__(self, "gamma", float(self.gamma))
+        object.__setattr__(self, "lam", float(self.lam))
+
+    def decision(self, table: np.ndarray) -> np.ndarray:
+        """Decision value per class (higher is better) of one query.
+
+        Parameters
+        ----------
+        table : (n, c) float
+            The query's symmetrised distance to every exemplar, per channel; NaN (a descriptor
+            one side lacks) counts as typical (the channel's median).
+        """
+        t = np.asarray(table, dtype=np.float64)
+        if t.shape != (self.coef.shape[0], len(self.channels)):
+            raise InvalidInputError(f"kernel classifier: expected distances of shape "
+                                    f"{(self.coef.shape[0], len(self.channels))}, got {t.shape}")
+        return _kernel_of(_mean_scaled(t, self.scales), self.gamma) @ self.coef
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able form; :meth:`from_dict` inverts it."""
+        return {"kind": "kernel_ridge", "channels": list(self.channels),
+                "scales": self.scales.tolist(), "gamma": self.gamma, "lambda": self.lam,
+                "classes": list(self.classes), "coef": self.coef.tolist(),
+                "loo_accuracy": self.loo_accuracy}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], where: str = "classifier") -> KernelClassifier:
+        """Build from :meth:`to_dict` output; errors name ``where``."""
+        if not isinstance(d, Mapping) or d.get("kind") != "kernel_ridge":
+            raise InvalidInputError(f"{where}: kind must be 'kernel_ridge'")
+        try:
+            return cls(tuple(d["channels"]), np.asarray(d["scales"], dtype=np.float64),
+                       float(d["gamma"]), float(d["lambda"]), tuple(d["classes"]),
+                       np.asarray(d["coef"], dtype=np.float64),
+                       float(d.get("loo_accuracy", float("nan"))))
+        except KeyError as exc:
+            raise InvalidInputError(f"{where}: missing field {exc.args[0]!r}") from None
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"{where}: {exc}") from None
+        except (TypeError, ValueError) as exc:
+            raise InvalidInputError(f"{where}: {exc}") from None
+
+
+def _mean_scaled(table: np.ndarray, scales: np.ndarray) -> np.ndarray:
+    """Mean over the last axis of distances over their channel's scale (NaN: 1, typical)."""
+    r = table / scales
+    return np.where(np.isnan(r), 1.0, r).mean(axis=-1)
+
+
+def _kernel_of(fused: np.ndarray, gamma: float) -> np.ndarray:
+    return np.exp(-fused / gamma)
+
+
+def _ridge_held_out(w: np.ndarray, V: np.ndarray, VtT: np.ndarray, target: np.ndarray,
+                    lam: float) -> np.ndarray:
+    """Leave-one-out predictions of kernel ridge regression, K = V diag(w) Vᵀ: row i is what
+    the fit on every other row predicts for row i (the closed form of the hat matrix)."""
+    shrink = w / (w + lam)
+    hat_diag = np.einsum("ij,j,ij->i", V, shrink, V)
+    fitted = V @ (shrink[:, None] * VtT)
+    return (fitted - hat_diag[:, None] * target) / (1.0 - hat_diag)[:, None]
+
+
+def fit_kernel_classifier(distances: Mapping[str, np.ndarray], classes: Sequence[str],
+                          members: Sequence[int] | None = None,
+                          channels: Sequence[str] | None = None, *,
+                          gammas: Sequence[float] = KERNEL_GAMMAS,
+                          lambdas: Sequence[float] = KERNEL_LAMBDAS) -> KernelClassifier:
+    """Fit a :class:`KernelClassifier` on training exemplars, choosing (γ, λ) by leave-one-out.
+
+    The leave-one-out residuals of kernel ridge regression come in closed form from one
+    eigen-decomposition of the kernel matrix per γ (the hat matrix H = K(K + λI)⁻¹; the held-out
+    prediction of exemplar i is (f_i − H_ii t_i)/(1 − H_ii), Rifkin & Lippert 2007, Cawley &
+    Talbot 2004), so every grid point is scored on the training members alone. Ties go to the
+    smoother model (larger γ, then larger λ). Eigenvalues below zero (the graph channel's match
+    is no metric, so K need not be positive semi-definite) are clipped to zero (Chen et al.
+    2009, "spectrum clip").
+
+    Parameters
+    ----------
+    distances : mapping of str to (n, n) float
+        From :func:`channel_distances` over a set containing the members.
+    classes : sequence of str
+        Class of each of the n models.
+    members : sequence of int, optional
+        The training models (default: all n); the coefficients follow their order.
+    channels : sequence of str, optional
+        Channels to fuse (default: every key of ``distances``).
+    gammas, lambdas : sequence of float
+        The grid (defaults :data:`KERNEL_GAMMAS`, :data:`KERNEL_LAMBDAS`).
+
+    Raises
+    ------
+    InvalidInputError
+        Fewer than two members or classes, an unknown channel, an empty or non-positive grid.
+    """
+    names = list(dict.fromkeys(channels if channels is not None else distances))
+    idx = np.arange(len(classes)) if members is None else np.asarray(members, dtype=np.int64)
+    if idx.size < 2 or not names:
+        raise InvalidInputError("fit_kernel_classifier needs at least two members and a channel")
+    unknown = [c for c in names if c not in distances]
+    if unknown:
+        raise InvalidInputError(f"fit_kernel_classifier: no distances for channel(s) "
+                                f"{', '.join(map(repr, unknown))}")
+    if not gammas or not lambdas or min(gammas) <= 0 or min(lambdas) <= 0:
+        raise InvalidInputError("fit_kernel_classifier: gammas and lambdas must be non-empty "
+                                "and positive")
+    y = [str(classes[i]) for i in idx]
+    labels = tuple(sorted(set(y)))
+    if len(labels) < 2:
+        raise InvalidInputError("fit_kernel_classifier needs members of at least two classes")
+    col = {c: k for k, c in enumerate(labels)}
+    yk = np.array([col[c] for c in y])
+    m = idx.size
+    target = np.full((m, len(labels)), -1.0 / (len(labels) - 1))
+    target[np.arange(m), yk] = 1.0
+    table = np.empty((m, m, len(names)))
+    scales = np.ones(len(names))
+    upper = np.triu_indices(m, 1)
+    for k, c in enumerate(names):
+        sub = np.asarray(distances[c], dtype=np.float64)[np.ix_(idx, idx)]
+        sym = 0.5 * (sub + sub.T)
+        table[:, :, k] = sym
+        v = sym[upper]
+        v = v[np.isfinite(v) & (v > 0)]
+        if v.size:
+            scales[k] = float(np.median(v))
+    fused = _mean_scaled(table, scales)
+    np.fill_diagonal(fused, 0.0)
+    best: tuple[tuple[float, float, float], np.ndarray] | None = None
+    for gamma in gammas:
+        w, V = np.linalg.eigh(_kernel_of(fused, float(gamma)))
+        w = np.maximum(w, 0.0)
+        VtT = V.T @ target
+        for lam in lambdas:
+            held_out = _ridge_held_out(w, V, VtT, target, float(lam))
+            acc = float(np.mean(held_out.argmax(axis=1) == yk))
+            key = (acc, float(gamma), float(lam))
+            if best is None or key > best[0]:
+                best = (key, V @ ((1.0 / (w + lam))[:, None] * VtT))
+    assert best is not None
+    (acc, gamma, lam), coef = best
+    return KernelClassifier(tuple(names), scales, gamma, lam, labels, coef, acc)
+
+
 @dataclass(frozen=True)
 class ExemplarSet:
     """Segmented training models with their classes (fitted data; see the module docstring).
@@ -357,20 +570,35 @@ class ExemplarSet:
     channels : tuple of str, optional
         The channels :func:`recognize` fuses with this set when the caller names none (chosen
         on the set itself by :func:`select_channels`); None: the graph and every descriptor.
+    classifier : KernelClassifier, optional
+        When present (and the caller names no channels), :func:`recognize` ranks the classes by
+        this classifier's decision values instead of by the nearest exemplar. Its coefficients
+        belong to exactly these exemplars, so :meth:`without` and ``+`` drop it.
     """
 
     graphs: tuple[PartGraph, ...]
     classes: tuple[str, ...]
     channels: tuple[str, ...] | None = None
+    classifier: KernelClassifier | None = None
 
     def __post_init__(self) -> None:
         if len(self.graphs) != len(self.classes):
             raise InvalidInputError("ExemplarSet needs one class per graph")
         if self.channels is not None:
             object.__setattr__(self, "channels", tuple(str(c) for c in self.channels))
+        kc = self.classifier
+        if kc is not None:
+            if kc.coef.shape[0] != len(self.graphs):
+                raise InvalidInputError(f"ExemplarSet: the classifier has {kc.coef.shape[0]} "
+                                        f"coefficient rows for {len(self.graphs)} exemplars")
+            missing = sorted(set(kc.classes) - set(self.classes))
+            if missing:
+                raise InvalidInputError(f"ExemplarSet: the classifier's class(es) "
+                                        f"{', '.join(missing)} have no exemplar")
 
     def without(self, label: str) -> ExemplarSet:
-        """The set minus every exemplar whose label is ``label`` (hold one model out)."""
+        """The set minus every exemplar whose label is ``label`` (hold one model out); the
+        classifier, fitted with that exemplar, is dropped."""
         keep = [i for i, g in enumerate(self.graphs) if g.label != label]
         return ExemplarSet(tuple(self.graphs[i] for i in keep),
                            tuple(self.classes[i] for i in keep), self.channels)
@@ -386,6 +614,8 @@ class ExemplarSet:
         d: dict[str, Any] = {"format": "partgrasp-exemplars", "version": 1}
         if self.channels is not None:
             d["channels"] = list(self.channels)
+        if self.classifier is not None:
+            d["classifier"] = self.classifier.to_dict()
         d["exemplars"] = [{"class": c, **g.to_dict()} for g, c in zip(self.graphs, self.classes)]
         return d
 
@@ -418,7 +648,14 @@ class ExemplarSet:
         if channels is not None and (not isinstance(channels, list)
                                      or not all(isinstance(c, str) for c in channels)):
             raise InvalidInputError(f"{path.name}: channels must be a list of names")
-        return cls(tuple(graphs), tuple(classes), None if channels is None else tuple(channels))
+        classifier = data.get("classifier")
+        if classifier is not None:
+            classifier = KernelClassifier.from_dict(classifier, f"{path.name}: classifier")
+        try:
+            return cls(tuple(graphs), tuple(classes),
+                       None if channels is None else tuple(channels), classifier)
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"{path.name}: {exc}") from None
 
 
 def builtin_exemplars() -> ExemplarSet:
@@ -445,7 +682,8 @@ class ClassScore:
     permutation : tuple of (str or None)
         For each object part, the prototype part it matched (None: unmatched).
     via : str
-        ``"prototype"`` or the label of the exemplar that gave the score.
+        ``"prototype"``, the label of the exemplar that gave the score, or ``"kernel"`` (the
+        exemplar set's :class:`KernelClassifier`).
     """
 
     name: str
@@ -683,6 +921,37 @@ def _scores_from_rows(names: Sequence[str], rows: Sequence[tuple[str, str, Seque
     return out
 
 
+def _symmetric_distance(name: str, a: PartGraph, b: PartGraph, alpha: float) -> float:
+    """(d(a, b) + d(b, a))/2: the graph match differs by direction (deletion costs, PATH's
+    local optimum), every descriptor distance is symmetric already."""
+    if name == GRAPH_CHANNEL:
+        return 0.5 * (match_part_graphs(a, b, alpha).score + match_part_graphs(b, a, alpha).score)
+    return _channel_distance(name, a, b, alpha)
+
+
+def _kernel_scores(graph: PartGraph, exemplars: ExemplarSet, proto_match: Mapping[str, _Match],
+                   alpha: float) -> dict[str, tuple[float, str]]:
+    """Class scores from the exemplar set's :class:`KernelClassifier`."""
+    kc = exemplars.classifier
+    assert kc is not None
+    names = _channels_of(graph, kc.channels)
+    table = np.array([[_symmetric_distance(n, graph, g, alpha) for n in names]
+                      for g in exemplars.graphs], dtype=np.float64).reshape(len(exemplars),
+                                                                            len(names))
+    return _scores_from_decision(kc, kc.decision(table), proto_match)
+
+
+def _scores_from_decision(kc: KernelClassifier, values: np.ndarray,
+                          proto_match: Mapping[str, _Match]) -> dict[str, tuple[float, str]]:
+    """Scores (lower is better) 1 − decision value for the classes the classifier knows; the
+    ontology's other classes rank after all of them, among themselves by their prototype match
+    (they have no exemplar to be learnt from)."""
+    trained = {c: 1.0 - float(v) for c, v in zip(kc.classes, values) if c in proto_match}
+    worst = max(trained.values(), default=0.0)
+    return {n: (trained[n], "kernel") if n in trained else (worst + 1.0 + m.score, "prototype")
+            for n, m in proto_match.items()}
+
+
 def channel_distances(exemplars: ExemplarSet, channels: Sequence[str], *, alpha: float = 0.5,
                       progress: Callable[[int, int], None] | None = None) -> dict[str, np.ndarray]:
     """Pairwise distances between the exemplars, per channel: ``D[name][i, j]`` is what
@@ -795,7 +1064,10 @@ def recognize(
         What exemplar ranking fuses: ``"graph"`` (the match score) and descriptor names of
         :attr:`PartGraph.descriptors`. Default: the exemplar set's own ``channels`` if it has
         them, else the graph and every descriptor of the query, at equal weight.
-        :func:`select_channels` chooses a subset from training exemplars.
+        :func:`select_channels` chooses a subset from training exemplars. When no channels
+        are named and the exemplar set carries a :class:`KernelClassifier`
+        (:func:`fit_kernel_classifier`), classes are ranked by its decision values instead (score
+        1 − value, ``via`` ``"kernel"``) over its own channels.
 
     Returns
     -------
@@ -829,8 +1101,11 @@ def recognize(
     proto_match = {name: match_part_graphs(graph, proto, alpha) for name, proto in onto.items()}
     best: dict[str, tuple[float, str]] = {n: (m.score, "prototype") for n, m in proto_match.items()}
     if exemplars is not None and len(exemplars):
-        best = _fused_scores(graph, exemplars, proto_match, alpha, set(onto),
-                             channels if channels is not None else exemplars.channels)
+        if channels is None and exemplars.classifier is not None:
+            best = _kernel_scores(graph, exemplars, proto_match, alpha)
+        else:
+            best = _fused_scores(graph, exemplars, proto_match, alpha, set(onto),
+                                 channels if channels is not None else exemplars.channels)
     scores = []
     for name, proto in onto.items():
         mt = proto_match[name]

@@ -24,6 +24,7 @@ from partgrasp.recognition import (
     ExemplarSet,
     PartGraph,
     channel_distances,
+    fit_kernel_classifier,
     intrinsic_descriptors,
     intrinsic_descriptors_of,
     recognize,
@@ -219,6 +220,16 @@ def test_recognition_benchmark_on_a_folder_of_builtin_objects(tmp_path: Path) ->
                             ("exemplar_nested", result["channels_chosen"]["all"][g.label]),
                             ("exemplar_all_axial", result["settings"]["channels_axial"])):
             assert (recognize(g, exemplars=ex, channels=names).object_class
+                    == result["predictions"][mode]["all"][g.label]), (mode, g.label)
+        # The kernel rows: the classifier fitted on the other models' distances alone.
+        for mode, names in (("exemplar_kernel_all_axial", result["settings"]["channels_axial"]),
+                            ("exemplar_kernel_nested_axial",
+                             result["channels_chosen_axial"]["all"][g.label])):
+            kc = fit_kernel_classifier(channel_distances(ex, names), ex.classes, channels=names)
+            assert [kc.gamma, kc.lam] == result["kernel_hyperparameters"][mode]["all"][
+                g.label][:2]
+            fitted = ExemplarSet(ex.graphs, ex.classes, None, kc)
+            assert (recognize(g, exemplars=fitted).object_class
                     == result["predictions"][mode]["all"][g.label]), (mode, g.label)
     # A cache written before the axial descriptors existed is completed, not recomputed.
     entry = tmp_path / "cache" / "21.json"

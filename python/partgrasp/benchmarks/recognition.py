@@ -25,6 +25,12 @@ Every model ``off/<id>.off`` is segmented (default settings) and recognised four
     channels (``axial``, ``axial_profile``: :func:`partgrasp.descriptors.axial_descriptors`,
     session 4). The rows above keep the session-3 channel set (:data:`SESSION3_CHANNELS`), so
     the figures stay comparable across sessions.
+``exemplar_kernel_all_axial``, ``exemplar_kernel_nested_axial``
+    The same two channel sets (every channel; the nested choice of ``exemplar_nested_axial``),
+    but classified by kernel ridge regression over the fused distances to the other models
+    (:func:`partgrasp.recognition.fit_kernel_classifier`, session 5) instead of the nearest
+    neighbour: the kernel width and ridge term are chosen per scored model by leave-one-out over
+    the other models only, so the scored model takes no part in any choice or fit made for it.
 
 Accuracy is reported per class and overall, with the confusion matrix, for all 20 classes and
 for the 15 everyday classes (armadillo, bust, mech, bearing and spring removed from both the
@@ -45,6 +51,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from partgrasp.benchmarks.segmentation import CLASSES, _id_key, class_of, parse_ids
 from partgrasp.errors import PartgraspError
 
@@ -55,10 +63,12 @@ EVERYDAY_CLASSES: tuple[str, ...] = tuple(
 
 
 MODES: tuple[str, ...] = ("prototype", "exemplar", "exemplar_all", "exemplar_nested",
-                          "exemplar_all_axial", "exemplar_nested_axial")
+                          "exemplar_all_axial", "exemplar_nested_axial",
+                          "exemplar_kernel_all_axial", "exemplar_kernel_nested_axial")
 """Benchmark rows: prototypes only; exemplars fused with the first session's channels
 (:data:`V1_CHANNELS`); with every session-3 channel at equal weight; with channels chosen by
-nested leave-one-out; the last two again with the axial channels added."""
+nested leave-one-out; those two again with the axial channels added; and the last two channel
+sets classified by kernel ridge regression (hyperparameters chosen in the fold)."""
 
 V1_CHANNELS: tuple[str, ...] = ("graph", "mu_hist", "d2")
 
@@ -200,8 +210,10 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
     from partgrasp.recognition import (
         GRAPH_CHANNEL,
         ExemplarSet,
+        _scores_from_decision,
         _scores_from_rows,
         channel_distances,
+        fit_kernel_classifier,
         match_part_graphs,
         recognize,
         select_channels,
@@ -221,7 +233,22 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
         m: {"all": {}, "everyday": {}} for m in results}
     chosen: dict[str, dict[str, list[str]]] = {"all": {}, "everyday": {}}
     chosen_axial: dict[str, dict[str, list[str]]] = {"all": {}, "everyday": {}}
+    kernel_hyper: dict[str, dict[str, dict[str, list[float]]]] = {
+        m: {"all": {}, "everyday": {}} for m in ("exemplar_kernel_all_axial",
+                                                 "exemplar_kernel_nested_axial")}
     recog_seconds, recog_ex_seconds = {}, {}
+
+    def kernel_class(k: int, members: Sequence[int], names: Sequence[str],
+                     proto_match: Mapping[str, Any], mode: str, subset: str) -> str:
+        # What recognize(graphs[i], ontology, exemplars=<members with the classifier fitted on
+        # them>) returns, from the distances computed once (a test checks the two agree).
+        kc = fit_kernel_classifier(dist, [truth[m] for m in wanted], members, names)
+        kernel_hyper[mode][subset][wanted[k]] = [kc.gamma, kc.lam, kc.loo_accuracy]
+        table = np.array([[0.5 * (dist[n][k, j] + dist[n][j, k]) for n in names]
+                          for j in members])
+        best = _scores_from_decision(kc, kc.decision(table), proto_match)
+        return min(best, key=lambda c: (best[c][0], c))
+
     def fused_class(k: int, members: Sequence[int], names: Sequence[str],
                     proto_match: Mapping[str, Any]) -> str:
         # What recognize(graphs[i], ontology, exemplars=<members>, channels=names) returns,
@@ -259,6 +286,10 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
             chosen_axial[subset][i] = list(pick)
             predictions["exemplar_nested_axial"][subset][i] = fused_class(
                 k, members, pick, proto_match)
+            predictions["exemplar_kernel_nested_axial"][subset][i] = kernel_class(
+                k, members, pick, proto_match, "exemplar_kernel_nested_axial", subset)
+            predictions["exemplar_kernel_all_axial"][subset][i] = kernel_class(
+                k, members, channels_axial, proto_match, "exemplar_kernel_all_axial", subset)
         if progress:
             print(f"[{k + 1}/{len(wanted)}] recognised {i} (truth {truth[i]}): "
                   + ", ".join(f"{m} {predictions[m]['all'][i]}" for m in MODES),
@@ -270,7 +301,8 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
                 classes)
     if save_exemplars:
         pick, _ = select_channels(dist, [truth[m] for m in wanted], None, channels_axial)
-        ExemplarSet(everything.graphs, everything.classes, pick).save(save_exemplars)
+        kc = fit_kernel_classifier(dist, [truth[m] for m in wanted], None, pick)
+        ExemplarSet(everything.graphs, everything.classes, pick, kc).save(save_exemplars)
     choices = {s: Counter(" + ".join(c) for c in chosen[s].values()).most_common()
                for s in chosen}
     choices_axial = {s: Counter(" + ".join(c) for c in chosen_axial[s].values()).most_common()
@@ -286,6 +318,11 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
                      "exemplar_fitting": "leave one out: the other models of the folder",
                      "nested_fitting": "channels chosen per scored model by leave-one-out "
                                        "over the other models only (select_channels)",
+                     "kernel_fitting": "kernel rows: kernel ridge regression fitted on the "
+                                       "other models only, its kernel width and ridge term "
+                                       "chosen by leave-one-out among them "
+                                       "(fit_kernel_classifier); channels as in the *_axial "
+                                       "rows",
                      "descriptor_fitting": "none: every descriptor's bins, tolerances and "
                                            "distances are fixed a priori (partgrasp.descriptors)"},
         "results": results,
@@ -294,6 +331,10 @@ def run_recognition_benchmark(data_dir: str | Path, *, ids: Sequence[int | str] 
         "channel_choices": choices,
         "channels_chosen_axial": chosen_axial,
         "channel_choices_axial": choices_axial,
+        "kernel_hyperparameters": kernel_hyper,
+        "kernel_choices": {m: Counter(f"gamma {h[0]:g}, lambda {h[1]:g}"
+                                      for h in v["all"].values()).most_common()
+                           for m, v in kernel_hyper.items()},
         "timing": {
             "segmentation_median_s": statistics.median(seg_seconds.values()),
             "recognition_20_prototypes_median_s": statistics.median(recog_seconds.values()),
@@ -307,7 +348,9 @@ _MODE_TITLES = {"prototype": "prototype", "exemplar": "exemplar v1 (graph, mu, d
                 "exemplar_all": "exemplar, all channels (LOO)",
                 "exemplar_nested": "exemplar, nested channel choice (LOO)",
                 "exemplar_all_axial": "exemplar, all channels + axial (LOO)",
-                "exemplar_nested_axial": "exemplar, nested choice + axial (LOO)"}
+                "exemplar_nested_axial": "exemplar, nested choice + axial (LOO)",
+                "exemplar_kernel_all_axial": "kernel ridge, all channels + axial (LOO)",
+                "exemplar_kernel_nested_axial": "kernel ridge, nested choice + axial (LOO)"}
 
 
 def to_markdown(result: Mapping[str, Any]) -> str:
@@ -338,6 +381,13 @@ def to_markdown(result: Mapping[str, Any]) -> str:
     if "channel_choices_axial" in result:
         lines += ["The same with the axial channels among the candidates:", ""]
         lines += [f"- {n} x {c}" for c, n in result["channel_choices_axial"]["all"]]
+        lines.append("")
+    if "kernel_choices" in result:
+        lines += ["Kernel width and ridge term chosen by the inner leave-one-out (20 classes; "
+                  "models choosing it):", ""]
+        for mode, counts in result["kernel_choices"].items():
+            lines.append(f"- {_MODE_TITLES[mode]}: "
+                         + "; ".join(f"{n} x {c}" for c, n in counts))
         lines.append("")
     for mode in modes:
         conf = res[mode]["all"]["confusion"]
