@@ -8,7 +8,12 @@ object too; they are part of building the part graph, not of matching. Medians p
 overall; the load average is recorded because the machine is shared. Accuracy on SHREC'07 is
 ``partgrasp bench recognition --data DIR`` instead.
 
-    python benchmarks/bench_recognition.py [--repeats 5] [--seed 9]
+With ``--exemplars PATH`` (an exemplar set with descriptors, e.g. SHREC'07's 100 development
+models written by ``partgrasp bench recognition --save-exemplars PATH``, which carries the
+kernel ridge classifier fitted on them), recognition against that set is timed as well, on the
+part graph with its descriptors; wall and CPU (``time.process_time``) seconds are both reported.
+
+    python benchmarks/bench_recognition.py [--repeats 5] [--seed 9] [--exemplars PATH]
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import partgrasp
 from partgrasp.objects import make_object
 from partgrasp.ontology import default_ontology
 from partgrasp.recognition import (
+    ExemplarSet,
     builtin_exemplars,
     intrinsic_descriptors,
     part_graph,
@@ -36,9 +42,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--seed", type=int, default=9)
+    ap.add_argument("--exemplars", help="also time recognition against this exemplar set")
     args = ap.parse_args()
     onto, ex = default_ontology(), builtin_exemplars()
+    user = ExemplarSet.load(args.exemplars) if args.exemplars else None
     rows, proto_all, ex_all, desc_all = [], [], [], []
+    user_wall, user_cpu = [], []
     for name in OBJECTS:
         obj = make_object(name, seed=args.seed)
         seg = partgrasp.segment(obj.to_mesh())
@@ -61,14 +70,34 @@ def main() -> None:
                      "prototypes_median_s": statistics.median(tp),
                      "with_exemplars_median_s": statistics.median(te),
                      "intrinsic_descriptors_s": desc_all[-1]})
-    print(json.dumps({
+        if user is not None:
+            full = part_graph(seg)  # with the descriptors the set compares
+            tw, tc = [], []
+            for _ in range(args.repeats):
+                t, c = time.perf_counter(), time.process_time()
+                ru = recognize(full, onto, exemplars=user)
+                tw.append(time.perf_counter() - t)
+                tc.append(time.process_time() - c)
+            user_wall += tw
+            user_cpu += tc
+            rows[-1].update({"class_with_user_exemplars": ru.object_class,
+                             "via_user_exemplars": ru.ranking[0].via,
+                             "user_exemplars_median_s": statistics.median(tw),
+                             "user_exemplars_median_cpu_s": statistics.median(tc)})
+    out = {
         "benchmark": "recognition_speed", "load_average": os.getloadavg(),
         "n_prototypes": len(onto), "n_exemplars": len(ex), "objects": rows,
         "prototypes_median_s": statistics.median(proto_all),
         "with_exemplars_median_s": statistics.median(ex_all),
         "intrinsic_descriptors_median_s": statistics.median(desc_all),
         "paper_s": 0.8,
-    }, indent=2))
+    }
+    if user is not None:
+        out.update({"user_exemplars": args.exemplars, "n_user_exemplars": len(user),
+                    "user_classifier": user.classifier is not None,
+                    "user_exemplars_median_s": statistics.median(user_wall),
+                    "user_exemplars_median_cpu_s": statistics.median(user_cpu)})
+    print(json.dumps(out, indent=2))
 
 
 if __name__ == "__main__":
