@@ -198,7 +198,11 @@ def test_recognition_benchmark_on_a_folder_of_builtin_objects(tmp_path: Path) ->
             mesh = make_object(name, seed=k, resolution=16).to_mesh()
             trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).export(
                 tmp_path / "off" / f"{first + k}.off")
-    result = run_recognition_benchmark(tmp_path, cache=tmp_path / "cache", progress=False)
+    result = run_recognition_benchmark(tmp_path, cache=tmp_path / "cache", progress=False,
+                                       save_exemplars=tmp_path / "ex.json")
+    saved = ExemplarSet.load(tmp_path / "ex.json")
+    assert saved.classifier is not None and len(saved) == 6
+    assert saved.classifier.channels == saved.channels
     for mode in MODES:
         assert result["results"][mode]["all"]["n_models"] == 6
         assert 0.0 <= result["results"][mode]["all"]["overall"] <= 1.0
