@@ -1,6 +1,6 @@
 """Recognition accuracy on a folder laid out like SHREC'07 (paper §III-A, Table of §V-A).
 
-Every model ``off/<id>.off`` is segmented (default settings) and recognised four ways:
+Every model ``off/<id>.off`` is segmented (default settings) and recognised in the ways below:
 
 ``prototype``
     Against the ontology's predefined prototypes only. Nothing is fitted to the benchmark's models:
