@@ -467,14 +467,22 @@ def _kernel_of(fused: np.ndarray, gamma: float) -> np.ndarray:
     return np.exp(-fused / gamma)
 
 
-def _ridge_held_out(w: np.ndarray, V: np.ndarray, VtT: np.ndarray, target: np.ndarray,
-                    lam: float) -> np.ndarray:
-    """Leave-one-out predictions of kernel ridge regression, K = V diag(w) Vᵀ: row i is what
-    the fit on every other row predicts for row i (the closed form of the hat matrix)."""
-    shrink = w / (w + lam)
-    hat_diag = np.einsum("ij,j,ij->i", V, shrink, V)
-    fitted = V @ (shrink[:, None] * VtT)
-    return (fitted - hat_diag[:, None] * target) / (1.0 - hat_diag)[:, None]
+def _ridge_held_out(K: np.ndarray, target: np.ndarray,
+                    lam: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """Leave-one-out predictions of kernel ridge regression and the dual coefficients.
+
+    With G = (K + λI)⁻¹ and α = G t, the fit without row i predicts t_i − α_i / G_ii for row i
+    (the closed form of the hat matrix). None when K + λI is singular (an indefinite K).
+    """
+    try:
+        G = np.linalg.solve(K + lam * np.eye(K.shape[0]), np.eye(K.shape[0]))
+    except np.linalg.LinAlgError:
+        return None
+    coef = G @ target
+    held_out = target - coef / np.diag(G)[:, None]
+    if not (np.all(np.isfinite(coef)) and np.all(np.isfinite(held_out))):
+        return None
+    return held_out, coef
 
 
 def fit_kernel_classifier(distances: Mapping[str, np.ndarray], classes: Sequence[str],
@@ -484,13 +492,13 @@ def fit_kernel_classifier(distances: Mapping[str, np.ndarray], classes: Sequence
                           lambdas: Sequence[float] = KERNEL_LAMBDAS) -> KernelClassifier:
     """Fit a :class:`KernelClassifier` on training exemplars, choosing (γ, λ) by leave-one-out.
 
-    The leave-one-out residuals of kernel ridge regression come in closed form from one
-    eigen-decomposition of the kernel matrix per γ (the hat matrix H = K(K + λI)⁻¹; the held-out
-    prediction of exemplar i is (f_i − H_ii t_i)/(1 − H_ii), Rifkin & Lippert 2007, Cawley &
-    Talbot 2004), so every grid point is scored on the training members alone. Ties go to the
-    smoother model (larger γ, then larger λ). Eigenvalues below zero (the graph channel's match
-    is no metric, so K need not be positive semi-definite) are clipped to zero (Chen et al.
-    2009, "spectrum clip").
+    The leave-one-out residuals of kernel ridge regression come in closed form from the inverse
+    G = (K + λI)⁻¹: the fit without exemplar i predicts t_i − α_i / G_ii for it, α = G t
+    (Rifkin & Lippert 2007, Cawley & Talbot 2004), so every grid point is scored on the training
+    members alone. Ties go to the smoother model (larger γ, then larger λ). The graph channel's
+    match is no metric, so K need not be positive semi-definite; a grid point where K + λI is
+    singular is skipped. (A linear solve, not an eigen-decomposition: on this machine's
+    multithreaded OpenBLAS a 99 x 99 ``eigh`` took about 0.1 s CPU under load, a solve 0.5 ms.)
 
     Parameters
     ----------
@@ -545,16 +553,18 @@ def fit_kernel_classifier(distances: Mapping[str, np.ndarray], classes: Sequence
     np.fill_diagonal(fused, 0.0)
     best: tuple[tuple[float, float, float], np.ndarray] | None = None
     for gamma in gammas:
-        w, V = np.linalg.eigh(_kernel_of(fused, float(gamma)))
-        w = np.maximum(w, 0.0)
-        VtT = V.T @ target
+        K = _kernel_of(fused, float(gamma))
         for lam in lambdas:
-            held_out = _ridge_held_out(w, V, VtT, target, float(lam))
-            acc = float(np.mean(held_out.argmax(axis=1) == yk))
+            fit = _ridge_held_out(K, target, float(lam))
+            if fit is None:
+                continue
+            acc = float(np.mean(fit[0].argmax(axis=1) == yk))
             key = (acc, float(gamma), float(lam))
             if best is None or key > best[0]:
-                best = (key, V @ ((1.0 / (w + lam))[:, None] * VtT))
-    assert best is not None
+                best = (key, fit[1])
+    if best is None:
+        raise InvalidInputError("fit_kernel_classifier: the kernel matrix plus every ridge term "
+                                "of the grid is singular")
     (acc, gamma, lam), coef = best
     return KernelClassifier(tuple(names), scales, gamma, lam, labels, coef, acc)
 

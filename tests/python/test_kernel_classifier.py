@@ -36,13 +36,17 @@ def test_closed_form_leave_one_out_equals_refitting_without_the_row() -> None:
     K = np.exp(-np.linalg.norm(x[:, None] - x[None], axis=2))
     target = np.full((12, 3), -0.5)
     target[np.arange(12), rng.integers(0, 3, 12)] = 1.0
-    w, V = np.linalg.eigh(K)
     for lam in (1e-2, 0.3):
-        held = _ridge_held_out(w, V, V.T @ target, target, lam)
+        fit = _ridge_held_out(K, target, lam)
+        assert fit is not None
+        held, alpha = fit
+        np.testing.assert_allclose((K + lam * np.eye(12)) @ alpha, target, atol=1e-9)
         for i in range(12):
             keep = np.delete(np.arange(12), i)
             coef = np.linalg.solve(K[np.ix_(keep, keep)] + lam * np.eye(11), target[keep])
             np.testing.assert_allclose(held[i], K[i, keep] @ coef, atol=1e-9)
+    # An indefinite "kernel" whose shift by the ridge term is singular gives no fit.
+    assert _ridge_held_out(np.diag([1.0, -0.5]), np.eye(2), 0.5) is None
 
 
 def test_fit_reports_its_leave_one_out_accuracy_and_classifies_held_out_points() -> None:
