@@ -333,7 +333,7 @@ def main(argv: Sequence[str] | None = None) -> dict:
                         "(e.g. experiment1,experiment2)")
     p.add_argument("--floor", action="store_true", help="put --objects on the floor")
     p.add_argument("--per-part", type=int, default=20)
-    p.add_argument("--max-trials", type=int, default=2000, help="trial budget per part")
+    p.add_argument("--max-trials", type=int, default=4000, help="trial budget per part")
     p.add_argument("--caps", default="90,270")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--shrec", default=None, metavar="DIR",

@@ -633,7 +633,7 @@ class PartBasedOptions:
     """
 
     per_part: int = 20
-    max_trials_per_part: int = 2000
+    max_trials_per_part: int = 4000
     surface_probability: float = 1.0
     local_radius: float = 0.03
     axis_fraction: float = 0.7
@@ -1141,7 +1141,7 @@ def add_cli(subparsers: Any) -> Any:
     p.add_argument("file")
     p.add_argument("--parts", help="comma-separated part tags (builtin objects) or ids")
     p.add_argument("--per-part", type=int, default=20, help="force-closure grasps per part")
-    p.add_argument("--max-trials", type=int, default=2000, help="trial budget per part")
+    p.add_argument("--max-trials", type=int, default=4000, help="trial budget per part")
     p.add_argument("--baseline", type=int, metavar="N",
                    help="run OpenRAVE's bounding-box generator up to N grasps instead")
     p.add_argument("--seed", type=int, default=0)
