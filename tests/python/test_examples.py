@@ -65,3 +65,25 @@ def test_example_runs(path, capsys, tmp_path):
     if path.stem == "grasp_map":
         blocks = result["map"].blocks
         assert blocks and all(len(b) == 2 and (b.touched == pid).all() for pid, b in blocks.items())
+
+
+@pytest.mark.slow
+def test_experiment1_reproduces_the_papers_table1(tmp_path):
+    # Table I of the paper: the part-based maps succeed, the OpenRAVE-style baseline fails at A1
+    # with 90 grasps per object (none on a table leg) and succeeds with 270. Measured on the
+    # whole pipeline (perceived parts, the learned TPG, maps on the floor), not on stand-ins.
+    import json
+
+    path = next(p for p in EXAMPLES if p.stem == "experiment1")
+    result = _load(path).main(["--out", str(tmp_path), "--baseline"])
+    assert result["plan_status"] == "success"
+    rows = json.loads((tmp_path / "report.json").read_text())["stages"]["planning"]["approaches"]
+    assert rows["part_based"]["plan_status"] == "success"
+    assert rows["baseline_90"]["plan_status"] == "infeasible"
+    assert rows["baseline_90"]["failed_action"] == "A1"
+    assert "(leg)" in rows["baseline_90"]["reason"]
+    assert rows["baseline_270"]["plan_status"] == "success", rows["baseline_270"]
+    steps = rows["baseline_270"]["steps"]
+    assert {k: v["part_tag"] for k, v in steps.items()} == {"A1": "leg", "B1": "handle",
+                                                           "C1": "back"}
+    assert rows["baseline_270"]["dense_check_ok"]
