@@ -22,7 +22,18 @@ References μ*:
     error of that reference is reported as ``reference_convergence``: its distance to the same
     reference with half as many bases).
 
+``pipeline_bases``
+    What the target is judged by: μ*(v) = Σ_b g*(v, b)·A*(b) with MMP distances g* from the
+    method's OWN 32 bases (the ones the pipeline picked with that method) and A*(b) their exact
+    Voronoi-cell areas, so only the geodesic error is measured. ``rel_max`` of this is "the max
+    relative error" the README quotes.
+
     python benchmarks/bench_mu_accuracy.py [--data DIR] [--ref-bases 128] [--quick]
+    python benchmarks/bench_mu_accuracy.py --models 1,21,101,141,201,381 [--size 10000]
+
+``--models`` measures SHREC'07 models of --data (as shipped, or resampled to --size vertices)
+with the ``pipeline_bases`` reference only, for every method and for ``heat_split`` (the heat
+method with ``heat_max_edge_ratio=2``).
 
 Runs for minutes (one MMP solve costs about 0.4 s of CPU at 10K vertices); CPU seconds are
 reported beside the figures.
@@ -120,15 +131,60 @@ def _meshes(data: Path, quick: bool) -> list[tuple[Mesh, bool]]:
     return out
 
 
+def _pipeline_reference(mesh: Mesh, bases: np.ndarray, area: np.ndarray, pg) -> np.ndarray:
+    """μ*_raw from MMP distances to the given bases (their exact Voronoi cells as weights)."""
+    algo = pg.PyGeodesicAlgorithmExact(mesh.vertices, mesh.faces.astype(np.int32))
+    dist = np.stack([algo.geodesicDistances(np.array([b], dtype=np.int32), None)[0]
+                     for b in bases], axis=1)
+    return _mu_from(dist, area)
+
+
+def _models(args: argparse.Namespace, pg) -> int:
+    """--models: each SHREC'07 model, each method, against MMP from the method's own bases."""
+    rows = []
+    for mid in args.models.split(","):
+        mesh = load_mesh(args.data / "off" / f"{mid.strip()}.off")
+        if args.size:
+            mesh = _sized(mesh, args.size)
+        area = vertex_areas(mesh)
+        row: dict = {"mesh": mesh.source, "vertices": mesh.n_vertices, "methods": {}}
+        # heat_split: the heat method on the copy with edges over 2 mean lengths split.
+        for method in METHODS + ("heat_split",):
+            c = time.process_time()
+            if method == "heat_split":
+                ig = integral_geodesic(mesh, n_bases=args.bases, method="heat",
+                                       heat_max_edge_ratio=2.0)
+            else:
+                ig = integral_geodesic(mesh, n_bases=args.bases, method=method)
+            entry = {"cpu_s": time.process_time() - c}
+            ref = _pipeline_reference(mesh, np.asarray(ig.bases), area, pg)
+            entry["pipeline_bases"] = _errors(np.asarray(ig.mu_raw), ref, True)
+            row["methods"][method] = entry
+            print(f"{mesh.source} {method}: {json.dumps(entry)}", file=sys.stderr)
+        rows.append(row)
+    json.dump({"benchmark": "mu_accuracy", "partgrasp": __version__,
+               "exact_geodesics": "pygeodesic (MMP)", "bases": args.bases, "meshes": rows},
+              sys.stdout, indent=2)
+    print()
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--data", type=Path, default=DEFAULT_DATA)
     ap.add_argument("--bases", type=int, default=32, help="bases of the μ under test (32)")
     ap.add_argument("--ref-bases", type=int, default=128, help="bases of the integral reference")
     ap.add_argument("--quick", action="store_true", help="2.5K-vertex meshes, 64 reference bases")
+    ap.add_argument("--models", help="comma-separated SHREC'07 ids of --data (e.g. 1,21,101)")
+    ap.add_argument("--size", type=int, default=0,
+                    help="with --models: resample each to this many vertices (0: as shipped)")
     args = ap.parse_args(argv)
     ref_bases = 64 if args.quick else args.ref_bases
     pg = _mmp()
+    if args.models:
+        if pg is None:
+            ap.error("--models needs the optional pygeodesic package (pip install pygeodesic)")
+        return _models(args, pg)
     rows = []
     t0 = time.perf_counter()
     for mesh, is_sphere in _meshes(args.data, args.quick):

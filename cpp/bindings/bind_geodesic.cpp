@@ -35,10 +35,11 @@ void bind_geodesic(py::module_ m) {
 
   py::class_<HeatGeodesicSolver, GeodesicSolver>(m, "HeatGeodesicSolver",
                                                  "Heat-method geodesics (CGAL).")
-      .def(py::init<const VertexRef&, const FaceRef&, bool>(), py::arg("vertices"),
+      .def(py::init<const VertexRef&, const FaceRef&, bool, double>(), py::arg("vertices"),
            py::arg("faces"), py::arg("intrinsic_delaunay") = true,
-           py::call_guard<py::gil_scoped_release>())
-      .def("intrinsic_delaunay", &HeatGeodesicSolver::intrinsic_delaunay);
+           py::arg("max_edge_ratio") = 0.0, py::call_guard<py::gil_scoped_release>())
+      .def("intrinsic_delaunay", &HeatGeodesicSolver::intrinsic_delaunay)
+      .def("max_edge_ratio", &HeatGeodesicSolver::max_edge_ratio);
 
   py::class_<DijkstraGeodesicSolver, GeodesicSolver>(m, "DijkstraGeodesicSolver",
                                                      "Dijkstra / fast-marching geodesics.")
@@ -57,7 +58,8 @@ void bind_geodesic(py::module_ m) {
       .def_readwrite("n_bases", &IntegralGeodesicOptions::n_bases)
       .def_readwrite("sampling", &IntegralGeodesicOptions::sampling)
       .def_readwrite("method", &IntegralGeodesicOptions::method)
-      .def_readwrite("seed", &IntegralGeodesicOptions::seed);
+      .def_readwrite("seed", &IntegralGeodesicOptions::seed)
+      .def_readwrite("heat_max_edge_ratio", &IntegralGeodesicOptions::heat_max_edge_ratio);
 
   py::class_<IntegralGeodesicResult>(m, "IntegralGeodesicResult", "μ and how it was obtained.")
       .def_readonly("mu", &IntegralGeodesicResult::mu)

@@ -170,6 +170,13 @@ class HeatGeodesicSolver(_Solver):
     intrinsic_delaunay : bool
         Build the Laplacian on the intrinsic Delaunay triangulation (default): much more accurate
         on slivers and decimated meshes. ``False`` uses the input triangulation as is.
+    max_edge_ratio : float
+        0 (default): the mesh as given. Otherwise (>= 1) the heat flow runs on a copy whose edges
+        longer than this many mean edge lengths are split at their midpoints: the same
+        polyhedron (the same exact geodesics), but CGAL's time step, the squared mean edge
+        length, is then right for every element. Distances are returned for the input vertices.
+        With 2, μ's max relative error against exact geodesics went 18% -> 2.2% on SHREC'07 cup
+        21 and 30% -> 1.8% on table 141 decimated to 10K vertices.
 
     Raises
     ------
@@ -192,11 +199,12 @@ class HeatGeodesicSolver(_Solver):
 
     __slots__ = ()
 
-    def __init__(self, mesh: Mesh, *, intrinsic_delaunay: bool = True):
+    def __init__(self, mesh: Mesh, *, intrinsic_delaunay: bool = True,
+                 max_edge_ratio: float = 0.0):
         self._mesh = _check_mesh(mesh, "HeatGeodesicSolver")
         try:
             self._solver = _cg.HeatGeodesicSolver(
-                mesh.vertices, mesh.faces, bool(intrinsic_delaunay)
+                mesh.vertices, mesh.faces, bool(intrinsic_delaunay), float(max_edge_ratio)
             )
         except GeometryError as exc:
             raise _with_source(exc, mesh) from None
@@ -205,6 +213,11 @@ class HeatGeodesicSolver(_Solver):
     def intrinsic_delaunay(self) -> bool:
         """Whether the solver works on the intrinsic Delaunay triangulation."""
         return bool(self._solver.intrinsic_delaunay())
+
+    @property
+    def max_edge_ratio(self) -> float:
+        """Edges longer than this many mean edge lengths are split first (0: none)."""
+        return float(self._solver.max_edge_ratio())
 
 
 class DijkstraGeodesicSolver(_Solver):
@@ -344,6 +357,7 @@ def integral_geodesic(
     sampling: Sampling = "farthest_point",
     method: GeodesicMethod = "fast_marching",
     seed: int = 0,
+    heat_max_edge_ratio: float = 0.0,
 ) -> IntegralGeodesicResult:
     """The integral geodesic function μ of Hilaga et al. (2001), normalised to [0, 1].
 
@@ -370,6 +384,8 @@ def integral_geodesic(
         Dijkstra and 0.068 / 0.018 for heat) and needs no factorisation.
     seed : int
         Seed of the ``"area_uniform"`` draw (ignored otherwise), >= 0.
+    heat_max_edge_ratio : float
+        With ``method="heat"``: :class:`HeatGeodesicSolver`'s ``max_edge_ratio`` (0: off).
 
     Returns
     -------
@@ -408,6 +424,7 @@ def integral_geodesic(
     opts.sampling = getattr(_cg.BaseSampling, sampling)
     opts.method = _method(method, "integral_geodesic")
     opts.seed = int(seed)
+    opts.heat_max_edge_ratio = float(heat_max_edge_ratio)
     try:
         r = _cg.integral_geodesic(mesh.vertices, mesh.faces, opts)
     except GeometryError as exc:

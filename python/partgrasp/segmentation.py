@@ -277,6 +277,7 @@ def segment(
     n_bases: int = 32,
     analysis_vertices: int = 30000,
     geodesic: str = "heat",
+    heat_max_edge_ratio: float = 0.0,
     sampling: str = "farthest_point",
     min_part_area: float = 0.01,
     dominance_ratio: float = 2.0,
@@ -289,6 +290,7 @@ def segment(
     merge_starts_part: bool = False,
     concavity_to_narrowest: bool = False,
     merge_follows_continuations: bool = True,
+    flat_merge_keeps_tips_apart: bool = False,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -314,6 +316,13 @@ def segment(
         were tuned on heat's smoother μ, it scores worse on the SHREC'07 development set (1−RI
         0.209-0.212 against 0.204) and fails the SHREC human property test; heat stays the default
         until the filter is retuned for it.
+    heat_max_edge_ratio : float
+        With the heat method: split edges longer than this many mean edge lengths before the
+        heat flow (:class:`partgrasp.geodesic.HeatGeodesicSolver`; 0, the default, does not).
+        2 makes μ far more accurate on meshes with long edges (SHREC'07 cup 21: max relative
+        error 18% -> 2.2%) but, with the filter's thresholds chosen on the unsplit μ, scored
+        worse on the SHREC'07 development set (1−RI 0.2045 -> 0.2083: human 4's legs and cups
+        22 and 24), so it is off by default.
     sampling : {"farthest_point", "area_uniform"}
         How base vertices are spread.
     min_part_area : float
@@ -353,6 +362,16 @@ def segment(
         or the dominant one by ``dominance_ratio``: the test a node with one lower neighbour
         passes). The thin region where a cup's handle rejoins the body then follows the handle
         instead of fusing handle and body (cup seed 0 with fast-marching μ).
+    flat_merge_keeps_tips_apart : bool
+        The concavity criterion never merges two parts that both hold a maximum of μ (the tip of
+        a protrusion), so a part keeps at most one end. This is what fused the two legs of the
+        built-in human (seed 0) with fast-marching μ: their hip creases lie nearer the isoline
+        above the crotch than their own junctions (crease per junction length 0.22-0.26 against
+        the 0.4 threshold; 0.44 with heat's μ), so both legs were merged into the crotch region
+        one after the other. Only maxima whose part survived the small-part merges count. Off by
+        default: on the SHREC'07 development set 1−RI went 0.2045 -> 0.2176 with it (table
+        0.212 -> 0.322, mech 0.125 -> 0.257, human unchanged at 0.145), so junctions the humans
+        do not draw are kept between parts that end in maxima.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -391,7 +410,8 @@ def segment(
     clock.lap("decimate")
 
     say(f"integral geodesic ({n_bases} bases, {geodesic})")
-    ig = integral_geodesic(work, n_bases=n_bases, sampling=sampling, method=geodesic, seed=seed)
+    ig = integral_geodesic(work, n_bases=n_bases, sampling=sampling, method=geodesic, seed=seed,
+                           heat_max_edge_ratio=heat_max_edge_ratio)
     clock.lap("mu")
 
     raw = ig.mu_raw
@@ -424,6 +444,7 @@ def segment(
     opts.merge_starts_part = bool(merge_starts_part)
     opts.concavity_to_narrowest = bool(concavity_to_narrowest)
     opts.merge_follows_continuations = bool(merge_follows_continuations)
+    opts.flat_merge_keeps_tips_apart = bool(flat_merge_keeps_tips_apart)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 
@@ -467,7 +488,8 @@ def segment(
     clock.total()
     params = {
         "levels": int(levels), "n_bases": int(n_bases), "analysis_vertices": int(analysis_vertices),
-        "analysis_vertices_used": work.n_vertices, "geodesic": geodesic, "sampling": sampling,
+        "analysis_vertices_used": work.n_vertices, "geodesic": geodesic,
+        "heat_max_edge_ratio": float(heat_max_edge_ratio), "sampling": sampling,
         "min_part_area": float(min_part_area), "dominance_ratio": float(dominance_ratio),
         "concavity_threshold": float(concavity_threshold), "concavity_window": int(concavity_window),
         "concavity_along_levels": bool(concavity_along_levels),
@@ -479,6 +501,7 @@ def segment(
         "merge_starts_part": bool(merge_starts_part),
         "concavity_to_narrowest": bool(concavity_to_narrowest),
         "merge_follows_continuations": bool(merge_follows_continuations),
+        "flat_merge_keeps_tips_apart": bool(flat_merge_keeps_tips_apart),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
     }

@@ -226,6 +226,25 @@ TEST(Geodesic, UnrolledDistancesOnCylinder) {
   }
 }
 
+TEST(Geodesic, HeatOnLongEdgesAnswersForTheInputVertices) {
+  // Three rings over a length of 8: the sides are 2.7-long slivers beside 0.13-long ring edges,
+  // so with max_edge_ratio the heat solver works on a copy with the long edges split (heat.cpp).
+  // The answer is still one distance per input vertex, zero at the source, and growing along the
+  // ring away from it (its accuracy against exact geodesics is measured in test_geodesic.py and
+  // benchmarks/bench_mu_accuracy.py).
+  const Cylinder c = cylinder(48, 3);
+  HeatGeodesicSolver heat(c.mesh.v, c.mesh.f, true, 2.0);
+  EXPECT_EQ(heat.max_edge_ratio(), 2.0);
+  EXPECT_THROW(HeatGeodesicSolver(c.mesh.v, c.mesh.f, true, 0.5), InvalidInputError);
+  const Index source = c.vertex(0, 1);
+  const VectorXd d = heat.distance(source);
+  ASSERT_EQ(d.size(), c.mesh.v.rows());
+  EXPECT_NEAR(d[source], 0.0, 1e-9);
+  for (int k = 1; k <= 12; ++k) EXPECT_GT(d[c.vertex(k, 1)], d[c.vertex(k - 1, 1)]) << k;
+  EXPECT_GT(d.minCoeff(), -1e-9);
+  EXPECT_TRUE(d.allFinite());
+}
+
 TEST(Geodesic, DistancesAreSymmetric) {
   const TestMesh m = lumpy(4);
   const Index a = 5, b = m.v.rows() - 17;

@@ -114,6 +114,48 @@ def test_cylinder_with_sliver_sides_against_unrolled_distances():
         assert mean < bound, (method, mean)
 
 
+def test_heat_on_split_long_edges_of_the_sliver_cylinder():
+    # The same polyhedron as above; with max_edge_ratio=2 the heat flow runs on a copy whose long
+    # sides are split, so CGAL's time step (squared mean edge) suits more of the mesh. Measured:
+    # mean relative error on the rings 6.9% -> 4.9%.
+    tm = trimesh.creation.cylinder(radius=1.0, height=8.0, sections=48)
+    mesh = Mesh(tm.vertices, tm.faces)
+    v = mesh.vertices
+    ring = np.abs(np.hypot(v[:, 0], v[:, 1]) - 1.0) < 1e-9
+    source = int(np.flatnonzero(ring & (v[:, 2] < 0))[0])
+    exact = DijkstraGeodesicSolver(mesh, triangle_updates=True).distance(source)  # 0.7% here
+    keep = ring & (exact > 0)
+    errors = []
+    for ratio in (0.0, 2.0):
+        solver = HeatGeodesicSolver(mesh, max_edge_ratio=ratio)
+        assert solver.max_edge_ratio == ratio
+        d = solver.distance(source)
+        assert d.shape == (mesh.n_vertices,) and d[source] == pytest.approx(0.0, abs=1e-9)
+        errors.append(float(np.mean(np.abs(d[keep] - exact[keep]) / exact[keep])))
+    assert errors[1] < 0.8 * errors[0], errors
+
+
+@pytest.mark.parametrize("ratio", [0.5, -1.0, float("inf")])
+def test_heat_max_edge_ratio_is_checked(ratio):
+    with pytest.raises(InvalidInputError, match="max_edge_ratio"):
+        HeatGeodesicSolver(_icosphere(2), max_edge_ratio=ratio)
+
+
+@pytest.mark.slow
+def test_heat_mu_on_a_mesh_with_long_edges_needs_the_split():
+    # SHREC'07 cup 21 has edges up to 15 times the mean. Measured against exact (MMP) geodesics
+    # from each method's own bases (benchmarks/bench_mu_accuracy.py --models 21): max relative
+    # error of μ_raw heat 18%, heat with max_edge_ratio=2 2.2%, fast marching 0.5%.
+    mesh = load_mesh(shrec_path(21))
+    ref = np.asarray(integral_geodesic(mesh, method="fast_marching").mu_raw)
+
+    def rel_max(r):
+        return float(np.max(np.abs(np.asarray(r.mu_raw) - ref) / ref))
+
+    assert rel_max(integral_geodesic(mesh, method="heat")) > 0.1
+    assert rel_max(integral_geodesic(mesh, method="heat", heat_max_edge_ratio=2.0)) < 0.04
+
+
 def test_fast_marching_on_obtuse_triangles_matches_great_circles():
     # Every face of this sphere has a 120-degree angle (icosphere(4), each face split 1-to-3 at its
     # centroid, lifted onto the sphere). Vertices are often final, by an edge path, before the

@@ -117,6 +117,26 @@ def test_a_merge_follows_the_branch_it_continues():
     assert share > 0.8 and h != b and seg.cycle_rank == 1
 
 
+def test_creaseless_merges_keep_two_tips_apart():
+    # With fast-marching μ the built-in human's hip creases lie nearer the isoline above the
+    # crotch than the legs' own junctions, so the concavity criterion merged both legs into the
+    # crotch region: one part holding two maxima of μ. flat_merge_keeps_tips_apart forbids that.
+    obj = make_object("human", seed=0)
+    mesh = obj.to_mesh()
+    area = mesh.face_areas()
+    legs = _gt_parts(obj, "leg")
+
+    def leg_labels(seg):
+        return [_majority(seg.face_labels, obj.face_parts == g, area)[0] for g in legs]
+
+    fused = segment(mesh, geodesic="fast_marching")
+    assert len(set(leg_labels(fused))) == 1
+    seg = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=True)
+    assert len(set(leg_labels(seg))) == 2
+    assert seg.params["flat_merge_keeps_tips_apart"] is True
+    assert seg.params["merged_flat_junctions"] < fused.params["merged_flat_junctions"]
+
+
 def test_cup_inside_and_outside_are_one_part():
     obj = make_object("cup")
     mesh = obj.to_mesh()

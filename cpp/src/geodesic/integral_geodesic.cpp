@@ -150,7 +150,12 @@ IntegralGeodesicResult integral_geodesic(const VertexRef& vertices, const FaceRe
                                 static_cast<int>(options.sampling)));
 
   // The solver validates the mesh (closed, oriented, one component) before anything else.
-  auto solver = make_geodesic_solver(vertices, faces, options.method);
+  std::unique_ptr<GeodesicSolver> solver;
+  if (options.method == GeodesicMethod::Heat && options.heat_max_edge_ratio != 0)
+    solver = std::make_unique<HeatGeodesicSolver>(vertices, faces, true,
+                                                  options.heat_max_edge_ratio);
+  else
+    solver = make_geodesic_solver(vertices, faces, options.method);
   IntegralGeodesicResult out;
   out.seconds_factorize = seconds_since(t_start);
 

@@ -688,10 +688,18 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       const ReebEdge* best = nullptr;
       const bool nearest = options.concavity_radius > 0;
       const auto per_edge = nearest ? attributed_concavity(label) : std::vector<double>{};
+      // Tips per part: maxima of f (nodes with nothing above) that are still active, i.e. whose
+      // part was not absorbed as too small (a table top's corner caps are); see
+      // PartOptions::flat_merge_keeps_tips_apart.
+      std::vector<int> tips(static_cast<std::size_t>(P), 0);
+      if (options.flat_merge_keeps_tips_apart)
+        for (Index nd = 0; nd < N; ++nd)
+          if (active(nd) && up[nd].empty()) ++tips[label[nd]];
       for (std::size_t ei = 0; ei < graph.edges.size(); ++ei) {
         const auto& e = graph.edges[ei];
         const Index a = resolve(e.lower), b = resolve(e.upper);
         if (label[a] == label[b] || e.boundary_length <= 0) continue;
+        if (tips[label[a]] > 0 && tips[label[b]] > 0) continue;
         const double crease = nearest ? per_edge[ei]
                                       : window_concavity(a, label, -1) + window_concavity(b, label, +1);
         const double score = crease / e.boundary_length;

@@ -126,9 +126,11 @@ class HeatGeodesicSolver(GeodesicSolver):
     """
     Heat-method geodesics (CGAL).
     """
-    def __init__(self, vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], intrinsic_delaunay: bool = True) -> None:
+    def __init__(self, vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], intrinsic_delaunay: bool = True, max_edge_ratio: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     def intrinsic_delaunay(self) -> bool:
+        ...
+    def max_edge_ratio(self) -> float:
         ...
 class DijkstraGeodesicSolver(GeodesicSolver):
     """
@@ -145,6 +147,12 @@ class IntegralGeodesicOptions:
     method: GeodesicMethod
     sampling: BaseSampling
     def __init__(self) -> None:
+        ...
+    @property
+    def heat_max_edge_ratio(self) -> float:
+        ...
+    @heat_max_edge_ratio.setter
+    def heat_max_edge_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def n_bases(self) -> int:

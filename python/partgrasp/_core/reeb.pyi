@@ -87,6 +87,7 @@ class PartOptions:
     """
     concavity_along_levels: bool
     concavity_to_narrowest: bool
+    flat_merge_keeps_tips_apart: bool
     merge_follows_continuations: bool
     merge_starts_part: bool
     def __init__(self) -> None:

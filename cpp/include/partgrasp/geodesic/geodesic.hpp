@@ -96,8 +96,20 @@ class GeodesicSolver {
 /// uses the input triangulation as is.
 ///
 /// Known limits: the heat method smooths distances (it underestimates near the cut locus), and
-/// CGAL fixes t from the *mean* edge length, so on meshes whose edge lengths vary a lot the
-/// diffusion is too long for the small features (7% error on a cylinder with 60:1 sliver sides).
+/// CGAL fixes t from the *mean* edge length (Crane et al. §3.2.4 assume a roughly uniform mesh),
+/// which is accurate only where edges are about that long. Where edges are much longer, one
+/// backward-Euler step decays the heat by about t / l² per element of size l, the values sink
+/// under the solve's round-off within a few elements and the normalised gradient there is noise:
+/// max relative error of μ (32 bases, against MMP) 18% on SHREC'07 cup 21 as shipped (edges up
+/// to 15 times the mean), 30% and 31% on table 141 and chair 101 decimated to 10K vertices.
+/// `max_edge_ratio` > 0 (>= 1) runs the heat method on a copy whose edges longer than that many
+/// mean edge lengths are split at their midpoints (the same polyhedron, so the same exact
+/// geodesics; input vertices keep their indices and distances are returned for them only): with
+/// 2, those errors drop to 2.2%, 1.8% and 1.6%. Off by default (0) because the merge filter's
+/// thresholds were chosen with the unsplit μ (see partgrasp.segmentation). Where features are
+/// much finer than the mean edge one t remains too long (6.9% mean error on a cylinder with 60:1
+/// sliver sides, 4.9% split), and μ stays 3.1% / 3.4% off at thin extremities of SHREC'07 models
+/// 1 and 381 either way (fast marching: 1.3% / 1.7%).
 /// Several sources are answered as the minimum of single-source solves: CGAL's one-solve set
 /// source smooths across the medial axis between the sources (max error 0.10 against 0.028 on
 /// icosphere(3) with three sources), and the minimum gives the same meaning as the other solvers.
@@ -106,11 +118,13 @@ class GeodesicSolver {
 class HeatGeodesicSolver final : public GeodesicSolver {
  public:
   HeatGeodesicSolver(const VertexRef& vertices, const FaceRef& faces,
-                     bool intrinsic_delaunay = true);
+                     bool intrinsic_delaunay = true, double max_edge_ratio = 0.0);
   ~HeatGeodesicSolver() override;
 
   /// @brief True when the solver works on the intrinsic Delaunay triangulation.
   bool intrinsic_delaunay() const { return intrinsic_delaunay_; }
+  /// @brief Edges longer than this many mean edge lengths are split first (0: none).
+  double max_edge_ratio() const { return max_edge_ratio_; }
   GeodesicMethod method() const override { return GeodesicMethod::Heat; }
 
  protected:
@@ -120,6 +134,7 @@ class HeatGeodesicSolver final : public GeodesicSolver {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   bool intrinsic_delaunay_;
+  double max_edge_ratio_;
 };
 
 /// @brief Single-source shortest paths on the mesh, O(n log n) per query.
@@ -196,6 +211,8 @@ struct IntegralGeodesicOptions {
   GeodesicMethod method = GeodesicMethod::FastMarching;
   /// Seed of the AreaUniform draw (ignored by FarthestPoint).
   std::uint64_t seed = 0;
+  /// Heat only: HeatGeodesicSolver's max_edge_ratio (0: the mesh as given).
+  double heat_max_edge_ratio = 0.0;
 };
 
 /// @brief The integral geodesic function and how it was obtained.

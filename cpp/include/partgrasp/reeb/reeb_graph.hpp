@@ -109,6 +109,12 @@ struct PartOptions {
   bool merge_follows_continuations = true;
   /// Largest wall thickness the rule considers, as a fraction of the bounding-box diagonal.
   double thin_wall_thickness = 0.06;
+  /// The concavity criterion never merges two parts that each hold a tip (a maximum of f: the
+  /// end of a protrusion, where μ peaks), so that a part stays a chain of the Reeb graph with at
+  /// most one end (issue 3; Berretti, Del Bimbo, Pala 2009: parts run between critical nodes).
+  /// Without it, two legs whose hip creases lie nearer the isoline above the crotch than their
+  /// own junctions are fused through the crotch region into one part.
+  bool flat_merge_keeps_tips_apart = false;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
