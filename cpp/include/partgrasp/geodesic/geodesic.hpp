@@ -109,7 +109,7 @@ class GeodesicSolver {
 /// thresholds were chosen with the unsplit μ (see partgrasp.segmentation). Where features are
 /// much finer than the mean edge one t remains too long (6.9% mean error on a cylinder with 60:1
 /// sliver sides, 4.9% split), and μ stays 3.1% / 3.4% off at thin extremities of SHREC'07 models
-/// 1 and 381 either way (fast marching: 1.3% / 1.7%).
+/// 1 and 381 either way (fast marching: 1.2% / 0.8%).
 /// Several sources are answered as the minimum of single-source solves: CGAL's one-solve set
 /// source smooths across the medial axis between the sources (max error 0.10 against 0.028 on
 /// icosphere(3) with three sources), and the minimum gives the same meaning as the other solvers.
