@@ -36,7 +36,7 @@ from partgrasp._validation import frozen
 from partgrasp.descriptors import descriptor_distance
 from partgrasp.errors import InvalidInputError
 from partgrasp.matching import match_graphs
-from partgrasp.ontology import Ontology, PrototypeGraph, default_ontology
+from partgrasp.ontology import Ontology, PrototypeGraph, default_ontology, on_loop
 from partgrasp.parts import sample_surface
 from partgrasp.segmentation import Segmentation
 
@@ -50,6 +50,7 @@ __all__ = [
     "KERNEL_GAMMAS",
     "KERNEL_LAMBDAS",
     "KernelClassifier",
+    "LOOP_PENALTY",
     "builtin_exemplars",
     "channel_distances",
     "fit_kernel_classifier",
@@ -320,6 +321,20 @@ def match_part_graphs(obj: PartGraph, other: PartGraph | PrototypeGraph,
     ‖A − Π P Πᵀ‖²_F, the geometric cost (matched attribute differences plus deleted parts) and the
     score (1 − α)·structural + α·geometric that classes are ranked by.
     """
+    return _match(obj, other, alpha)
+
+
+LOOP_PENALTY = 1e3
+"""Node cost added, in the tagging match, to giving a ``loop = true`` prototype part to an object
+part on no loop: far above any attribute (≤ 3) or deletion (≤ 20) cost, so it acts as a
+constraint wherever the object has a loop part to give instead."""
+
+
+def _match(obj: PartGraph, other: PartGraph | PrototypeGraph, alpha: float,
+           extra: np.ndarray | None = None, fold_deletion: bool = True) -> _Match:
+    """:func:`match_part_graphs`, with ``extra`` (n, m) added to the node costs PATH minimises
+    (not to the reported geometric cost), and without deletion costs in what PATH minimises when
+    not ``fold_deletion``."""
     A = obj.adjacency
     B = other.adjacency
     xa = _normalised(obj.attributes)
@@ -331,12 +346,16 @@ def match_part_graphs(obj: PartGraph, other: PartGraph | PrototypeGraph,
     # Only the larger graph's nodes can be left unmatched (the smaller is padded with dummies,
     # whose cost column is zero): fold the deletion cost into C so that matching a node costs
     # C − del; up to the constant Σ del, the minimised cost is then matched C plus deleted del.
-    if n > m:
+    if not fold_deletion:
+        C_eff = C
+    elif n > m:
         C_eff = C - del_a[:, None]
     elif m > n:
         C_eff = C - del_b[None, :]
     else:
         C_eff = C
+    if extra is not None:
+        C_eff = C_eff + extra
     res = match_graphs(A, B, C_eff, alpha, **MATCH_OPTIONS)
     perm = np.asarray(res.permutation)
     matched = perm >= 0
@@ -744,6 +763,10 @@ class Recognition:
     override : dict
         The user override applied (empty when none), recorded for reproducibility.
     seconds : float
+    missing : tuple of str
+        Prototype parts no object part matched: the object has fewer parts than the prototype,
+        or a ``loop = true`` part (a cup's handle) found no object part on a loop of the part
+        graph — a tumbler has no handle, and none is invented.
     """
 
     object_class: str
@@ -751,6 +774,7 @@ class Recognition:
     parts: tuple[PartAnnotation, ...]
     override: Mapping[str, Any] = field(default_factory=dict)
     seconds: float = 0.0
+    missing: tuple[str, ...] = ()
 
     @property
     def distances(self) -> dict[str, float]:
@@ -787,6 +811,7 @@ class Recognition:
             ],
             "override": dict(self.override),
             "seconds": self.seconds,
+            "missing": list(self.missing),
         }
 
 
@@ -803,7 +828,11 @@ def _annotate(proto: PrototypeGraph, perm: Sequence[str | None],
     # counterpart; such a part is almost always a piece of the neighbour it is most strongly
     # attached to (a cup body cut into inside and outside), so it inherits that neighbour's tag.
     # Repeated so chains of unmatched parts are reached; parts with no tagged neighbour stay None.
+    # A loop part's tag (a handle) goes only to parts on a loop too: a handle cut in two lies on
+    # the loop whole, a sliver of the body off the loop is no piece of it.
     area = graph.attributes[:, 0]
+    cyclic = on_loop(graph.adjacency)
+    loop_tag = [pid is not None and pid in proto.loop_parts for pid in perm]
     changed = True
     while changed:
         changed = False
@@ -811,12 +840,43 @@ def _annotate(proto: PrototypeGraph, perm: Sequence[str | None],
             if a.tag is not None:
                 continue
             cands = [(graph.adjacency[i, j], area[j], -j) for j in range(len(out))
-                     if graph.adjacency[i, j] > 0 and out[j].tag is not None]
+                     if graph.adjacency[i, j] > 0 and out[j].tag is not None
+                     and (cyclic[i] or not loop_tag[j])]
             if cands:
                 j = -max(cands)[2]
                 out[i] = PartAnnotation(i, None, out[j].tag, out[j].equivalence, inherited=True)
+                loop_tag[i] = loop_tag[j]
                 changed = True
     return out
+
+
+def _loop_checked(graph: PartGraph, proto: PrototypeGraph, perm: list[str | None],
+                  alpha: float) -> list[str | None]:
+    """The tagging permutation with the prototype's declared loop parts on loop parts only.
+
+    A part declared ``loop = true`` (a cup's handle) closes a loop of the part graph, so its
+    counterpart must lie on a loop of the object's part graph (:func:`on_loop`). PATH's match
+    sees junction counts and attributes but no loops, and on SHREC'07's cups gave the handle to
+    a body piece (the inside, the lower half) while the real handle, on the loop, inherited
+    "body". When the match breaks the rule, the prototype is matched again with
+    :data:`LOOP_PENALTY` on every forbidden pair; a loop part that still has no counterpart on a
+    loop (the object has no loop: a tumbler) is left unmatched rather than invented. Only this
+    tagging match changes: class scores come from the unconstrained match.
+    """
+    if not proto.loop_parts:
+        return perm
+    cyclic = on_loop(graph.adjacency)
+    loop_nodes = np.array([pid in proto.loop_parts for pid in proto.part_ids])
+
+    def broken(p: Sequence[str | None]) -> bool:
+        return any(pid is not None and pid in proto.loop_parts and not cyclic[i]
+                   for i, pid in enumerate(p))
+
+    extra = LOOP_PENALTY * (~cyclic[:, None] & loop_nodes[None, :])
+    mt = _match(graph, proto, alpha, extra.astype(np.float64), fold_deletion=False)
+    perm = [proto.part_ids[j] if j >= 0 else None for j in mt.permutation]
+    return [None if pid is not None and pid in proto.loop_parts and not cyclic[i] else pid
+            for i, pid in enumerate(perm)]
 
 
 def _apply_override(proto: PrototypeGraph, perm: list[str | None],
@@ -1131,11 +1191,12 @@ def recognize(
             raise InvalidInputError(f"override: no class {forced!r} in the ontology ({', '.join(onto)})")
         chosen = match[0]
     proto = onto[chosen.name]
-    perm = list(chosen.permutation)
+    perm = _loop_checked(graph, proto, list(chosen.permutation), alpha)
     if "parts" in override:
         if not isinstance(override["parts"], Mapping):
             raise InvalidInputError("override: parts must map prototype part ids to object parts")
         perm = _apply_override(proto, perm, override["parts"])
+    missing = tuple(pid for pid in proto.part_ids if pid not in perm)
     return Recognition(chosen.name, tuple(scores), tuple(_annotate(proto, perm, graph)), override,
-                       time.perf_counter() - start)
+                       time.perf_counter() - start, missing)
 

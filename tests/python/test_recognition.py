@@ -10,7 +10,13 @@ import pytest
 import partgrasp
 from partgrasp.errors import InvalidInputError
 from partgrasp.objects import make_object
-from partgrasp.ontology import OntologyError, default_ontology, load_ontology, load_prototype
+from partgrasp.ontology import (
+    OntologyError,
+    default_ontology,
+    load_ontology,
+    load_prototype,
+    on_loop,
+)
 from partgrasp.recognition import (
     ExemplarSet,
     PartGraph,
@@ -74,6 +80,10 @@ def test_user_classes_extend_the_ontology(tmp_path: Path) -> None:
         (("area = 0.5,", "area = 1.5,"), r"stool.toml: parts.seat.area: must be in \[0, 1\], got 1.5"),
         (("version = 1", "version = 9"), "version 9 is not supported"),
         (("elongation = 1.1, ", ""), r"parts.seat.elongation is missing"),
+        (('leg3 = { tag = "leg",', 'leg3 = { tag = "leg", loop = true,'),
+         r"stool.toml: parts.leg3 is declared loop = true but lies on no loop"),
+        (('leg3 = { tag = "leg",', 'leg3 = { tag = "leg", loop = 1,'),
+         r"stool.toml: parts.leg3.loop must be true or false"),
     ],
 )
 def test_bad_ontology_files_name_file_and_entry(tmp_path: Path, edit: tuple[str, str],
@@ -149,6 +159,48 @@ def test_unmatched_parts_inherit_the_neighbours_tag() -> None:
     assert len(extra) == 1 and extra[0].tag == "body" and extra[0].inherited
 
 
+def test_parts_on_a_loop() -> None:
+    double = np.array([[0, 2], [2, 0]], dtype=float)
+    assert on_loop(double).tolist() == [True, True]
+    # A triangle with a pendant: the pendant and a tree are on no loop.
+    tri = np.array([[0, 1, 1, 0], [1, 0, 1, 1], [1, 1, 0, 0], [0, 1, 0, 0]], dtype=float)
+    assert on_loop(tri).tolist() == [True, True, True, False]
+    path = np.array([[0, 1, 0], [1, 0, 1], [0, 1, 0]], dtype=float)
+    assert not on_loop(path).any()
+    assert default_ontology()["cup"].loop_parts == ("handle",)
+    assert all(not default_ontology()[c].loop_parts for c in default_ontology() if c != "cup")
+
+
+def test_a_handle_is_tagged_on_the_loop_not_on_a_large_body_piece() -> None:
+    # A cup whose body came out in two pieces (upper, lower), the handle joined to both (the
+    # loop is the triangle 0-1-2), and a small piece hanging off the lower body (a foot).
+    # Matched as is, the deletion cost of the 35% body piece outweighs its unlike attributes and
+    # PATH gives it the handle; the handle must go to a part on the loop, by attributes.
+    a = np.array([[0, 1, 1, 0], [1, 0, 1, 1], [1, 1, 0, 0], [0, 1, 0, 0]], dtype=float)
+    attrs = np.array([[0.55, 1.0, 0.3], [0.35, 1.2, 0.4], [0.07, 3.0, 0.6], [0.03, 1.3, 0.4]])
+    rec = recognize(PartGraph(a, attrs, 1, "cup4"), default_ontology(), exemplars=None,
+                    override={"class": "cup"})
+    assert rec.parts_tagged("handle") == [2]
+    assert [p.tag for p in rec.parts] == ["body", "body", "handle", "body"]
+    assert rec.missing == ()
+    # The unconstrained match (what the class is scored by) is unchanged by the tagging fix.
+    cup = next(c for c in rec.ranking if c.name == "cup")
+    assert cup.score == match_part_graphs(PartGraph(a, attrs, 1), default_ontology()["cup"]).score
+
+
+def test_a_cup_without_a_loop_gets_no_handle() -> None:
+    # A tumbler: wall, inside and bottom, a tree of parts. No part closes a loop, so none is the
+    # handle, whatever its attributes; the result says the prototype's handle is missing.
+    a = np.array([[0, 0, 1], [0, 0, 1], [1, 1, 0]], dtype=float)
+    attrs = np.array([[0.45, 1.5, 0.35], [0.40, 1.6, 0.45], [0.15, 1.0, 0.05]])
+    rec = recognize(PartGraph(a, attrs, 0, "tumbler"), default_ontology(), exemplars=None,
+                    override={"class": "cup"})
+    assert rec.parts_tagged("handle") == []
+    assert [p.tag for p in rec.parts] == ["body", "body", "body"]
+    assert rec.missing == ("handle",) and rec.to_dict()["missing"] == ["handle"]
+    assert rec.part_of("handle") is None
+
+
 def test_override_resolves_symmetry_and_is_recorded() -> None:
     onto = default_ontology().subset(["table", "plier"])
     star = _star(4, 0.65, 2.7)
@@ -205,3 +257,19 @@ def test_builtin_objects_are_recognised_and_tagged(name: str, seed: int, tag: st
         truth = obj.part_tags[np.bincount(gt[seg.face_labels == part]).argmax()]
         assert truth == tag, (part, truth)
     assert builtin_exemplars().classes.count(obj.object_class) == 5
+
+
+@pytest.mark.slow
+def test_builtin_cups_tag_their_handle_when_the_class_is_given() -> None:
+    # How ``partgrasp run`` perceives a config's cup (class given). Seeds 6 and 9 are recognised
+    # as pliers on their own; forced to "cup", their handle was tagged on a body piece.
+    for seed in range(10):
+        obj = make_object("cup", seed=seed)
+        seg = partgrasp.segment(obj.to_mesh())
+        rec = recognize(seg, override={"class": "cup"})
+        tagged = rec.parts_tagged("handle")
+        assert tagged, seed
+        gt = np.asarray(obj.face_parts)
+        for part in tagged:
+            truth = obj.part_tags[np.bincount(gt[seg.face_labels == part]).argmax()]
+            assert truth == "handle", (seed, part, truth)

@@ -59,6 +59,7 @@ __all__ = [
     "default_ontology",
     "load_ontology",
     "load_prototype",
+    "on_loop",
 ]
 
 ATTRIBUTES: tuple[str, ...] = ("area", "elongation", "mu")
@@ -99,6 +100,10 @@ class PrototypeGraph:
         Usual genus of the class's surfaces.
     source : str
         File the prototype was read from.
+    loop_parts : tuple of str
+        Parts declared ``loop = true``: parts that close a loop of the part graph (a cup's
+        handle joins the body twice). Recognition gives such a part only to an object part on a
+        loop of the object's part graph (:func:`on_loop`), and none when the object has no loop.
     """
 
     name: str
@@ -111,6 +116,7 @@ class PrototypeGraph:
     equivalence: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
     genus: int = 0
     source: str = ""
+    loop_parts: tuple[str, ...] = ()
 
     @property
     def n_parts(self) -> int:
@@ -148,6 +154,48 @@ def _number(value: Any, where: str, *, positive: bool = False, unit: bool = Fals
     return x
 
 
+def on_loop(adjacency: np.ndarray) -> np.ndarray:
+    """Which nodes of a part graph lie on a loop.
+
+    Entries count junctions, so a loop is a double edge (a cup's handle joined twice to one body
+    part) or a cycle of simple edges (a handle joined to a body cut in two). A node is on a loop
+    iff it has an edge of multiplicity ≥ 2 or an edge that is not a bridge (its ends stay
+    connected without it).
+
+    Parameters
+    ----------
+    adjacency : (k, k) float
+
+    Returns
+    -------
+    (k,) bool
+    """
+    a = np.asarray(adjacency, dtype=np.float64) > 0
+    mult = np.asarray(adjacency, dtype=np.float64)
+    k = a.shape[0]
+    out = np.zeros(k, dtype=bool)
+    for i in range(k):
+        for j in range(i + 1, k):
+            if not a[i, j]:
+                continue
+            if mult[i, j] >= 2:
+                out[i] = out[j] = True
+                continue
+            # Is j reachable from i without the edge i-j? (part graphs have a handful of nodes)
+            seen = {i}
+            stack = [i]
+            while stack:
+                u = stack.pop()
+                for v in np.flatnonzero(a[u]):
+                    if (u, v) in ((i, j), (j, i)) or v in seen:
+                        continue
+                    seen.add(int(v))
+                    stack.append(int(v))
+            if j in seen:
+                out[i] = out[j] = True
+    return out
+
+
 def _parse(data: Mapping[str, Any], where: str) -> PrototypeGraph:
     known = {"format", "version", "name", "description", "tags", "genus", "edges", "parts",
              "equivalence"}
@@ -176,7 +224,7 @@ def _parse(data: Mapping[str, Any], where: str) -> PrototypeGraph:
         w = f"parts.{pid}"
         if not isinstance(spec, Mapping):
             raise _fail(where, f"{w} must be a table {{ tag = ..., area = ..., ... }}")
-        extra = sorted(set(spec) - {"tag", *ATTRIBUTES})
+        extra = sorted(set(spec) - {"tag", "loop", *ATTRIBUTES})
         if extra:
             raise _fail(where, f"{w} has unknown key(s) {', '.join(extra)}")
         for key in ("tag", *ATTRIBUTES):
@@ -184,6 +232,8 @@ def _parse(data: Mapping[str, Any], where: str) -> PrototypeGraph:
                 raise _fail(where, f"{w}.{key} is missing")
         if spec["tag"] not in tags:
             raise _fail(where, f"{w}.tag {spec['tag']!r} is not in tags ({', '.join(tags)})")
+        if not isinstance(spec.get("loop", False), bool):
+            raise _fail(where, f"{w}.loop must be true or false, got {spec['loop']!r}")
         ids.append(pid)
         ptags.append(spec["tag"])
         attrs.append([
@@ -232,11 +282,17 @@ def _parse(data: Mapping[str, Any], where: str) -> PrototypeGraph:
     description = data.get("description", "")
     if not isinstance(description, str):
         raise _fail(where, "description must be a string")
+    loop_parts = tuple(pid for pid, spec in parts.items() if spec.get("loop", False))
+    cyclic = on_loop(adjacency)
+    for pid in loop_parts:
+        if not cyclic[index[pid]]:
+            raise _fail(where, f"parts.{pid} is declared loop = true but lies on no loop of the "
+                               f"prototype's edges (a double edge or a cycle)")
     return PrototypeGraph(
         name=name, description=description, tags=tuple(tags), part_ids=tuple(ids),
         part_tags=tuple(ptags), adjacency=frozen(adjacency, np.float64),
         attributes=frozen(np.asarray(attrs), np.float64), equivalence=equivalence, genus=genus,
-        source=where,
+        source=where, loop_parts=loop_parts,
     )
 
 
