@@ -197,6 +197,8 @@ def _cmd_recognize(args: argparse.Namespace) -> int:
         how = " (inherited from a neighbour)" if a.inherited else ""
         print(f"  {a.part:3d}  {a.tag or '-':12s} equivalence {a.equivalence or '-':10s} "
               f"prototype {a.prototype_part or '-'}{how}")
+    if rec.missing:
+        print(f"prototype parts with no counterpart in the object: {', '.join(rec.missing)}")
     if rec.override:
         print(f"override applied: {rec.override}")
     if args.json:
