@@ -558,22 +558,6 @@ def _hand_reach(joints: np.ndarray) -> float:
     return max(box.top_z for box in collision_boxes(joints))
 
 
-def _frames(z: np.ndarray, x_ref: np.ndarray, roll: np.ndarray) -> np.ndarray:
-    """Rotations (n, 3, 3) with z axis z, x axis x_ref made perpendicular and turned by roll."""
-    z = z / np.linalg.norm(z, axis=1, keepdims=True)
-    x = x_ref - np.sum(x_ref * z, axis=1, keepdims=True) * z
-    # Where x_ref is (nearly) parallel to z any perpendicular will do.
-    bad = np.linalg.norm(x, axis=1) < 1e-6
-    if bad.any():
-        alt = np.where(np.abs(z[bad, 0:1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-        x[bad] = alt - np.sum(alt * z[bad], axis=1, keepdims=True) * z[bad]
-    x /= np.linalg.norm(x, axis=1, keepdims=True)
-    y = np.cross(z, x)
-    c, s = np.cos(roll)[:, None], np.sin(roll)[:, None]
-    xr, yr = c * x + s * y, -s * x + c * y
-    return np.stack([xr, yr, z], axis=2)
-
-
 @dataclass
 class _Collected:
     rows: dict[str, list] = field(default_factory=lambda: {k: [] for k in _ARRAY_FIELDS})
