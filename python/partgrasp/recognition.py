@@ -858,20 +858,16 @@ def _loop_checked(graph: PartGraph, proto: PrototypeGraph, perm: list[str | None
     counterpart must lie on a loop of the object's part graph (:func:`on_loop`). PATH's match
     sees junction counts and attributes but no loops, and on SHREC'07's cups gave the handle to
     a body piece (the inside, the lower half) while the real handle, on the loop, inherited
-    "body". When the match breaks the rule, the prototype is matched again with
-    :data:`LOOP_PENALTY` on every forbidden pair; a loop part that still has no counterpart on a
-    loop (the object has no loop: a tumbler) is left unmatched rather than invented. Only this
-    tagging match changes: class scores come from the unconstrained match.
+    "body". For a prototype that declares loop parts, the tagging match is therefore always
+    made again, with :data:`LOOP_PENALTY` on every forbidden pair and without the deletion costs
+    (the ``perm`` given is replaced); a loop part that still has no counterpart on a loop (the
+    object has no loop: a tumbler) is left unmatched rather than invented. Only this tagging
+    match changes: class scores come from the unconstrained match.
     """
     if not proto.loop_parts:
         return perm
     cyclic = on_loop(graph.adjacency)
     loop_nodes = np.array([pid in proto.loop_parts for pid in proto.part_ids])
-
-    def broken(p: Sequence[str | None]) -> bool:
-        return any(pid is not None and pid in proto.loop_parts and not cyclic[i]
-                   for i, pid in enumerate(p))
-
     extra = LOOP_PENALTY * (~cyclic[:, None] & loop_nodes[None, :])
     mt = _match(graph, proto, alpha, extra.astype(np.float64), fold_deletion=False)
     perm = [proto.part_ids[j] if j >= 0 else None for j in mt.permutation]
