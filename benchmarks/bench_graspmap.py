@@ -26,20 +26,26 @@ the mesh axis that points up, read off the models once), centred on its footprin
 z = 0 and scaled by a rule fixed per class before any grasp was computed (``SHREC_SIZES``: the
 same extent as the experiments' procedural object of the class: a table's and a fourleg's
 longest horizontal extent, not the height, a cup's longest horizontal extent with its handle,
-a chair's height, a plier's longest extent). Tables, cups, chairs and fourlegs stand on the
-floor (a support, as above); a plier is free (no support: in experiment 2 it lies on a stand
-with its handles overhanging, which the floor would not model). Per model and part: grasps kept,
-the least and the mean share of a kept grasp's contacts on the intended part (every kept grasp's
-vote went to it), CPU seconds, trials and where they ended. ``--cache DIR`` keeps each model's
-segmentation labels and tags (keyed by the mesh's content hash) so reruns time the grasp maps
-only.
+a chair's height, a plier's longest extent). Every model is run in two settings side by side
+(``--settings``): ``free``, the object alone, as the paper computes its maps (OpenRAVE disables
+the other bodies while it generates), and ``floor``, standing on the floor (a support, as
+above; a plier lies flat on it, while experiment 2 puts it on a stand with its handles
+overhanging, which the floor does not model). Per model, setting and part: grasps kept, the
+least and the mean share of a kept grasp's contacts on the intended part (every kept grasp's
+vote went to it), CPU seconds, trials and where they ended; ``--seeds 0,1,2`` adds the kept
+counts of more seeds (a short part's count varies a lot with the seed). For the models that
+stand, ``headroom`` measures per part the room for the hand beside it on the floor
+(:func:`partgrasp.graspmap.hand_headroom`). ``--cache DIR`` keeps each model's segmentation
+labels and tags (keyed by the mesh's content hash) so reruns time the grasp maps only.
 
     python benchmarks/bench_graspmap.py --shrec ../shared/data/shrec07-dev [--classes cup,table]
+        [--models 381,23] [--settings free,floor] [--seeds 0,1,2]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 import time
@@ -53,6 +59,7 @@ from partgrasp.graspmap import (
     Support,
     compute_baseline_grasp_map,
     compute_grasp_map,
+    hand_headroom,
 )
 from partgrasp.mesh import Mesh, load_mesh
 from partgrasp.objects import make_object
@@ -129,24 +136,74 @@ _OUTCOMES = ("rejected_support_draw", "start_in_collision", "no_contact", "rejec
              "force_closure")
 
 
-def run_shrec(root: str, classes: Sequence[str], per_part: int, max_trials: int, seed: int,
-              cache: str | None = None) -> dict:
-    """Algorithm 1 on every dev model of ``classes`` (see the module docstring)."""
+#: The two settings of ``--shrec``: the paper's (the object alone: OpenRAVE disables the other
+#: bodies while it generates a grasp map) and ours (standing on the floor, a support).
+SETTINGS = ("free", "floor")
+
+
+def _shrec_map(mesh: Mesh, labels: np.ndarray, tags: list[str], tag: str, floor: bool,
+               options: PartBasedOptions, seed: int) -> dict:
+    sup = [Support.floor(np.eye(4))] if floor else None
+    gm = compute_grasp_map(mesh, labels, [tag], part_tags=tags, seed=seed, options=options,
+                           supports=sup)
+    s = gm.stats
+    parts = {}
+    for pid, ps in s["per_part"].items():
+        b = gm.blocks[int(pid)]
+        parts[pid] = {
+            "kept": ps["kept"], "trials": ps["trials"], "draws": ps["draws"],
+            # Share of each kept grasp's contacts nearest the intended part (eq. 1-2;
+            # the part won the vote of every kept grasp, a plurality).
+            "min_contact_share": round(float(b.share.min()), 4) if len(b) else None,
+            "mean_contact_share": round(float(b.share.mean()), 4) if len(b) else None,
+            "cpu_seconds": round(ps["cpu_seconds"], 3),
+            "outcomes": {k: ps[k] for k in _OUTCOMES},
+        }
+    return {
+        "cpu_seconds": round(s["cpu_seconds"], 3),
+        "under_1s_cpu": s["cpu_seconds"] < 1.0,
+        "met_target": all(v["kept"] >= options.per_part for v in parts.values()),
+        "kept": s["kept"], "trials": s["trials"], "draws": s["draws"],
+        "parts": parts,
+        "outcomes": {k: sum(v["outcomes"][k] for v in parts.values()) for k in _OUTCOMES},
+    }
+
+
+def run_shrec(root: str, classes: Sequence[str], per_part: int, max_trials: int,
+              seeds: int | Sequence[int], cache: str | None = None,
+              settings: Sequence[str] = SETTINGS, options: PartBasedOptions | None = None,
+              models: Sequence[int] = ()) -> dict:
+    """Algorithm 1 on every dev model of ``classes`` in each of ``settings`` (see the module
+    docstring), side by side per model; the full record for the first of ``seeds``, the kept
+    counts for every seed."""
+    seeds = [seeds] if isinstance(seeds, int) else list(seeds)
     from pathlib import Path
 
-    report: dict = {"shrec": str(root), "per_part": per_part, "sizes": {
-        c: {"extent": SHREC_SIZES[c][0], "metres": SHREC_SIZES[c][1]} for c in classes},
-        "models": {}}
+    for st in settings:
+        if st not in SETTINGS:
+            raise ValueError(f"unknown setting {st!r} (expected one of {SETTINGS})")
+    base = options if options is not None else PartBasedOptions()
+    opts = dataclasses.replace(base, per_part=per_part, max_trials_per_part=max_trials)
+    report: dict = {"shrec": str(root), "per_part": per_part, "settings": list(settings),
+                    "seeds": seeds,
+                    "sizes": {c: {"extent": SHREC_SIZES[c][0], "metres": SHREC_SIZES[c][1]}
+                              for c in classes},
+                    "models": {}}
     for cls in classes:
-        tag, floor, models = SHREC_MODELS[cls]
-        for mid, up in models.items():
+        tag, stands, ups = SHREC_MODELS[cls]
+        for mid, up in ups.items():
+            if models and mid not in models:
+                continue
             path = Path(root) / "off" / f"{mid}.off"
             mesh = shrec_mesh(str(path), up, cls)
             c0 = time.process_time()
             labels, tags = shrec_parts(mesh, cls, cache)
             perceive = time.process_time() - c0
             key = f"{cls}:{mid}"
-            entry: dict = {"class": cls, "part": tag, "up": up, "floor": floor,
+            entry: dict = {"class": cls, "part": tag, "up": up,
+                           # A plier on the floor lies flat; experiment 2 puts it on a stand
+                           # with its handles overhanging, which the floor does not model.
+                           "floor_pose": "standing" if stands else "lying",
                            "extent_m": np.round(mesh.vertices.max(0) - mesh.vertices.min(0),
                                                 3).tolist(),
                            "tags": tags, "perception_cpu_seconds": round(perceive, 2)}
@@ -155,44 +212,37 @@ def run_shrec(root: str, classes: Sequence[str], per_part: int, max_trials: int,
                 report["models"][key] = entry
                 print(f"{key}: no part tagged {tag} ({tags})", file=sys.stderr)
                 continue
-            sup = [Support.floor(np.eye(4))] if floor else None
-            gm = compute_grasp_map(mesh, labels, [tag], part_tags=tags, seed=seed,
-                                   options=PartBasedOptions(per_part=per_part,
-                                                            max_trials_per_part=max_trials),
-                                   supports=sup)
-            s = gm.stats
-            parts = {}
-            for pid, ps in s["per_part"].items():
-                b = gm.blocks[int(pid)]
-                parts[pid] = {
-                    "kept": ps["kept"], "trials": ps["trials"], "draws": ps["draws"],
-                    # Share of each kept grasp's contacts nearest the intended part (eq. 1-2;
-                    # the part won the vote of every kept grasp, a plurality).
-                    "min_contact_share": round(float(b.share.min()), 4) if len(b) else None,
-                    "mean_contact_share": round(float(b.share.mean()), 4) if len(b) else None,
-                    "cpu_seconds": round(ps["cpu_seconds"], 3),
-                    "outcomes": {k: ps[k] for k in _OUTCOMES},
-                }
-            entry.update({
-                "cpu_seconds": round(s["cpu_seconds"], 3),
-                "under_1s_cpu": s["cpu_seconds"] < 1.0,
-                "met_target": all(v["kept"] >= per_part for v in parts.values()),
-                "kept": s["kept"], "trials": s["trials"], "draws": s["draws"],
-                "parts": parts,
-                "outcomes": {k: sum(v["outcomes"][k] for v in parts.values()) for k in _OUTCOMES},
-            })
+            for st in settings:
+                entry[st] = _shrec_map(mesh, labels, tags, tag, st == "floor", opts, seeds[0])
+                # Other seeds (another eq. (1)-(2) sample and another trial stream): a part's
+                # count short of 20 varies a lot from seed to seed on the floor.
+                entry[st]["kept_by_seed"] = {str(seeds[0]): [
+                    v["kept"] for v in entry[st]["parts"].values()]}
+                for sd in seeds[1:]:
+                    more = _shrec_map(mesh, labels, tags, tag, st == "floor", opts, sd)
+                    entry[st]["kept_by_seed"][str(sd)] = [v["kept"]
+                                                          for v in more["parts"].values()]
+            if "floor" in settings and stands:
+                # Is there room for the hand beside each part on the floor (a physical
+                # measurement, independent of the sampler)?
+                entry["headroom"] = {pid: hand_headroom(mesh, labels, int(pid), seed=seeds[0])
+                                     for pid in entry["floor"]["parts"]}
             report["models"][key] = entry
-            print(f"{key}: {[v['kept'] for v in parts.values()]} in {entry['cpu_seconds']} s CPU",
-                  file=sys.stderr)
-    ms = [m for m in report["models"].values()]
-    report["summary"] = {
-        "models": len(ms),
-        "met_target": sum(1 for m in ms if m.get("met_target")),
-        "under_1s_cpu": sum(1 for m in ms if m.get("under_1s_cpu")),
-        "short": sorted(k for k, m in report["models"].items() if not m.get("met_target")),
-        "slow": sorted(k for k, m in report["models"].items()
-                       if "cpu_seconds" in m and not m["under_1s_cpu"]),
-    }
+            print(f"{key}: " + " | ".join(
+                f"{st} {' '.join(str(k) for k in entry[st]['kept_by_seed'].values())} "
+                f"{entry[st]['cpu_seconds']} s" for st in settings), file=sys.stderr)
+    ms = list(report["models"].values())
+    report["summary"] = {"models": len(ms)}
+    for st in settings:
+        report["summary"][st] = {
+            "met_target": sum(1 for m in ms if m.get(st, {}).get("met_target")),
+            "under_1s_cpu": sum(1 for m in ms if m.get(st, {}).get("under_1s_cpu")),
+            "cpu_seconds": round(sum(m[st]["cpu_seconds"] for m in ms if st in m), 2),
+            "short": sorted(k for k, m in report["models"].items()
+                            if not m.get(st, {}).get("met_target")),
+            "kept_per_part": {k: [v["kept"] for v in m[st]["parts"].values()]
+                              for k, m in report["models"].items() if st in m},
+        }
     return report
 
 
@@ -342,6 +392,12 @@ def main(argv: Sequence[str] | None = None) -> dict:
                    help="with --shrec: the classes to run")
     p.add_argument("--cache", default=None, metavar="DIR",
                    help="with --shrec: keep segmentation and recognition results here")
+    p.add_argument("--settings", default=",".join(SETTINGS),
+                   help="with --shrec: free (the object alone, the paper's setting), floor "
+                        "(standing on it, ours), or both side by side")
+    p.add_argument("--seeds", default="",
+                   help="with --shrec: several seeds (e.g. 0,1,2); the full record is the first's")
+    p.add_argument("--models", default="", help="with --shrec: only these model ids (e.g. 381,23)")
     args = p.parse_args(argv)
     if args.shrec is not None:
         from pathlib import Path
@@ -351,8 +407,11 @@ def main(argv: Sequence[str] | None = None) -> dict:
                   file=sys.stderr)
             report = {"shrec": args.shrec, "skipped": "data not found"}
         else:
+            seeds = [int(x) for x in args.seeds.split(",") if x] if args.seeds else [args.seed]
             report = run_shrec(args.shrec, [c for c in args.classes.split(",") if c],
-                               args.per_part, args.max_trials, args.seed, args.cache)
+                               args.per_part, args.max_trials, seeds, args.cache,
+                               [t for t in args.settings.split(",") if t],
+                               models=[int(m) for m in args.models.split(",") if m])
         print(json.dumps(report, indent=2))
         return report
     exps = [e for e in args.experiments.split(",") if e]

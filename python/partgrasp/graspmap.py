@@ -86,6 +86,7 @@ __all__ = [
     "box_approach_rays",
     "compute_baseline_grasp_map",
     "compute_grasp_map",
+    "hand_headroom",
     "pregrasp_pose",
     "render_grasp_map",
     "resolve_parts",
@@ -794,6 +795,109 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
              "seed": seed, "per_part_target": options.per_part,
              "draws": sum(s["draws"] for s in per_part_stats.values())}
     return GraspMap(mesh.content_hash(), tags, blocks, "part_based", stats)
+
+
+def hand_headroom(mesh: Mesh, face_parts: ArrayLike, part: int, *, floor_z: float = 0.0,
+                  azimuths: int = 24, n_samples: int = 20000, seed: int = 0) -> dict[str, Any]:
+    """Is there room for the hand beside `part` of an object standing on a floor? A physical
+    measurement, independent of Algorithm 1's sampler.
+
+    A BarrettHand held horizontally against a vertical part (the only way to reach a leg
+    standing on the floor from its side) has its axis at least the WAM wrist sphere's radius
+    plus the supports' 1 mm margin above the floor (0.051 m: the sphere is the lowest shape on
+    the axis); its square palm (89 mm) and the wrist sphere then reach 0.101 m above the floor
+    (``HAND_TOP_MIN``) within the palm's depth, the wrist offset and the sphere behind the
+    contact (0.186 m) and 50 mm either side of the axis (DESIGN.md §4; the wrist shapes of
+    ``cpp/include/partgrasp/graspmap/algorithm1.hpp``). Per horizontal approach direction
+    (``azimuths`` of them) this takes that footprint beside the part and the lowest surface
+    sample of any other part in it (a body, a thigh, a table top; a neighbouring leg standing on
+    the floor gives ~0): the headroom. Below ``HAND_TOP_MIN`` in every direction the hand
+    cannot hold the part from its side with its palm at it without touching another part or
+    the floor. It is not a proof that no grasp exists: a palm further out, a tilted hand, or
+    contacts shared with the other part (the eq. (1)-(2) vote is a plurality) may still hold it.
+
+    Parameters
+    ----------
+    mesh : Mesh
+        The object in the frame where the floor is z = `floor_z`.
+    face_parts : (m,) int
+    part : int
+    floor_z : float
+    azimuths : int
+    n_samples : int
+        Uniform surface samples that stand for the surface (seeded).
+    seed : int
+
+    Returns
+    -------
+    dict
+        ``part_z``: the part's height range above the floor; ``radius``: its largest
+        horizontal distance from its axis below ``HAND_TOP_MIN``; ``free_height``: the lowest
+        other part within ``radius`` + 50 mm of the axis (where fingers wrapped around the part
+        go; None: none); ``best_headroom`` (None: no
+        other part in the best footprint) and its azimuth in degrees; ``fits``: the best
+        headroom reaches ``HAND_TOP_MIN``; ``hand_top_min``; ``headroom``: per azimuth.
+
+    Raises
+    ------
+    InvalidInputError
+        For a part with no faces.
+    """
+    labels = np.asarray(face_parts, dtype=np.int64).reshape(-1)
+    if len(labels) != len(mesh.faces):
+        raise InvalidInputError(f"face_parts has {len(labels)} labels for {len(mesh.faces)} "
+                                "faces")
+    if not np.any(labels == part):
+        raise InvalidInputError(f"part {part} has no faces")
+    points, faces = sample_surface(mesh, n_samples, np.random.default_rng(seed))
+    points = points - np.array([0.0, 0.0, floor_z])
+    lab = labels[faces]
+    mine, other = points[lab == part], points[lab != part]
+    if len(mine) == 0:
+        mine = mesh.vertices[np.unique(mesh.faces[labels == part])] - [0.0, 0.0, floor_z]
+    low = mine[mine[:, 2] <= HAND_TOP_MIN]
+    if len(low) == 0:
+        low = mine
+    axis = low[:, :2].mean(axis=0)
+    radius = float(np.linalg.norm(low[:, :2] - axis, axis=1).max())
+    rel = other[:, :2] - axis
+    heads = np.full(azimuths, np.inf)
+    for k in range(azimuths):
+        phi = 2.0 * np.pi * k / azimuths
+        d = np.array([np.cos(phi), np.sin(phi)])
+        along = rel @ d
+        aside = rel @ np.array([-d[1], d[0]])
+        inside = (along > 0.0) & (along <= radius + _FOOTPRINT_DEPTH) & \
+            (np.abs(aside) <= _FOOTPRINT_HALF_WIDTH)
+        if inside.any():
+            heads[k] = float(other[inside, 2].min())
+    best = int(np.argmax(heads))
+    # The free height along the part: the lowest other part within the reach of fingers
+    # wrapped around it (its radius plus a finger's reach across, the footprint's half width).
+    near = np.linalg.norm(rel, axis=1) <= radius + _FOOTPRINT_HALF_WIDTH
+    free = float(other[near, 2].min()) if near.any() else np.inf
+
+    def fin(x: float) -> float | None:
+        return round(float(x), 4) if np.isfinite(x) else None
+
+    return {"part_z": [round(float(mine[:, 2].min()), 4), round(float(mine[:, 2].max()), 4)],
+            "radius": round(radius, 4), "free_height": fin(free),
+            "best_headroom": fin(heads[best]),
+            "best_azimuth_deg": round(360.0 * best / azimuths, 1),
+            "fits": bool(heads[best] >= HAND_TOP_MIN), "hand_top_min": HAND_TOP_MIN,
+            "headroom": [fin(h) for h in heads]}
+
+
+#: :func:`hand_headroom`'s figures: the lowest hand axis over a floor (wrist sphere radius + the
+#: 1 mm support margin), the highest point of the hand held there horizontally (the axis plus the
+#: larger of the palm's half width and the wrist sphere's radius), and the footprint behind the
+#: contact (palm depth, wrist offset, sphere) and either side (the sphere's radius).
+HAND_AXIS_MIN = _core.graspmap.WRIST_SPHERE_RADIUS + 0.001
+HAND_TOP_MIN = HAND_AXIS_MIN + max(_core.hand.PALM_DIAMETER / 2,
+                                   _core.graspmap.WRIST_SPHERE_RADIUS)
+_FOOTPRINT_DEPTH = (_core.hand.PALM_Z + _core.graspmap.WRIST_OFFSET
+                    + _core.graspmap.WRIST_SPHERE_RADIUS)
+_FOOTPRINT_HALF_WIDTH = max(_core.hand.PALM_DIAMETER / 2, _core.graspmap.WRIST_SPHERE_RADIUS)
 
 
 # ---------------------------------------------------------------------------------------------

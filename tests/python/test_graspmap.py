@@ -15,7 +15,10 @@ from partgrasp.graspmap import (
     PartBasedOptions,
     box_approach_rays,
     compute_baseline_grasp_map,
+    HAND_TOP_MIN,
+    Support,
     compute_grasp_map,
+    hand_headroom,
     pregrasp_pose,
     render_grasp_map,
 )
@@ -393,3 +396,42 @@ def test_scene_grasp_maps_clear_the_floor(tmp_path):
     moved.X_WO[2, 3] += 0.05
     assert _cache_path(tmp_path, moved, src, [1, 2], _supports(moved, {1, 2})) != here
     assert _cache_path(tmp_path, table, src, [1, 2], _supports(table, set())) != here
+
+
+def _stool(height: float, inset: float) -> tuple[Mesh, np.ndarray]:
+    """A 0.36 m square top, 3 cm thick, on one leg (radius 12 mm, `height` tall) whose axis is
+    `inset` in from the top's edge; parts: 0 the top, 1 the leg (faces below the top)."""
+    import manifold3d as m3d
+
+    top = m3d.Manifold.cube([0.36, 0.36, 0.03], True).translate([0.0, 0.0, height + 0.015])
+    leg = m3d.Manifold.cylinder(height + 0.005, 0.012, 0.012, 32).translate([0.18 - inset, 0, 0])
+    mm = (top + leg).to_mesh()
+    V = np.asarray(mm.vert_properties, dtype=np.float64)[:, :3]
+    F = np.asarray(mm.tri_verts, dtype=np.int64)
+    return Mesh(V, F), (V[F].mean(axis=1)[:, 2] < height - 1e-6).astype(np.int64)
+
+
+def test_a_leg_the_hand_cannot_reach_on_the_floor_reports_fewer_grasps():
+    # A 6 cm leg under the middle of a 0.36 m top: from below (the object alone) the hand holds
+    # it; on the floor no hand fits beside it (the hand held horizontally needs 0.101 m of
+    # headroom, the top is 6 cm up everywhere within reach), so the map is short and says so in
+    # its stats: a status, not an exception.
+    mesh, labels = _stool(0.06, 0.15)
+    opts = PartBasedOptions(max_trials_per_part=300)
+    free = compute_grasp_map(mesh, labels, [1], part_tags=["top", "leg"], options=opts)
+    assert len(free.block(1)) == 20 and np.all(free.block(1).touched == 1)
+    room = hand_headroom(mesh, labels, 1)
+    assert not room["fits"] and room["best_headroom"] < HAND_TOP_MIN
+    assert room["part_z"][1] == pytest.approx(0.06, abs=2e-3)
+    floor = compute_grasp_map(mesh, labels, [1], part_tags=["top", "leg"], options=opts,
+                              supports=[Support.floor(np.eye(4))])
+    s = floor.stats["per_part"]["1"]
+    assert s["kept"] == len(floor.block(1)) < 20
+    # The whole budget was spent: every draw (20 x the trials) or every free-starting trial.
+    assert s["draws"] == 20 * 300 or s["trials"] - s["start_in_collision"] >= 300
+    # Control: a tall leg at the top's edge has room beside it.
+    mesh2, labels2 = _stool(0.15, 0.03)
+    tall = hand_headroom(mesh2, labels2, 1)
+    assert tall["fits"] and tall["best_headroom"] >= HAND_TOP_MIN
+    with pytest.raises(InvalidInputError, match="part 7"):
+        hand_headroom(mesh, labels, 7)

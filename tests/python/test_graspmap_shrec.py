@@ -2,8 +2,9 @@
 
 One model per class of the paper's parts of interest, prepared exactly as
 ``benchmarks/bench_graspmap.py --shrec`` prepares it (upright, sized by the class's rule, parts
-from ``segment`` + ``recognize`` with the class given, on the floor except the plier): every part
-with the tag gets 20 force-closure grasps, and every grasp touches the intended part, checked
+from ``segment`` + ``recognize`` with the class given; on the floor except the plier, and a
+fourleg and the teacup also free, the paper's setting): every part asserted gets 20
+force-closure grasps, and every grasp touches the intended part, checked
 independently of the sampler: the contacts of the kept closed hand, found again by the
 simulator, win the eq. (1)-(2) vote of :class:`partgrasp.parts.PartSampler` for that part.
 Skipped without the data (``tests/python/conftest.py``).
@@ -18,7 +19,7 @@ import numpy as np
 import pytest
 
 from conftest import shrec_path
-from partgrasp.graspmap import Support, compute_grasp_map, support_margins
+from partgrasp.graspmap import Support, compute_grasp_map, hand_headroom, support_margins
 from partgrasp.hand import GraspSimulator
 from partgrasp.parts import PartSampler
 
@@ -33,32 +34,63 @@ def _bench():
     return mod
 
 
-# No fourleg yet: on every SHREC'07 dev fourleg standing on the floor some leg stays short of
-# 20 (README, partgrasp.graspmap: the closed hands touch the body or the neighbouring leg).
-CASES = [("table", 145), ("cup", 22), ("chair", 101), ("plier", 201)]
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("cls,model", CASES)
-def test_twenty_grasps_per_part_on_a_shrec_model(cls, model):
-    bench = _bench()
-    path = shrec_path(model)
-    tag, on_floor, ups = bench.SHREC_MODELS[cls]
-    mesh = bench.shrec_mesh(str(path), ups[model], cls)
-    labels, tags = bench.shrec_parts(mesh, cls)
-    ids = [i for i, t in enumerate(tags) if t == tag]
-    assert ids, f"{cls} {model}: no part recognised as {tag!r}: {tags}"
-    floor = [Support.floor(np.eye(4))] if on_floor else []
-    gmap = compute_grasp_map(mesh, labels, [tag], part_tags=tags, supports=floor, seed=0)
+def _check_parts(mesh, labels, ids, floor):
+    """Every part of `ids` gets 20 grasps, each found again by the simulator and voted for it."""
+    sup = [Support.floor(np.eye(4))] if floor else []
+    gmap = compute_grasp_map(mesh, labels, ids, supports=sup, seed=0)
     sim = GraspSimulator(mesh)
     voter = PartSampler(mesh, labels, n_samples=10000, seed=0)
     for pid in ids:
         b = gmap.block(pid)
         assert len(b) == 20, (pid, gmap.stats["per_part"][str(pid)])
         assert np.all(b.epsilon > 0) and np.all(b.volume > 0)
-        if floor:
-            assert np.all(support_margins(b.X_OH, b.joints, b.distal, floor) >= 0)
+        if sup:
+            assert np.all(support_margins(b.X_OH, b.joints, b.distal, sup) >= 0)
         for i in range(len(b)):
             points, _, _ = sim.contacts(b.X_OH[i], b.joints[i], b.distal[i])
             assert len(points) >= 2
             assert voter.vote(points).part == pid, (pid, i)
+
+
+def _model(cls, model):
+    bench = _bench()
+    path = shrec_path(model)
+    tag, _, ups = bench.SHREC_MODELS[cls]
+    mesh = bench.shrec_mesh(str(path), ups[model], cls)
+    labels, tags = bench.shrec_parts(mesh, cls)
+    ids = [i for i, t in enumerate(tags) if t == tag]
+    assert ids, f"{cls} {model}: no part recognised as {tag!r}: {tags}"
+    return bench, mesh, labels, ids
+
+
+# Standing on the floor (ours; the plier free): every part with the tag. No fourleg here: on
+# every SHREC'07 dev fourleg on the floor some leg stays short of 20 (README, partgrasp.graspmap).
+CASES = [("table", 145), ("cup", 22), ("chair", 101), ("plier", 201)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cls,model", CASES)
+def test_twenty_grasps_per_part_on_a_shrec_model(cls, model):
+    bench, mesh, labels, ids = _model(cls, model)
+    _check_parts(mesh, labels, ids, floor=bench.SHREC_MODELS[cls][1])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cls,model", [("fourleg", 385), ("cup", 23)])
+def test_every_part_free_where_the_floor_leaves_it_short(cls, model):
+    # The paper's setting, the object alone: all four legs of fourleg 385 and teacup 23's small
+    # handle (0 on the floor) get 20 grasps each on the intended part.
+    _, mesh, labels, ids = _model(cls, model)
+    assert len(ids) == (4 if cls == "fourleg" else 1)
+    _check_parts(mesh, labels, ids, floor=False)
+
+
+@pytest.mark.slow
+def test_the_legs_with_room_for_the_hand_on_the_floor():
+    # Fourleg 385 standing on the floor: the legs with room beside them for the hand held
+    # horizontally (hand_headroom: no other part below 0.101 m in some direction; the front
+    # legs, ~0.11 m tall) get 20 grasps each, every one voted for the leg.
+    _, mesh, labels, ids = _model("fourleg", 385)
+    room = [pid for pid in ids if hand_headroom(mesh, labels, pid)["fits"]]
+    assert len(room) >= 2, [hand_headroom(mesh, labels, pid) for pid in ids]
+    _check_parts(mesh, labels, room, floor=True)
