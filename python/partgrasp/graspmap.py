@@ -76,6 +76,7 @@ from partgrasp.parts import PartSampler, sample_surface
 __all__ = [
     "OPENRAVE_PRESHAPES",
     "BaselineOptions",
+    "DRAWS_PER_TRIAL",
     "GraspBlock",
     "GraspBlockLike",
     "GraspMap",
@@ -595,6 +596,15 @@ class _Collected:
 # ---------------------------------------------------------------------------------------------
 
 
+#: Draws per budgeted trial (``PartBasedOptions.max_draws_per_part`` = 0). On the floor most draws
+#: at a leg under a body are dropped by the support pre-check or start in collision, both found
+#: before any closing: SHREC'07 fourleg 382's leg 5 needed 153k draws for 3.8k trials that start
+#: free, 383's legs 5 and 6 270-350k for 4k. At the C++ default of 20 the draws ran out first
+#: (382 leg 5: 9 grasps, 383 legs 5/6: 1 and 5; at 100: 20, 13, 13); a part that reaches its
+#: grasps before the old bound is unchanged (the same stream).
+DRAWS_PER_TRIAL = 100
+
+
 @dataclass(frozen=True)
 class PartBasedOptions:
     """Sampling parameters of Algorithm 1 (see the module docstring for their roles).
@@ -613,8 +623,8 @@ class PartBasedOptions:
     largest turn of an approach away from the support the object is picked from (uniform),
     ``support_wrist`` tests the WAM wrist behind the hand against the supports too,
     ``support_predict`` drops a draw before simulating it when its open hand at the predicted
-    grasp pose crosses a support, and ``max_draws_per_part`` bounds all draws (0: 20 times the
-    trial budget), simulated or dropped.
+    grasp pose crosses a support, and ``max_draws_per_part`` bounds all draws (0:
+    ``DRAWS_PER_TRIAL`` times the trial budget), simulated or dropped.
     """
 
     per_part: int = 20
@@ -650,7 +660,7 @@ class PartBasedOptions:
         o.support_tilt_deg = float(self.support_tilt_deg)
         o.support_wrist = bool(self.support_wrist)
         o.support_predict = bool(self.support_predict)
-        o.max_draws = int(self.max_draws_per_part)
+        o.max_draws = int(self.max_draws_per_part or DRAWS_PER_TRIAL * self.max_trials_per_part)
         # A part too small to hold a surface sample is sampled along its axis only.
         o.surface_probability = self.surface_probability if has_samples else 0.0
         for name in ("local_radius", "axis_fraction", "tilt_deg", "roll_deg", "max_spread",
@@ -746,7 +756,8 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     if options.per_part < 1 or options.max_trials_per_part < 1 or options.n_samples < 1:
         raise InvalidInputError("per_part, max_trials_per_part and n_samples must be positive")
     if options.max_draws_per_part < 0:
-        raise InvalidInputError("max_draws_per_part must be >= 0 (0: 20 times the trial budget)")
+        raise InvalidInputError(f"max_draws_per_part must be >= 0 (0: {DRAWS_PER_TRIAL} times "
+                                "the trial budget)")
     t0, c0 = time.perf_counter(), time.process_time()
     closing = ClosingOptions()
     # The sampler votes first and evaluates only grasps on the intended part: the closing must
@@ -832,9 +843,7 @@ def hand_headroom(mesh: Mesh, face_parts: ArrayLike, part: int, *, floor_z: floa
     -------
     dict
         ``part_z``: the part's height range above the floor; ``radius``: its largest
-        horizontal distance from its axis below ``HAND_TOP_MIN``; ``free_height``: the lowest
-        other part within ``radius`` + 50 mm of the axis (where fingers wrapped around the part
-        go; None: none); ``best_headroom`` (None: no
+        horizontal distance from its axis below ``HAND_TOP_MIN``; ``best_headroom`` (None: no
         other part in the best footprint) and its azimuth in degrees; ``fits``: the best
         headroom reaches ``HAND_TOP_MIN``; ``hand_top_min``; ``headroom``: per azimuth.
 
@@ -872,17 +881,12 @@ def hand_headroom(mesh: Mesh, face_parts: ArrayLike, part: int, *, floor_z: floa
         if inside.any():
             heads[k] = float(other[inside, 2].min())
     best = int(np.argmax(heads))
-    # The free height along the part: the lowest other part within the reach of fingers
-    # wrapped around it (its radius plus a finger's reach across, the footprint's half width).
-    near = np.linalg.norm(rel, axis=1) <= radius + _FOOTPRINT_HALF_WIDTH
-    free = float(other[near, 2].min()) if near.any() else np.inf
 
     def fin(x: float) -> float | None:
         return round(float(x), 4) if np.isfinite(x) else None
 
     return {"part_z": [round(float(mine[:, 2].min()), 4), round(float(mine[:, 2].max()), 4)],
-            "radius": round(radius, 4), "free_height": fin(free),
-            "best_headroom": fin(heads[best]),
+            "radius": round(radius, 4), "best_headroom": fin(heads[best]),
             "best_azimuth_deg": round(360.0 * best / azimuths, 1),
             "fits": bool(heads[best] >= HAND_TOP_MIN), "hand_top_min": HAND_TOP_MIN,
             "headroom": [fin(h) for h in heads]}

@@ -8,15 +8,16 @@ import pytest
 from partgrasp.cli import main
 from partgrasp.errors import GeometryError, InvalidInputError
 from partgrasp.graspmap import (
+    DRAWS_PER_TRIAL,
+    HAND_TOP_MIN,
     BaselineOptions,
     GraspBlockLike,
     GraspMap,
     GraspMapMismatchError,
     PartBasedOptions,
+    Support,
     box_approach_rays,
     compute_baseline_grasp_map,
-    HAND_TOP_MIN,
-    Support,
     compute_grasp_map,
     hand_headroom,
     pregrasp_pose,
@@ -427,8 +428,8 @@ def test_a_leg_the_hand_cannot_reach_on_the_floor_reports_fewer_grasps():
                               supports=[Support.floor(np.eye(4))])
     s = floor.stats["per_part"]["1"]
     assert s["kept"] == len(floor.block(1)) < 20
-    # The whole budget was spent: every draw (20 x the trials) or every free-starting trial.
-    assert s["draws"] == 20 * 300 or s["trials"] - s["start_in_collision"] >= 300
+    # The whole budget was spent: every draw or every trial that starts free.
+    assert s["draws"] == DRAWS_PER_TRIAL * 300 or s["trials"] - s["start_in_collision"] >= 300
     # Control: a tall leg at the top's edge has room beside it.
     mesh2, labels2 = _stool(0.15, 0.03)
     tall = hand_headroom(mesh2, labels2, 1)
