@@ -270,6 +270,49 @@ TEST(BarrettClosing, OwnTreeAnswersLikeBulletCandidates) {
   EXPECT_LT(hits, 270);
 }
 
+TEST(BarrettClosing, ContactsFromTheOwnTreeEqualBulletsContacts) {
+  // contacts() gathers its triangles from the simulator's tree in Bullet's report order; the
+  // reference path asks Bullet's BVH. Every contact (link, face, point, depth) must be the same,
+  // also where the nearest point is a vertex several triangles share (equal depths: the sort
+  // is not stable, so only the same candidate order gives the same face): a box (its corners
+  // shared by up to six triangles) and a bar (its caps' centres by 64), hand poses near them,
+  // the closing's contact distance and a wide one.
+  Vertices V1, V2;
+  Faces F1, F2;
+  cylinder_y({0.0, 0.0, 0.12}, 0.02, 0.2, 64, V1, F1);
+  box({-0.05, -0.04, 0.02}, {0.05, 0.04, 0.06}, V2, F2);
+  Vertices V(V1.rows() + V2.rows(), 3);
+  V << V1, V2;
+  Faces F(F1.rows() + F2.rows(), 3);
+  F << F1, (F2.array() + V1.rows()).matrix();
+  ClosingOptions ref;
+  ref.bullet_candidates = true;
+  GraspSimulator fast(V, F), slow(V, F, ref);
+  std::mt19937 g(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int with_contacts = 0;
+  for (int i = 0; i < 400; ++i) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(kPi * u(g), Eigen::Vector3d(u(g), u(g), u(g)).normalized())
+                     .toRotationMatrix();
+    X.translation() = Eigen::Vector3d(0.12 * u(g), 0.12 * u(g), 0.1 + 0.12 * u(g));
+    const Joints q(0.5 * (1 + u(g)) * kPi, 1.2 * (1 + u(g)), 1.2 * (1 + u(g)), 1.2 * (1 + u(g)));
+    const double reach = i % 2 == 0 ? 0.0005 : 0.01;
+    const auto a = fast.contacts(X, q, coupled_distal(q), reach);
+    const auto b = slow.contacts(X, q, coupled_distal(q), reach);
+    ASSERT_EQ(a.size(), b.size()) << "pose " << i;
+    for (size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].link, b[k].link);
+      EXPECT_EQ(a[k].face, b[k].face) << "pose " << i << " contact " << k;
+      EXPECT_TRUE(a[k].point == b[k].point);
+      EXPECT_EQ(a[k].distance, b[k].distance);
+    }
+    with_contacts += !a.empty();
+  }
+  EXPECT_GT(with_contacts, 40);
+  EXPECT_LT(with_contacts, 360);
+}
+
 TEST(BarrettClosing, FingersStopAtAWallWithoutContact) {
   Vertices V;
   Faces F;

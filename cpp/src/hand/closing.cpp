@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "partgrasp/common/errors.hpp"
@@ -168,6 +169,42 @@ class ObbQueryTree {
     make(0, static_cast<int>(m));
   }
 
+  // Every triangle the box (centre c, axes R columns, half extents h) overlaps, appended to
+  // `out` in no particular order (the caller orders them). The same node culling and the same
+  // exact leaf test as any_overlap(), without the early exit.
+  void all_overlaps(const Vertices& V, const Faces& F, const Eigen::Vector3d& c,
+                    const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
+                    std::vector<int>& out) const {
+    if (nodes_.empty()) return;
+    const Eigen::Matrix3d A = R.cwiseAbs();
+    const Eigen::Vector3d ext = A * h;
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[static_cast<size_t>(stack[--top])];
+      const Eigen::Vector3d nc = 0.5 * (n.lo + n.hi), nh = 0.5 * (n.hi - n.lo);
+      const Eigen::Vector3d d = nc - c;
+      if ((d.cwiseAbs() - ext - nh).maxCoeff() > 0.0) continue;
+      const Eigen::Vector3d dl = (R.transpose() * d).cwiseAbs();
+      if ((dl - h - A.transpose() * nh).maxCoeff() > 0.0) continue;
+      if (n.left < 0) {
+        for (int i = n.begin; i < n.end; ++i) {
+          const int f = tri_[static_cast<size_t>(i)];
+          if (box_triangle_overlap(c, R, h, V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(),
+                                   V.row(F(f, 2)).transpose())) {
+            out.push_back(f);
+          }
+        }
+        continue;
+      }
+      // Depth is about log2(m / 4) + 1: 128 levels cannot be reached by any index range.
+      if (top + 2 > 128) throw std::logic_error("ObbQueryTree deeper than its stack");
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
+  }
+
   // Whether the box (centre c, axes R columns, half extents h) overlaps any triangle.
   bool any_overlap(const Vertices& V, const Faces& F, const Eigen::Vector3d& c,
                    const Eigen::Matrix3d& R, const Eigen::Vector3d& h) const {
@@ -263,6 +300,11 @@ struct GraspSimulator::Impl {
   std::array<std::unique_ptr<btBoxShape>, N_LINKS> boxes;
   std::array<btCollisionObject, N_LINKS> links;
   ObbQueryTree tree;
+  // Position of every triangle in the order Bullet's BVH reports it (its leaf order: the
+  // stackless quantized walk visits the node array front to back and only skips subtrees, so
+  // the triangles of any query come in this order). Empty when that order could not be read,
+  // and then contacts() collects through Bullet as before.
+  std::vector<int> bullet_rank;
   mutable int queries = 0;
   // Half-spaces of the current simulate()/close() call (none outside one).
   const std::vector<HalfSpace>* walls = nullptr;
@@ -442,6 +484,31 @@ GraspSimulator::GraspSimulator(const Eigen::Ref<const Vertices>& V, const Eigen:
   m.mesh_object.setWorldTransform(btTransform::getIdentity());
   m.tree.build(m.V, m.F);
   m.bullet_candidates = options.bullet_candidates;
+  {
+    // Bullet's report order of the triangles, read once with a query box around everything.
+    struct Order : btTriangleCallback {
+      std::vector<int> tri;
+      void processTriangle(btVector3*, int, int triangle) override { tri.push_back(triangle); }
+    } order;
+    const Eigen::Vector3d lo = m.V.colwise().minCoeff().transpose(),
+                          hi = m.V.colwise().maxCoeff().transpose();
+    const double pad = 1.0 + (hi - lo).maxCoeff();
+    order.tri.reserve(static_cast<size_t>(F.rows()));
+    m.mesh_shape->processAllTriangles(
+        &order, btVector3(btScalar(lo.x() - pad), btScalar(lo.y() - pad), btScalar(lo.z() - pad)),
+        btVector3(btScalar(hi.x() + pad), btScalar(hi.y() + pad), btScalar(hi.z() + pad)));
+    std::vector<int> rank(static_cast<size_t>(F.rows()), -1);
+    bool complete = order.tri.size() == static_cast<size_t>(F.rows());
+    for (size_t i = 0; complete && i < order.tri.size(); ++i) {
+      const int t = order.tri[i];
+      if (t < 0 || t >= F.rows() || rank[static_cast<size_t>(t)] >= 0) {
+        complete = false;
+      } else {
+        rank[static_cast<size_t>(t)] = static_cast<int>(i);
+      }
+    }
+    if (complete) m.bullet_rank = std::move(rank);
+  }
   const std::vector<OrientedBox> open = collision_boxes(Joints::Zero());
   for (int i = 0; i < N_LINKS; ++i) {
     const Eigen::Vector3d h = open[i].half_extents;
@@ -497,7 +564,24 @@ std::vector<ContactPoint> GraspSimulator::contacts(const Eigen::Isometry3d& X_OH
     // Triangles within max_distance of the box: the box inflated by it, exact SAT.
     BoxOverlap cb;
     cb.collect = true;
-    m.overlap(l, X_OH, q, distal, max_distance, cb);
+    if (m.bullet_candidates || m.bullet_rank.empty()) {
+      m.overlap(l, X_OH, q, distal, max_distance, cb);
+    } else {
+      // The same triangles as Bullet's BVH gives (the exact SAT test decides both; Bullet's
+      // quantized AABB pre-test is conservative), from the tree that also culls by the box's
+      // own axes, put in Bullet's report order: the sort below is not stable, so equal depths
+      // (two triangles sharing the nearest vertex) keep the order, hence the contact, they had.
+      const OrientedBox box = link_box(l, q, distal);
+      const Eigen::Isometry3d X = X_OH * box.X_HB;
+      cb.c = X.translation();
+      cb.R = X.linear();
+      cb.h = box.half_extents + Eigen::Vector3d::Constant(max_distance);
+      ++m.queries;
+      m.tree.all_overlaps(m.V, m.F, cb.c, cb.R, cb.h, cb.triangles);
+      std::sort(cb.triangles.begin(), cb.triangles.end(), [&](int a, int b) {
+        return m.bullet_rank[static_cast<size_t>(a)] < m.bullet_rank[static_cast<size_t>(b)];
+      });
+    }
     if (cb.triangles.empty()) continue;
     const Eigen::Vector3d h = cb.h - Eigen::Vector3d::Constant(max_distance);
     std::vector<Candidate> cand;
