@@ -187,3 +187,44 @@ TEST(GraspQuality, SeparationPreCheckKeepsQhullsOutcome) {
   EXPECT_GT(stage3, 3);
   EXPECT_THROW(wrench_hull_quality(Wrenches(8, 6), -1), InvalidInputError);
 }
+
+// Sets whose origin lies just outside the hull, its nearest point inside a facet (where Gilbert's
+// iteration zig-zags and Wolfe's algorithm takes over): 6 points spanning a facet at distance
+// 0.002-0.02 from the origin along a random direction, and 20-40 more points behind it. Every
+// outcome equals qhull's alone, with a long and a one-step Gilbert run before Wolfe's.
+TEST(GraspQuality, WolfeRejectionKeepsQhullsOutcomeNearAFacet) {
+  std::mt19937 gen(13);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int rejected = 0, closure = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Eigen::Matrix<double, 6, 1> n;
+    for (int k = 0; k < 6; ++k) n[k] = U(gen);
+    n.normalize();
+    const double gap = 0.002 + 0.009 * (U(gen) + 1.0);
+    // Every third set has its facet on the far side: the origin inside, force closure.
+    const double side = trial % 3 == 0 ? -1.0 : 1.0;
+    const int extra = 20 + static_cast<int>(10 * (U(gen) + 1.0));
+    Wrenches W(6 + extra, 6);
+    for (int i = 0; i < 6 + extra; ++i) {
+      Eigen::Matrix<double, 6, 1> p;
+      for (int k = 0; k < 6; ++k) p[k] = U(gen);
+      p -= p.dot(n) * n;                      // in the facet's hyperplane through the origin
+      const double depth = i < 6 ? 0.0 : 0.1 + (U(gen) + 1.0);  // behind the facet
+      p += (side * gap + depth) * n;
+      if (side < 0 && i >= 6) p -= 2.0 * (depth + 0.5) * n * (i % 2);  // around the origin
+      W.row(i) = p.transpose();
+    }
+    const Quality a = wrench_hull_quality(W, 0);
+    for (const int iterations : {1, SEPARATION_ITERATIONS}) {
+      const Quality b = wrench_hull_quality(W, iterations);
+      ASSERT_EQ(a.force_closure, b.force_closure) << "trial " << trial;
+      ASSERT_EQ(a.stage, b.stage) << "trial " << trial;
+      ASSERT_EQ(a.epsilon, b.epsilon);
+      ASSERT_EQ(a.volume, b.volume);
+    }
+    rejected += !a.force_closure;
+    closure += a.force_closure;
+  }
+  EXPECT_GT(rejected, 20);
+  EXPECT_GT(closure, 3);
+}

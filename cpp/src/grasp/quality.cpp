@@ -2,6 +2,7 @@
 #include "partgrasp/grasp/quality.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -147,6 +148,114 @@ bool separated_from_origin(const double* data, int stride, int dim, int n, doubl
   return false;
 }
 
+// Wolfe's minimum-norm-point algorithm (P. Wolfe, "Finding the nearest point in a polytope",
+// Math. Programming 11, 1976): the exact minimum-norm point of the hull in finitely many
+// corral steps, where Gilbert's iteration above only converges like 1/k and zig-zags when the
+// nearest point lies on a face: a set whose origin is ~1e-2 outside its 6-D hull can take more
+// than SEPARATION_ITERATIONS Gilbert steps (measured: about half of the sets that reached the
+// 6-D qhull call on SHREC'07 table 144 and experiment 2's horse legs and were rejected there).
+// Only a certificate counts, and it is checked directly on every point (min_i x·w_i >
+// 1e-12 |x| scale, the same test as Gilbert's), so the solver's round-off can cost a missed
+// certificate (qhull then decides) but never a wrong rejection. Returns true only with a
+// certificate; the origin in (or within round-off of) the hull, or no progress, give false.
+bool separated_by_wolfe(const double* data, int stride, int dim, int n, double scale,
+                        int max_major) {
+  if (n == 0) return true;
+  auto row = [&](int i) {
+    return Eigen::Map<const Eigen::VectorXd>(data + static_cast<std::ptrdiff_t>(i) * stride, dim);
+  };
+  const double tiny = 1e-12 * scale * scale;
+  std::vector<int> S;
+  std::vector<double> lambda;
+  S.reserve(static_cast<size_t>(dim) + 2);
+  int first = 0;
+  for (int i = 1; i < n; ++i) {
+    if (row(i).squaredNorm() < row(first).squaredNorm()) first = i;
+  }
+  S.push_back(first);
+  lambda.push_back(1.0);
+  Eigen::VectorXd x = row(first);
+  auto certificate = [&](int& arg) {
+    double lo = std::numeric_limits<double>::infinity();
+    arg = 0;
+    for (int i = 0; i < n; ++i) {
+      const double d = x.dot(row(i));
+      if (d < lo) {
+        lo = d;
+        arg = i;
+      }
+    }
+    return lo;
+  };
+  for (int major = 0; major < max_major; ++major) {
+    const double xx = x.squaredNorm();
+    if (xx <= 1e-24 * scale * scale) return false;
+    int j = 0;
+    const double lo = certificate(j);
+    if (lo > 1e-12 * std::sqrt(xx) * scale) return true;
+    // x is the minimum-norm point (up to round-off) and does not separate: the origin is on
+    // the hull or inside it.
+    if (lo >= xx - tiny) return false;
+    if (std::find(S.begin(), S.end(), j) != S.end()) return false;  // no progress: round-off
+    if (static_cast<int>(S.size()) > dim) return false;  // a full simplex must contain x*
+    S.push_back(j);
+    lambda.push_back(0.0);
+    for (int minor = 0; minor < 2 * dim + 4; ++minor) {
+      // The affine minimiser of the corral: minimise |Σ a_k p_k|² with Σ a_k = 1 (the KKT
+      // system [G 1; 1ᵀ 0] [a; μ] = [0; 1], G the Gram matrix of the corral's points).
+      const int k = static_cast<int>(S.size());
+      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(k + 1, k + 1);
+      for (int a = 0; a < k; ++a) {
+        for (int b = a; b < k; ++b) K(a, b) = K(b, a) = row(S[a]).dot(row(S[b]));
+        K(a, k) = K(k, a) = 1.0;
+      }
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(k + 1);
+      rhs[k] = 1.0;
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+      if (lu.rank() < k + 1) return false;  // affinely dependent corral: leave it to qhull
+      const Eigen::VectorXd sol = lu.solve(rhs);
+      const Eigen::VectorXd alpha = sol.head(k);
+      if (!alpha.allFinite()) return false;
+      if (alpha.minCoeff() > 1e-14) {
+        lambda.assign(alpha.data(), alpha.data() + k);
+        break;
+      }
+      // Move from λ toward α until a weight reaches zero, then drop it from the corral.
+      double theta = 1.0;
+      for (int a = 0; a < k; ++a) {
+        if (alpha[a] <= 1e-14) theta = std::min(theta, lambda[a] / (lambda[a] - alpha[a]));
+      }
+      for (int a = 0; a < k; ++a) lambda[a] = theta * alpha[a] + (1.0 - theta) * lambda[a];
+      int w = 0;
+      for (int a = 0; a < k; ++a) {
+        if (lambda[a] > 1e-14) {
+          S[w] = S[a];
+          lambda[w] = lambda[a];
+          ++w;
+        }
+      }
+      if (w == 0) return false;
+      S.resize(static_cast<size_t>(w));
+      lambda.resize(static_cast<size_t>(w));
+      if (minor == 2 * dim + 3) return false;
+    }
+    x.setZero();
+    double sum = 0.0;
+    for (size_t a = 0; a < S.size(); ++a) sum += lambda[a];
+    for (size_t a = 0; a < S.size(); ++a) x += (lambda[a] / sum) * row(S[a]);
+  }
+  return false;
+}
+
+// The exact rejection before a qhull call: Gilbert's iteration, then (when it found no
+// certificate) Wolfe's algorithm; iterations 0 turn both off (qhull alone).
+bool certified_outside(const double* data, int stride, int dim, int n, double scale,
+                       int iterations) {
+  if (iterations <= 0) return false;
+  return separated_from_origin(data, stride, dim, n, scale, iterations) ||
+         separated_by_wolfe(data, stride, dim, n, scale, WOLFE_MAJOR_ITERATIONS);
+}
+
 }  // namespace
 
 bool projections_contain_origin(const Eigen::Ref<const Wrenches>& W) {
@@ -163,8 +272,8 @@ bool projections_contain_origin(const Eigen::Ref<const Wrenches>& W, int separat
     const Eigen::RowVector3d mean = P.colwise().mean();
     Eigen::JacobiSVD<Eigen::MatrixXd> svd((P.rowwise() - mean).eval());
     if (svd.singularValues()[2] <= kRelTol * scale * std::sqrt(double(P.rows()))) return false;
-    if (separated_from_origin(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
-                              separation_iterations)) {
+    if (certified_outside(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
+                          separation_iterations)) {
       return false;
     }
     const Hull h = origin_distance(P.data(), 3, static_cast<int>(P.rows()), false);
@@ -248,8 +357,8 @@ Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W, int separation_
     q.stage = 2;
     return q;
   }
-  if (separated_from_origin(W.data(), 6, 6, static_cast<int>(W.rows()), scale,
-                            separation_iterations)) {
+  if (certified_outside(W.data(), 6, 6, static_cast<int>(W.rows()), scale,
+                        separation_iterations)) {
     q.stage = 3;
     return q;
   }

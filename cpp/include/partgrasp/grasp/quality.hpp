@@ -72,6 +72,13 @@ bool projections_contain_origin(const Eigen::Ref<const Wrenches>& wrenches);
 /// ~0.2 ms, against ~5 ms for its hull.
 inline constexpr int SEPARATION_ITERATIONS = 1000;
 
+/// @brief Major iterations of the second exact rejection, Wolfe's minimum-norm-point algorithm
+/// (Math. Programming 1976), run when Gilbert's iteration found no certificate: it reaches the
+/// nearest point in finitely many steps (each adds a point to a corral of at most dim + 1), so
+/// sets whose origin lies just outside the hull, where Gilbert zig-zags, are rejected without
+/// qhull. Its certificate is the same direct test, so outcomes stay qhull's.
+inline constexpr int WOLFE_MAJOR_ITERATIONS = 100;
+
 /// @brief projections_contain_origin() with a given number of separation iterations (0: qhull
 /// alone).
 bool projections_contain_origin(const Eigen::Ref<const Wrenches>& wrenches,
