@@ -343,12 +343,19 @@ struct GraspSimulator::Impl {
   // contact; the SAT test costs tens of nanoseconds per candidate.
   bool bullet_candidates = false;
   bool link_hits(Link l, const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d) {
-    if (walls != nullptr && wall_hit(link_box(l, q, d), X_OH)) return true;
+    // The link's box once for the wall and the tree (its kinematics are a few sin/cos and
+    // matrix products; the stepping loops ask hundreds of queries per trial).
+    return box_hits(link_box(l, q, d), X_OH, q, d);
+  }
+
+  // link_hits() for a box already computed as link_box(box.link, q, d): the same answer.
+  bool box_hits(const OrientedBox& box, const Eigen::Isometry3d& X_OH, const Joints& q,
+                const DistalAngles& d) {
+    if (walls != nullptr && wall_hit(box, X_OH)) return true;
     if (bullet_candidates) {
       BoxOverlap cb;
-      return overlap(l, X_OH, q, d, 0.0, cb);
+      return overlap(box.link, X_OH, q, d, 0.0, cb);
     }
-    const OrientedBox box = link_box(l, q, d);
     const Eigen::Isometry3d X = X_OH * box.X_HB;
     ++queries;
     return tree.any_overlap(V, F, X.translation(), X.linear(), box.half_extents);
@@ -374,6 +381,16 @@ struct GraspSimulator::Impl {
   bool hand_hits(const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d) {
     for (int i = 0; i < N_LINKS; ++i) {
       if (link_hits(static_cast<Link>(i), X_OH, q, d)) return true;
+    }
+    return false;
+  }
+
+  // hand_hits() with the links' boxes of (q, d) computed once: the approach moves the open
+  // hand rigidly, so its boxes in H are the same at every step.
+  bool hand_hits(const Eigen::Isometry3d& X_OH, const std::vector<OrientedBox>& boxes,
+                 const Joints& q, const DistalAngles& d) {
+    for (const OrientedBox& b : boxes) {
+      if (box_hits(b, X_OH, q, d)) return true;
     }
     return false;
   }
@@ -786,7 +803,8 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
   r.X_OH = X_OH_start;
   r.joints_pre = r.joints = joints_pre;
   r.distal = d;
-  if (m.hand_hits(X_OH_start, joints_pre, d)) {
+  const std::vector<OrientedBox> open = collision_boxes(joints_pre, d);  // link order
+  if (m.hand_hits(X_OH_start, open, joints_pre, d)) {
     r.status = ClosingStatus::StartInCollision;
     r.n_queries = m.queries - q0;
     return r;
@@ -795,14 +813,14 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
   bool touched = false;
   while (s < max_approach) {
     const double next = std::min(s + options_.approach_step, max_approach);
-    if (!m.hand_hits(at(next), joints_pre, d)) {
+    if (!m.hand_hits(at(next), open, joints_pre, d)) {
       s = next;
       continue;
     }
     double lo = s, hi = next;
     while (hi - lo > options_.approach_tolerance) {
       const double mid = 0.5 * (lo + hi);
-      (m.hand_hits(at(mid), joints_pre, d) ? hi : lo) = mid;
+      (m.hand_hits(at(mid), open, joints_pre, d) ? hi : lo) = mid;
     }
     s = lo;
     touched = true;
