@@ -157,10 +157,14 @@ bool separated_from_origin(const double* data, int stride, int dim, int n, doubl
 // Only a certificate counts, and it is checked directly on every point (min_i x·w_i >
 // 1e-12 |x| scale, the same test as Gilbert's), so the solver's round-off can cost a missed
 // certificate (qhull then decides) but never a wrong rejection. Returns true only with a
-// certificate; the origin in (or within round-off of) the hull, or no progress, give false.
-bool separated_by_wolfe(const double* data, int stride, int dim, int n, double scale,
-                        int max_major) {
-  if (n == 0) return true;
+// certificate: Separated; the iteration converged to (near) the origin without one: Inside (the
+// origin in, or within round-off of, the hull: Gilbert's iteration could not certify either);
+// a numerical dead end (a singular corral, no progress, the iteration limits): Unknown.
+enum class Wolfe { Separated, Inside, Unknown };
+
+Wolfe separated_by_wolfe(const double* data, int stride, int dim, int n, double scale,
+                         int max_major) {
+  if (n == 0) return Wolfe::Separated;
   auto row = [&](int i) {
     return Eigen::Map<const Eigen::VectorXd>(data + static_cast<std::ptrdiff_t>(i) * stride, dim);
   };
@@ -189,15 +193,15 @@ bool separated_by_wolfe(const double* data, int stride, int dim, int n, double s
   };
   for (int major = 0; major < max_major; ++major) {
     const double xx = x.squaredNorm();
-    if (xx <= 1e-24 * scale * scale) return false;
+    if (xx <= 1e-24 * scale * scale) return Wolfe::Inside;
     int j = 0;
     const double lo = certificate(j);
-    if (lo > 1e-12 * std::sqrt(xx) * scale) return true;
+    if (lo > 1e-12 * std::sqrt(xx) * scale) return Wolfe::Separated;
     // x is the minimum-norm point (up to round-off) and does not separate: the origin is on
     // the hull or inside it.
-    if (lo >= xx - tiny) return false;
-    if (std::find(S.begin(), S.end(), j) != S.end()) return false;  // no progress: round-off
-    if (static_cast<int>(S.size()) > dim) return false;  // a full simplex must contain x*
+    if (lo >= xx - tiny) return Wolfe::Inside;
+    if (std::find(S.begin(), S.end(), j) != S.end()) return Wolfe::Unknown;  // round-off
+    if (static_cast<int>(S.size()) > dim) return Wolfe::Unknown;  // a full simplex holds x*
     S.push_back(j);
     lambda.push_back(0.0);
     for (int minor = 0; minor < 2 * dim + 4; ++minor) {
@@ -212,10 +216,10 @@ bool separated_by_wolfe(const double* data, int stride, int dim, int n, double s
       Eigen::VectorXd rhs = Eigen::VectorXd::Zero(k + 1);
       rhs[k] = 1.0;
       Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
-      if (lu.rank() < k + 1) return false;  // affinely dependent corral: leave it to qhull
+      if (lu.rank() < k + 1) return Wolfe::Unknown;  // an affinely dependent corral
       const Eigen::VectorXd sol = lu.solve(rhs);
       const Eigen::VectorXd alpha = sol.head(k);
-      if (!alpha.allFinite()) return false;
+      if (!alpha.allFinite()) return Wolfe::Unknown;
       if (alpha.minCoeff() > 1e-14) {
         lambda.assign(alpha.data(), alpha.data() + k);
         break;
@@ -234,26 +238,31 @@ bool separated_by_wolfe(const double* data, int stride, int dim, int n, double s
           ++w;
         }
       }
-      if (w == 0) return false;
+      if (w == 0) return Wolfe::Unknown;
       S.resize(static_cast<size_t>(w));
       lambda.resize(static_cast<size_t>(w));
-      if (minor == 2 * dim + 3) return false;
+      if (minor == 2 * dim + 3) return Wolfe::Unknown;
     }
     x.setZero();
     double sum = 0.0;
     for (size_t a = 0; a < S.size(); ++a) sum += lambda[a];
     for (size_t a = 0; a < S.size(); ++a) x += (lambda[a] / sum) * row(S[a]);
   }
-  return false;
+  return Wolfe::Unknown;
 }
 
-// The exact rejection before a qhull call: Gilbert's iteration, then (when it found no
-// certificate) Wolfe's algorithm; iterations 0 turn both off (qhull alone).
+// The exact rejection before a qhull call: Wolfe's algorithm, and Gilbert's iteration only where
+// Wolfe's ended in a numerical dead end (where it converged inside, Gilbert's 1000 steps, ~0.1
+// ms on a 6-D set, cannot find a certificate either); iterations 0 turn both off (qhull alone).
 bool certified_outside(const double* data, int stride, int dim, int n, double scale,
                        int iterations) {
   if (iterations <= 0) return false;
-  return separated_from_origin(data, stride, dim, n, scale, iterations) ||
-         separated_by_wolfe(data, stride, dim, n, scale, WOLFE_MAJOR_ITERATIONS);
+  switch (separated_by_wolfe(data, stride, dim, n, scale, WOLFE_MAJOR_ITERATIONS)) {
+    case Wolfe::Separated: return true;
+    case Wolfe::Inside: return false;
+    case Wolfe::Unknown: break;
+  }
+  return separated_from_origin(data, stride, dim, n, scale, iterations);
 }
 
 }  // namespace

@@ -167,13 +167,21 @@ class ObbQueryTree {
     nodes_.clear();
     nodes_.reserve(static_cast<size_t>(2 * m / 2 + 2));
     make(0, static_cast<int>(m));
+    // The triangles' corners copied in leaf order: a leaf's tests read contiguous memory
+    // instead of gathering through the face and vertex arrays (the same values).
+    corner_.resize(3 * static_cast<size_t>(m));
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const int f = tri_[static_cast<size_t>(i)];
+      for (int k = 0; k < 3; ++k) {
+        corner_[3 * static_cast<size_t>(i) + k] = V.row(F(f, k)).transpose();
+      }
+    }
   }
 
   // Every triangle the box (centre c, axes R columns, half extents h) overlaps, appended to
   // `out` in no particular order (the caller orders them). The same node culling and the same
   // exact leaf test as any_overlap(), without the early exit.
-  void all_overlaps(const Vertices& V, const Faces& F, const Eigen::Vector3d& c,
-                    const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
+  void all_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
                     std::vector<int>& out) const {
     if (nodes_.empty()) return;
     const Eigen::Matrix3d A = R.cwiseAbs();
@@ -183,17 +191,17 @@ class ObbQueryTree {
     stack[top++] = 0;
     while (top > 0) {
       const Node& n = nodes_[static_cast<size_t>(stack[--top])];
-      const Eigen::Vector3d nc = 0.5 * (n.lo + n.hi), nh = 0.5 * (n.hi - n.lo);
+      const Eigen::Vector3d& nc = n.centre;
+      const Eigen::Vector3d& nh = n.half;
       const Eigen::Vector3d d = nc - c;
       if ((d.cwiseAbs() - ext - nh).maxCoeff() > 0.0) continue;
       const Eigen::Vector3d dl = (R.transpose() * d).cwiseAbs();
       if ((dl - h - A.transpose() * nh).maxCoeff() > 0.0) continue;
       if (n.left < 0) {
         for (int i = n.begin; i < n.end; ++i) {
-          const int f = tri_[static_cast<size_t>(i)];
-          if (box_triangle_overlap(c, R, h, V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(),
-                                   V.row(F(f, 2)).transpose())) {
-            out.push_back(f);
+          const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
+          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2])) {
+            out.push_back(tri_[static_cast<size_t>(i)]);
           }
         }
         continue;
@@ -206,8 +214,8 @@ class ObbQueryTree {
   }
 
   // Whether the box (centre c, axes R columns, half extents h) overlaps any triangle.
-  bool any_overlap(const Vertices& V, const Faces& F, const Eigen::Vector3d& c,
-                   const Eigen::Matrix3d& R, const Eigen::Vector3d& h) const {
+  bool any_overlap(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                   const Eigen::Vector3d& h) const {
     if (nodes_.empty()) return false;
     const Eigen::Matrix3d A = R.cwiseAbs();
     const Eigen::Vector3d ext = A * h;  // the box's AABB half extents
@@ -216,7 +224,8 @@ class ObbQueryTree {
     stack[top++] = 0;
     while (top > 0) {
       const Node& n = nodes_[static_cast<size_t>(stack[--top])];
-      const Eigen::Vector3d nc = 0.5 * (n.lo + n.hi), nh = 0.5 * (n.hi - n.lo);
+      const Eigen::Vector3d& nc = n.centre;
+      const Eigen::Vector3d& nh = n.half;
       const Eigen::Vector3d d = nc - c;
       // World axes (the AABB test), then the box's own axes.
       if ((d.cwiseAbs() - ext - nh).maxCoeff() > 0.0) continue;
@@ -224,11 +233,8 @@ class ObbQueryTree {
       if ((dl - h - A.transpose() * nh).maxCoeff() > 0.0) continue;
       if (n.left < 0) {
         for (int i = n.begin; i < n.end; ++i) {
-          const int f = tri_[static_cast<size_t>(i)];
-          if (box_triangle_overlap(c, R, h, V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(),
-                                   V.row(F(f, 2)).transpose())) {
-            return true;
-          }
+          const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
+          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2])) return true;
         }
         continue;
       }
@@ -240,8 +246,10 @@ class ObbQueryTree {
   }
 
  private:
+  // A node's box as centre and half extents, the form both queries test (computed once here
+  // by the same expressions the queries used per visit, so the same values).
   struct Node {
-    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
     int left = -1, right = -1, begin = 0, end = 0;
   };
 
@@ -257,8 +265,8 @@ class ObbQueryTree {
       clo = clo.cwiseMin(centre_[f]);
       chi = chi.cwiseMax(centre_[f]);
     }
-    nodes_[id].lo = lo;
-    nodes_[id].hi = hi;
+    nodes_[id].centre = 0.5 * (lo + hi);
+    nodes_[id].half = 0.5 * (hi - lo);
     nodes_[id].begin = begin;
     nodes_[id].end = end;
     if (end - begin <= 4) return id;
@@ -279,6 +287,7 @@ class ObbQueryTree {
 
   std::vector<Node> nodes_;
   std::vector<int> tri_;
+  std::vector<Eigen::Vector3d> corner_;  // 3 per triangle, in tri_'s (leaf) order
   std::vector<Eigen::Vector3d> lo_, hi_, centre_;
 };
 
@@ -358,7 +367,7 @@ struct GraspSimulator::Impl {
     }
     const Eigen::Isometry3d X = X_OH * box.X_HB;
     ++queries;
-    return tree.any_overlap(V, F, X.translation(), X.linear(), box.half_extents);
+    return tree.any_overlap(X.translation(), X.linear(), box.half_extents);
   }
 
   bool overlap(Link l, const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d,
@@ -594,7 +603,7 @@ std::vector<ContactPoint> GraspSimulator::contacts(const Eigen::Isometry3d& X_OH
       cb.R = X.linear();
       cb.h = box.half_extents + Eigen::Vector3d::Constant(max_distance);
       ++m.queries;
-      m.tree.all_overlaps(m.V, m.F, cb.c, cb.R, cb.h, cb.triangles);
+      m.tree.all_overlaps(cb.c, cb.R, cb.h, cb.triangles);
       std::sort(cb.triangles.begin(), cb.triangles.end(), [&](int a, int b) {
         return m.bullet_rank[static_cast<size_t>(a)] < m.bullet_rank[static_cast<size_t>(b)];
       });

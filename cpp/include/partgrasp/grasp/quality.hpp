@@ -59,7 +59,8 @@ Wrenches primitive_wrenches(const Eigen::Ref<const Vertices>& points,
 /// the 6-D hull, and rejects most non-closure contact sets of a grasp sampler.
 bool projections_contain_origin(const Eigen::Ref<const Wrenches>& wrenches);
 
-/// @brief Iterations of the exact rejection that runs before each qhull call: Gilbert's
+/// @brief Iterations of the exact rejection before each qhull call (since session 7 the
+/// fallback after WOLFE_MAJOR_ITERATIONS, below, and the switch of both): Gilbert's
 /// minimum-norm-point iteration (SIAM J. Control 1966) over the points, stopped at the first
 /// iterate x with min_i x·w_i > 0 (a hyperplane through the origin with every point on one side:
 /// the origin is outside the hull, so qhull would reject the set). Without such a certificate
@@ -72,11 +73,13 @@ bool projections_contain_origin(const Eigen::Ref<const Wrenches>& wrenches);
 /// ~0.2 ms, against ~5 ms for its hull.
 inline constexpr int SEPARATION_ITERATIONS = 1000;
 
-/// @brief Major iterations of the second exact rejection, Wolfe's minimum-norm-point algorithm
-/// (Math. Programming 1976), run when Gilbert's iteration found no certificate: it reaches the
-/// nearest point in finitely many steps (each adds a point to a corral of at most dim + 1), so
-/// sets whose origin lies just outside the hull, where Gilbert zig-zags, are rejected without
-/// qhull. Its certificate is the same direct test, so outcomes stay qhull's.
+/// @brief Major iterations of the exact rejection that runs first, Wolfe's minimum-norm-point
+/// algorithm (Math. Programming 1976): it reaches the nearest point in finitely many steps (each
+/// adds a point to a corral of at most dim + 1), so sets whose origin lies just outside the hull,
+/// where Gilbert's iteration zig-zags for thousands of steps, are rejected without qhull, and a
+/// set whose origin is inside is recognised in a few steps. Gilbert's iteration
+/// (SEPARATION_ITERATIONS) runs only when Wolfe's ends in a numerical dead end. Its certificate
+/// is the same direct test, so outcomes stay qhull's; separation_iterations = 0 turns both off.
 inline constexpr int WOLFE_MAJOR_ITERATIONS = 100;
 
 /// @brief projections_contain_origin() with a given number of separation iterations (0: qhull

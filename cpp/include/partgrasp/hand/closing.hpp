@@ -5,8 +5,11 @@
 /// Closing the BarrettHand on an object with Bullet collision queries (no dynamics).
 ///
 /// The object is a static btBvhTriangleMeshShape; each hand link is an oriented box moved
-/// kinematically. A query descends Bullet's BVH for the triangles under the box's bounding box
-/// and decides each with an exact box–triangle separating-axis test (Akenine-Möller 2001).
+/// kinematically. A query descends the simulator's own bounding-volume tree (nodes culled by
+/// the world axes and the box's own axes) and decides each candidate triangle with an exact
+/// box–triangle separating-axis test (Akenine-Möller 2001); contact collection uses the same
+/// tree and puts the triangles in the order Bullet's BVH reports them, so its results equal the
+/// Bullet-candidate reference path (`ClosingOptions::bullet_candidates`) exactly.
 /// Bullet's own narrow phase (contactPairTest: GJK/EPA per candidate triangle) was measured at
 /// ~0.5 ms per query near contact on a 9K-face table, the SAT test at tens of microseconds; both
 /// are far cheaper than stepping a dynamics world with joint motors, and give the same discrete
