@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "partgrasp/common/errors.hpp"
@@ -166,11 +167,55 @@ class ObbQueryTree {
     nodes_.clear();
     nodes_.reserve(static_cast<size_t>(2 * m / 2 + 2));
     make(0, static_cast<int>(m));
+    // The triangles' corners copied in leaf order: a leaf's tests read contiguous memory
+    // instead of gathering through the face and vertex arrays (the same values).
+    corner_.resize(3 * static_cast<size_t>(m));
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const int f = tri_[static_cast<size_t>(i)];
+      for (int k = 0; k < 3; ++k) {
+        corner_[3 * static_cast<size_t>(i) + k] = V.row(F(f, k)).transpose();
+      }
+    }
+  }
+
+  // Every triangle the box (centre c, axes R columns, half extents h) overlaps, appended to
+  // `out` in no particular order (the caller orders them). The same node culling and the same
+  // exact leaf test as any_overlap(), without the early exit.
+  void all_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
+                    std::vector<int>& out) const {
+    if (nodes_.empty()) return;
+    const Eigen::Matrix3d A = R.cwiseAbs();
+    const Eigen::Vector3d ext = A * h;
+    int stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[static_cast<size_t>(stack[--top])];
+      const Eigen::Vector3d& nc = n.centre;
+      const Eigen::Vector3d& nh = n.half;
+      const Eigen::Vector3d d = nc - c;
+      if ((d.cwiseAbs() - ext - nh).maxCoeff() > 0.0) continue;
+      const Eigen::Vector3d dl = (R.transpose() * d).cwiseAbs();
+      if ((dl - h - A.transpose() * nh).maxCoeff() > 0.0) continue;
+      if (n.left < 0) {
+        for (int i = n.begin; i < n.end; ++i) {
+          const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
+          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2])) {
+            out.push_back(tri_[static_cast<size_t>(i)]);
+          }
+        }
+        continue;
+      }
+      // Depth is about log2(m / 4) + 1: 128 levels cannot be reached by any index range.
+      if (top + 2 > 128) throw std::logic_error("ObbQueryTree deeper than its stack");
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
   }
 
   // Whether the box (centre c, axes R columns, half extents h) overlaps any triangle.
-  bool any_overlap(const Vertices& V, const Faces& F, const Eigen::Vector3d& c,
-                   const Eigen::Matrix3d& R, const Eigen::Vector3d& h) const {
+  bool any_overlap(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                   const Eigen::Vector3d& h) const {
     if (nodes_.empty()) return false;
     const Eigen::Matrix3d A = R.cwiseAbs();
     const Eigen::Vector3d ext = A * h;  // the box's AABB half extents
@@ -179,7 +224,8 @@ class ObbQueryTree {
     stack[top++] = 0;
     while (top > 0) {
       const Node& n = nodes_[static_cast<size_t>(stack[--top])];
-      const Eigen::Vector3d nc = 0.5 * (n.lo + n.hi), nh = 0.5 * (n.hi - n.lo);
+      const Eigen::Vector3d& nc = n.centre;
+      const Eigen::Vector3d& nh = n.half;
       const Eigen::Vector3d d = nc - c;
       // World axes (the AABB test), then the box's own axes.
       if ((d.cwiseAbs() - ext - nh).maxCoeff() > 0.0) continue;
@@ -187,11 +233,8 @@ class ObbQueryTree {
       if ((dl - h - A.transpose() * nh).maxCoeff() > 0.0) continue;
       if (n.left < 0) {
         for (int i = n.begin; i < n.end; ++i) {
-          const int f = tri_[static_cast<size_t>(i)];
-          if (box_triangle_overlap(c, R, h, V.row(F(f, 0)).transpose(), V.row(F(f, 1)).transpose(),
-                                   V.row(F(f, 2)).transpose())) {
-            return true;
-          }
+          const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
+          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2])) return true;
         }
         continue;
       }
@@ -203,8 +246,10 @@ class ObbQueryTree {
   }
 
  private:
+  // A node's box as centre and half extents, the form both queries test (computed once here
+  // by the same expressions the queries used per visit, so the same values).
   struct Node {
-    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
     int left = -1, right = -1, begin = 0, end = 0;
   };
 
@@ -220,8 +265,8 @@ class ObbQueryTree {
       clo = clo.cwiseMin(centre_[f]);
       chi = chi.cwiseMax(centre_[f]);
     }
-    nodes_[id].lo = lo;
-    nodes_[id].hi = hi;
+    nodes_[id].centre = 0.5 * (lo + hi);
+    nodes_[id].half = 0.5 * (hi - lo);
     nodes_[id].begin = begin;
     nodes_[id].end = end;
     if (end - begin <= 4) return id;
@@ -242,6 +287,7 @@ class ObbQueryTree {
 
   std::vector<Node> nodes_;
   std::vector<int> tri_;
+  std::vector<Eigen::Vector3d> corner_;  // 3 per triangle, in tri_'s (leaf) order
   std::vector<Eigen::Vector3d> lo_, hi_, centre_;
 };
 
@@ -263,6 +309,11 @@ struct GraspSimulator::Impl {
   std::array<std::unique_ptr<btBoxShape>, N_LINKS> boxes;
   std::array<btCollisionObject, N_LINKS> links;
   ObbQueryTree tree;
+  // Position of every triangle in the order Bullet's BVH reports it (its leaf order: the
+  // stackless quantized walk visits the node array front to back and only skips subtrees, so
+  // the triangles of any query come in this order). Empty when that order could not be read,
+  // and then contacts() collects through Bullet as before.
+  std::vector<int> bullet_rank;
   mutable int queries = 0;
   // Half-spaces of the current simulate()/close() call (none outside one).
   const std::vector<HalfSpace>* walls = nullptr;
@@ -301,15 +352,22 @@ struct GraspSimulator::Impl {
   // contact; the SAT test costs tens of nanoseconds per candidate.
   bool bullet_candidates = false;
   bool link_hits(Link l, const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d) {
-    if (walls != nullptr && wall_hit(link_box(l, q, d), X_OH)) return true;
+    // The link's box once for the wall and the tree (its kinematics are a few sin/cos and
+    // matrix products; the stepping loops ask hundreds of queries per trial).
+    return box_hits(link_box(l, q, d), X_OH, q, d);
+  }
+
+  // link_hits() for a box already computed as link_box(box.link, q, d): the same answer.
+  bool box_hits(const OrientedBox& box, const Eigen::Isometry3d& X_OH, const Joints& q,
+                const DistalAngles& d) {
+    if (walls != nullptr && wall_hit(box, X_OH)) return true;
     if (bullet_candidates) {
       BoxOverlap cb;
-      return overlap(l, X_OH, q, d, 0.0, cb);
+      return overlap(box.link, X_OH, q, d, 0.0, cb);
     }
-    const OrientedBox box = link_box(l, q, d);
     const Eigen::Isometry3d X = X_OH * box.X_HB;
     ++queries;
-    return tree.any_overlap(V, F, X.translation(), X.linear(), box.half_extents);
+    return tree.any_overlap(X.translation(), X.linear(), box.half_extents);
   }
 
   bool overlap(Link l, const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d,
@@ -332,6 +390,16 @@ struct GraspSimulator::Impl {
   bool hand_hits(const Eigen::Isometry3d& X_OH, const Joints& q, const DistalAngles& d) {
     for (int i = 0; i < N_LINKS; ++i) {
       if (link_hits(static_cast<Link>(i), X_OH, q, d)) return true;
+    }
+    return false;
+  }
+
+  // hand_hits() with the links' boxes of (q, d) computed once: the approach moves the open
+  // hand rigidly, so its boxes in H are the same at every step.
+  bool hand_hits(const Eigen::Isometry3d& X_OH, const std::vector<OrientedBox>& boxes,
+                 const Joints& q, const DistalAngles& d) {
+    for (const OrientedBox& b : boxes) {
+      if (box_hits(b, X_OH, q, d)) return true;
     }
     return false;
   }
@@ -442,6 +510,31 @@ GraspSimulator::GraspSimulator(const Eigen::Ref<const Vertices>& V, const Eigen:
   m.mesh_object.setWorldTransform(btTransform::getIdentity());
   m.tree.build(m.V, m.F);
   m.bullet_candidates = options.bullet_candidates;
+  {
+    // Bullet's report order of the triangles, read once with a query box around everything.
+    struct Order : btTriangleCallback {
+      std::vector<int> tri;
+      void processTriangle(btVector3*, int, int triangle) override { tri.push_back(triangle); }
+    } order;
+    const Eigen::Vector3d lo = m.V.colwise().minCoeff().transpose(),
+                          hi = m.V.colwise().maxCoeff().transpose();
+    const double pad = 1.0 + (hi - lo).maxCoeff();
+    order.tri.reserve(static_cast<size_t>(F.rows()));
+    m.mesh_shape->processAllTriangles(
+        &order, btVector3(btScalar(lo.x() - pad), btScalar(lo.y() - pad), btScalar(lo.z() - pad)),
+        btVector3(btScalar(hi.x() + pad), btScalar(hi.y() + pad), btScalar(hi.z() + pad)));
+    std::vector<int> rank(static_cast<size_t>(F.rows()), -1);
+    bool complete = order.tri.size() == static_cast<size_t>(F.rows());
+    for (size_t i = 0; complete && i < order.tri.size(); ++i) {
+      const int t = order.tri[i];
+      if (t < 0 || t >= F.rows() || rank[static_cast<size_t>(t)] >= 0) {
+        complete = false;
+      } else {
+        rank[static_cast<size_t>(t)] = static_cast<int>(i);
+      }
+    }
+    if (complete) m.bullet_rank = std::move(rank);
+  }
   const std::vector<OrientedBox> open = collision_boxes(Joints::Zero());
   for (int i = 0; i < N_LINKS; ++i) {
     const Eigen::Vector3d h = open[i].half_extents;
@@ -497,7 +590,24 @@ std::vector<ContactPoint> GraspSimulator::contacts(const Eigen::Isometry3d& X_OH
     // Triangles within max_distance of the box: the box inflated by it, exact SAT.
     BoxOverlap cb;
     cb.collect = true;
-    m.overlap(l, X_OH, q, distal, max_distance, cb);
+    if (m.bullet_candidates || m.bullet_rank.empty()) {
+      m.overlap(l, X_OH, q, distal, max_distance, cb);
+    } else {
+      // The same triangles as Bullet's BVH gives (the exact SAT test decides both; Bullet's
+      // quantized AABB pre-test is conservative), from the tree that also culls by the box's
+      // own axes, put in Bullet's report order: the sort below is not stable, so equal depths
+      // (two triangles sharing the nearest vertex) keep the order, hence the contact, they had.
+      const OrientedBox box = link_box(l, q, distal);
+      const Eigen::Isometry3d X = X_OH * box.X_HB;
+      cb.c = X.translation();
+      cb.R = X.linear();
+      cb.h = box.half_extents + Eigen::Vector3d::Constant(max_distance);
+      ++m.queries;
+      m.tree.all_overlaps(cb.c, cb.R, cb.h, cb.triangles);
+      std::sort(cb.triangles.begin(), cb.triangles.end(), [&](int a, int b) {
+        return m.bullet_rank[static_cast<size_t>(a)] < m.bullet_rank[static_cast<size_t>(b)];
+      });
+    }
     if (cb.triangles.empty()) continue;
     const Eigen::Vector3d h = cb.h - Eigen::Vector3d::Constant(max_distance);
     std::vector<Candidate> cand;
@@ -702,7 +812,8 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
   r.X_OH = X_OH_start;
   r.joints_pre = r.joints = joints_pre;
   r.distal = d;
-  if (m.hand_hits(X_OH_start, joints_pre, d)) {
+  const std::vector<OrientedBox> open = collision_boxes(joints_pre, d);  // link order
+  if (m.hand_hits(X_OH_start, open, joints_pre, d)) {
     r.status = ClosingStatus::StartInCollision;
     r.n_queries = m.queries - q0;
     return r;
@@ -711,14 +822,14 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
   bool touched = false;
   while (s < max_approach) {
     const double next = std::min(s + options_.approach_step, max_approach);
-    if (!m.hand_hits(at(next), joints_pre, d)) {
+    if (!m.hand_hits(at(next), open, joints_pre, d)) {
       s = next;
       continue;
     }
     double lo = s, hi = next;
     while (hi - lo > options_.approach_tolerance) {
       const double mid = 0.5 * (lo + hi);
-      (m.hand_hits(at(mid), joints_pre, d) ? hi : lo) = mid;
+      (m.hand_hits(at(mid), open, joints_pre, d) ? hi : lo) = mid;
     }
     s = lo;
     touched = true;
