@@ -290,7 +290,9 @@ def segment(
     merge_starts_part: bool = False,
     concavity_to_narrowest: bool = False,
     merge_follows_continuations: bool = True,
-    flat_merge_keeps_tips_apart: bool = False,
+    flat_merge_keeps_tips_apart: bool = True,
+    tip_persistence: float = 0.34,
+    splits_count_absorbed: bool = False,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -311,11 +313,12 @@ def segment(
         undecimated), so the default decimates only large meshes.
     geodesic : {"heat", "fast_marching", "dijkstra"}
         Geodesic distance method. Fast marching gives the more accurate μ (benchmarks/
-        bench_mu_accuracy.py: within 1.2% of the μ of exact polyhedral geodesics on a 10K-vertex
-        sphere) and costs less (no factorisation), but with the merge filter's thresholds, which
-        were tuned on heat's smoother μ, it scores worse on the SHREC'07 development set (1−RI
-        0.209-0.212 against 0.204) and fails the SHREC human property test; heat stays the default
-        until the filter is retuned for it.
+        bench_mu_accuracy.py: within 1.2% of the μ of exact polyhedral geodesics on every
+        SHREC'07 dev model as shipped; heat misses 2% on three) and costs less, but with this
+        filter it scores worse on the SHREC'07 development set (1−RI 0.2065 against heat's
+        0.2041: table 143's top is cut along a groove its isoline follows, cups 22 and 24) and
+        three built-in objects that pass with heat fail with it (table 8, cup 4, chair 6), so
+        heat stays the default.
     heat_max_edge_ratio : float
         With the heat method: split edges longer than this many mean edge lengths before the
         heat flow (:class:`partgrasp.geodesic.HeatGeodesicSolver`; 0, the default, does not).
@@ -363,15 +366,29 @@ def segment(
         passes). The thin region where a cup's handle rejoins the body then follows the handle
         instead of fusing handle and body (cup seed 0 with fast-marching μ).
     flat_merge_keeps_tips_apart : bool
-        The concavity criterion never merges two parts that both hold a maximum of μ (the tip of
-        a protrusion), so a part keeps at most one end. This is what fused the two legs of the
-        built-in human (seed 0) with fast-marching μ: their hip creases lie nearer the isoline
-        above the crotch than their own junctions (crease per junction length 0.22-0.26 against
-        the 0.4 threshold; 0.44 with heat's μ), so both legs were merged into the crotch region
-        one after the other. Only maxima whose part survived the small-part merges count. Off by
-        default: on the SHREC'07 development set 1−RI went 0.2045 -> 0.2176 with it (table
-        0.212 -> 0.322, mech 0.125 -> 0.257, human unchanged at 0.145), so junctions the humans
-        do not draw are kept between parts that end in maxima.
+        The concavity criterion never merges two parts that both hold a tip (a maximum of μ of
+        at least ``tip_persistence``: the end of a protrusion), so a part keeps at most one end
+        (a chain of the Reeb graph, Berretti et al. 2009). Without it the built-in human's legs
+        (fast-marching μ; heat's too on seeds 2, 4, 6) fuse: their hip creases lie along the
+        isoline above the crotch, not along the legs' own junctions, so both legs are merged
+        into the crotch region one after the other. Only maxima whose part survived the
+        small-part merges count.
+    tip_persistence : float
+        Least persistence of a tip, as a fraction of μ's range: the drop of μ from the maximum to
+        the level where its branch joins one with a higher maximum (elder rule of persistent
+        homology on the Reeb graph). On the built-in objects' tuning seeds 0-4 every protrusion
+        end (leg, arm, tail, jaw, head, chair back) has 9-22 of 24 levels and every other maximum
+        (a table top's corners, a chair seat's, a cup handle's on its loop) 1-7, so 0.34 (more
+        than 8 levels) separates them; 0 counted every maximum, and a table top's corners then
+        kept its halves apart (dev 1−RI 0.2176 instead of 0.2045).
+    splits_count_absorbed : bool
+        Once a small part is absorbed, the split that separated it from its sibling branch
+        still separates that sibling (the absorbed branch counts in the split test). Without
+        it, absorbing a table top's corner cap made the leg beside it a continuation of the top
+        (SHREC'07 table 145 with fast-marching μ lost a leg; built-in tables 1, 5, 7 with heat).
+        Off by default: whether such a cap forms depends on μ's fine detail, so the built-in
+        table's leg boundaries then moved between a pose and its rotated, scaled copy (area
+        agreement 0.92 against 0.99 without it).
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -445,6 +462,8 @@ def segment(
     opts.concavity_to_narrowest = bool(concavity_to_narrowest)
     opts.merge_follows_continuations = bool(merge_follows_continuations)
     opts.flat_merge_keeps_tips_apart = bool(flat_merge_keeps_tips_apart)
+    opts.tip_persistence = float(tip_persistence)
+    opts.splits_count_absorbed = bool(splits_count_absorbed)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 
@@ -502,6 +521,8 @@ def segment(
         "concavity_to_narrowest": bool(concavity_to_narrowest),
         "merge_follows_continuations": bool(merge_follows_continuations),
         "flat_merge_keeps_tips_apart": bool(flat_merge_keeps_tips_apart),
+        "tip_persistence": float(tip_persistence),
+        "splits_count_absorbed": bool(splits_count_absorbed),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
     }

@@ -225,6 +225,9 @@ TEST(Parts, RejectsBadOptionsAndMismatchedGraph) {
   bad = PartOptions{};
   bad.dominance_ratio = 0.5;
   EXPECT_THROW(segment_parts(m.v, m.f, g, bad), InvalidInputError);
+  bad = PartOptions{};
+  bad.tip_persistence = 1.5;
+  EXPECT_THROW(segment_parts(m.v, m.f, g, bad), InvalidInputError);
   const auto other = test::icosphere(1);
   EXPECT_THROW(segment_parts(other.v, other.f, g, PartOptions{}), InvalidInputError);
 }

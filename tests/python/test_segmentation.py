@@ -62,12 +62,13 @@ _EXPECTED = {
     "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
 }
 # Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
-# shows up): a fourleg's hind legs and tail come out as one part, table legs merge into the top,
-# a cup's body splits into strips, a chair's back or a plier's jaw junction is judged creaseless,
-# a human's arms merge with the torso.
+# shows up): a fourleg's tail stays in the body (a continuation of it, no split), table legs
+# merge into the top (a leg continues the top's corner once a cap beside it is absorbed: see
+# splits_count_absorbed), a cup's body splits into strips, a chair's back or leg or a plier's
+# jaw junction is judged creaseless.
 _KNOWN_FAILURES = {
-    "table": {1, 5, 7}, "cup": {6, 9}, "chair": {7, 8}, "plier": {2, 4},
-    "fourleg": {0, 1, 2, 3, 7, 8, 9}, "human": {2, 4, 6},
+    "table": {1, 5, 7}, "cup": {6, 9}, "chair": {7, 8}, "plier": {2},
+    "fourleg": {1, 3, 7, 8}, "human": set(),
 }
 
 
@@ -118,9 +119,9 @@ def test_a_merge_follows_the_branch_it_continues():
 
 
 def test_creaseless_merges_keep_two_tips_apart():
-    # With fast-marching μ the built-in human's hip creases lie nearer the isoline above the
-    # crotch than the legs' own junctions, so the concavity criterion merged both legs into the
-    # crotch region: one part holding two maxima of μ. flat_merge_keeps_tips_apart forbids that.
+    # With fast-marching μ the built-in human's hip creases lie along the isoline above the
+    # crotch, not along the legs' own junctions, so the concavity criterion merged both legs into
+    # the crotch region: one part holding two maxima of μ. flat_merge_keeps_tips_apart forbids it.
     obj = make_object("human", seed=0)
     mesh = obj.to_mesh()
     area = mesh.face_areas()
@@ -129,12 +130,22 @@ def test_creaseless_merges_keep_two_tips_apart():
     def leg_labels(seg):
         return [_majority(seg.face_labels, obj.face_parts == g, area)[0] for g in legs]
 
-    fused = segment(mesh, geodesic="fast_marching")
+    fused = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=False)
     assert len(set(leg_labels(fused))) == 1
-    seg = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=True)
+    seg = segment(mesh, geodesic="fast_marching")
     assert len(set(leg_labels(seg))) == 2
     assert seg.params["flat_merge_keeps_tips_apart"] is True
     assert seg.params["merged_flat_junctions"] < fused.params["merged_flat_junctions"]
+
+
+def test_only_persistent_maxima_are_tips():
+    # A table top's corners are maxima of μ of 1-3 levels' persistence; counted as tips they
+    # keep the halves of the top apart (fast-marching μ, table seed 2: nine parts).
+    mesh = make_object("table", seed=2).to_mesh()
+    every = segment(mesh, geodesic="fast_marching", tip_persistence=0.0)
+    seg = segment(mesh, geodesic="fast_marching")
+    assert every.n_parts > 5
+    assert seg.n_parts == 5 and seg.params["tip_persistence"] == pytest.approx(0.34)
 
 
 def test_cup_inside_and_outside_are_one_part():
@@ -221,6 +232,30 @@ def test_shrec_human_limbs_are_parts(model_id):
     assert (seg.vertex_labels[far] != core).mean() > 0.9
 
 
+def test_a_split_survives_the_absorption_of_a_small_branch():
+    # Built-in table seed 1: a leg starts a part at a split beside a small cap of the top's
+    # corner; once the cap was absorbed as too small, the leg became a continuation of the top.
+    obj = make_object("table", seed=1)
+    mesh = obj.to_mesh()
+    area = mesh.face_areas()
+    lost = segment(mesh)
+    seg = segment(mesh, splits_count_absorbed=True)
+    assert lost.n_parts == 4 and seg.n_parts == 5
+    assert seg.params["splits_count_absorbed"] is True
+    legs = [_majority(seg.face_labels, obj.face_parts == g, area) for g in _gt_parts(obj, "leg")]
+    assert len({label for label, _ in legs}) == 4 and min(share for _, share in legs) > 0.8
+
+
+def test_absorbing_a_corner_cap_keeps_the_leg_beside_it():
+    # SHREC'07 table 145 with fast-marching μ: a leg starts a part at a split beside a small cap of
+    # the top's corner; once the cap was absorbed the leg became a continuation of the top.
+    mesh = load_mesh(shrec_path(145))
+    lost = segment(mesh, geodesic="fast_marching")
+    seg = segment(mesh, geodesic="fast_marching", splits_count_absorbed=True)
+    assert lost.n_parts == 4
+    assert seg.n_parts == 5 and sorted(p.relative_area for p in seg.parts)[0] > 0.04
+
+
 @pytest.mark.parametrize("model_id", [21, 22])
 def test_shrec_cups_keep_their_loop(model_id):
     seg = segment(load_mesh(shrec_path(model_id)))
@@ -257,6 +292,7 @@ def test_two_components_are_a_clear_error():
         ({"min_part_area": 2.0}, "min_part_area"),
         ({"dominance_ratio": 0.5}, "dominance_ratio"),
         ({"thin_wall_share": 2.0}, "thin_wall_share"),
+        ({"tip_persistence": -0.1}, "tip_persistence"),
     ],
 )
 def test_bad_parameters(kwargs, match):

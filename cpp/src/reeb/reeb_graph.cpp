@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 
 #include "mesh/topology.hpp"
@@ -375,6 +376,9 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     throw InvalidInputError(cat("segment_parts: thin_wall_share must lie in [0, 1] and "
                                 "thin_wall_thickness be >= 0, got ", options.thin_wall_share, " and ",
                                 options.thin_wall_thickness));
+  if (!(options.tip_persistence >= 0 && options.tip_persistence <= 1))
+    throw InvalidInputError(cat("segment_parts: tip_persistence must lie in [0, 1], got ",
+                                options.tip_persistence));
   if (!(options.dominance_ratio >= 1))
     throw InvalidInputError(cat("segment_parts: dominance_ratio must be >= 1, got ",
                                 options.dominance_ratio));
@@ -393,6 +397,48 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   }
   double total_area = 0;
   for (const auto& nd : graph.nodes) total_area += nd.area;
+
+  // Persistence of every maximum (a node with nothing above), in levels, by the elder rule: sweep
+  // the nodes from the top level down, uniting each with the components of its upper neighbours;
+  // where components meet, every one but the one with the highest maximum (ties: lowest node)
+  // dies, and its maximum's persistence is its top level minus the meeting node's level. The
+  // global maximum (and the top of any branch that never meets another) never dies.
+  std::vector<double> tip_levels(static_cast<std::size_t>(N), 0.0);
+  if (options.flat_merge_keeps_tips_apart && options.tip_persistence > 0) {
+    std::vector<Index> order(static_cast<std::size_t>(N));
+    std::iota(order.begin(), order.end(), Index{0});
+    std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) {
+      return graph.nodes[a].level > graph.nodes[b].level;
+    });
+    std::vector<Index> parent(static_cast<std::size_t>(N)), top(static_cast<std::size_t>(N));
+    std::iota(parent.begin(), parent.end(), Index{0});
+    std::iota(top.begin(), top.end(), Index{0});  // maximum node of each component (at its root)
+    auto find = [&](Index x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (Index x = 0; x < N; ++x) tip_levels[x] = up[x].empty() ? INFINITY : 0.0;
+    for (const Index x : order) {
+      std::vector<Index> roots;
+      for (const auto& u : up[x]) {
+        const Index r = find(u.node);
+        if (std::find(roots.begin(), roots.end(), r) == roots.end()) roots.push_back(r);
+      }
+      if (roots.empty()) continue;
+      auto elder = [&](Index a, Index b) {
+        const Index la = graph.nodes[top[a]].level, lb = graph.nodes[top[b]].level;
+        return la != lb ? la > lb : top[a] < top[b];
+      };
+      std::sort(roots.begin(), roots.end(), elder);
+      for (std::size_t i = 1; i < roots.size(); ++i) {
+        tip_levels[top[roots[i]]] =
+            static_cast<double>(graph.nodes[top[roots[i]]].level - graph.nodes[x].level);
+        parent[roots[i]] = roots[0];
+      }
+      parent[x] = roots[0];
+    }
+  }
+  const double min_tip_levels = options.tip_persistence * static_cast<double>(graph.levels);
 
   std::vector<Index> absorbed(N, -1);  // node -> node of the part it was merged into
   auto resolve = [&](Index x) {
@@ -590,7 +636,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         double mine = 0, other = 0;
         int n_up = 0;
         for (const auto& u : up[p]) {
-          if (!active(u.node)) continue;
+          if (!active(u.node) && !options.splits_count_absorbed) continue;
           ++n_up;
           if (u.node == nd) mine = u.length; else other = std::max(other, u.length);
         }
@@ -694,7 +740,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       std::vector<int> tips(static_cast<std::size_t>(P), 0);
       if (options.flat_merge_keeps_tips_apart)
         for (Index nd = 0; nd < N; ++nd)
-          if (active(nd) && up[nd].empty()) ++tips[label[nd]];
+          if (active(nd) && up[nd].empty() && tip_levels[nd] >= min_tip_levels - 1e-9) ++tips[label[nd]];
       for (std::size_t ei = 0; ei < graph.edges.size(); ++ei) {
         const auto& e = graph.edges[ei];
         const Index a = resolve(e.lower), b = resolve(e.upper);

@@ -90,6 +90,7 @@ class PartOptions:
     flat_merge_keeps_tips_apart: bool
     merge_follows_continuations: bool
     merge_starts_part: bool
+    splits_count_absorbed: bool
     def __init__(self) -> None:
         ...
     @property
@@ -133,6 +134,12 @@ class PartOptions:
         ...
     @thin_wall_thickness.setter
     def thin_wall_thickness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tip_persistence(self) -> float:
+        ...
+    @tip_persistence.setter
+    def tip_persistence(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class Part:
     """

@@ -114,7 +114,21 @@ struct PartOptions {
   /// most one end (issue 3; Berretti, Del Bimbo, Pala 2009: parts run between critical nodes).
   /// Without it, two legs whose hip creases lie nearer the isoline above the crotch than their
   /// own junctions are fused through the crotch region into one part.
-  bool flat_merge_keeps_tips_apart = false;
+  bool flat_merge_keeps_tips_apart = true;
+  /// With `flat_merge_keeps_tips_apart`: only maxima of at least this topological persistence
+  /// count as tips, as a fraction of f's range (the f drop from the maximum to the saddle where its
+  /// branch joins a branch with a higher maximum: the elder rule of Edelsbrunner, Letscher and
+  /// Zomorodian 2002, on the Reeb graph's superlevel-set components). A protrusion's end (a leg, a
+  /// tail: 10-22 of 24 levels on the built-in objects) is a tip; the corner bumps of a table top
+  /// (1-3 levels) are not, so the halves of a top still merge. 0 counts every maximum. 0.34 (more
+  /// than 8 of 24 levels) lies in the gap between the two groups on the built-in objects.
+  double tip_persistence = 0.34;
+  /// A split keeps separating the branches it separated before a small part above it was
+  /// absorbed: the absorbed branch still counts in the split test of its siblings, so absorbing a
+  /// table top's corner cap does not make the leg beside it a continuation of the top. Off by
+  /// default: whether a cap forms at all depends on μ's fine detail, so with it the built-in
+  /// table's leg boundaries moved between a pose and its rotated copy (area agreement 0.92).
+  bool splits_count_absorbed = false;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
