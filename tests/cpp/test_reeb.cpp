@@ -142,9 +142,16 @@ TEST(Parts, FlatJunctionsAreMerged) {
   const auto m = test::icosphere(4);
   const VectorXd f = m.v.col(2).cwiseAbs();
   const auto g = build_reeb_graph(m.v, m.f, f, 8);
-  const auto s = segment_parts(m.v, m.f, g, PartOptions{});
+  PartOptions minima_rule_only;
+  minima_rule_only.flat_merge_keeps_tips_apart = false;
+  const auto s = segment_parts(m.v, m.f, g, minima_rule_only);
   EXPECT_EQ(s.parts.size(), 1u);
   EXPECT_EQ(s.merged_flat_junctions, 2);
+  // Each pole is a maximum of f persisting over its whole range (the second one dies only at the
+  // equator, 8 levels down): two tips, which a creaseless merge keeps apart by default.
+  const auto tips = segment_parts(m.v, m.f, g, PartOptions{});
+  EXPECT_EQ(tips.parts.size(), 2u);
+  EXPECT_EQ(tips.merged_flat_junctions, 1);
 }
 
 TEST(Parts, FlatJunctionsAreMergedInWindowMode) {
@@ -153,6 +160,7 @@ TEST(Parts, FlatJunctionsAreMergedInWindowMode) {
   const auto g = build_reeb_graph(m.v, m.f, f, 8);
   PartOptions window;
   window.concavity_radius = 0;  // creases counted over a window of levels instead
+  window.flat_merge_keeps_tips_apart = false;
   const auto s = segment_parts(m.v, m.f, g, window);
   EXPECT_EQ(s.parts.size(), 1u);
 }
