@@ -31,9 +31,18 @@ References μ*:
     python benchmarks/bench_mu_accuracy.py [--data DIR] [--ref-bases 128] [--quick]
     python benchmarks/bench_mu_accuracy.py --models 1,21,101,141,201,381 [--size 10000]
 
-``--models`` measures SHREC'07 models of --data (as shipped, or resampled to --size vertices)
-with the ``pipeline_bases`` reference only, for every method and for ``heat_split`` (the heat
-method with ``heat_max_edge_ratio=2``).
+    python benchmarks/bench_mu_accuracy.py --models all --methods fast_marching,fast_marching_fallback \
+        --cache /tmp/mmp-cache --summary
+
+``--models`` measures SHREC'07 models of --data (``all``: every one; as shipped, or resampled to
+--size vertices with the speed benchmark's subdivision + quadric decimation) with the
+``pipeline_bases`` reference only, for each of --methods: ``fast_marching``, ``heat``,
+``dijkstra``, ``heat_split`` (the heat method with ``heat_max_edge_ratio=2``) and
+``fast_marching_fallback`` (``unfold_obtuse=False``: the edge update at obtuse angles, as before
+session 6). ``--cache DIR`` keeps every MMP distance field on disk (keyed by a hash of the mesh
+and the base vertex), so a rerun or another method with the same bases costs no MMP solve.
+``--summary`` adds per-class and overall worst ``rel_max`` per method, the models over 2%, and,
+when both fast-marching variants ran, the max |Δμ| of the normalised μ between them.
 
 Runs for minutes (one MMP solve costs about 0.4 s of CPU at 10K vertices); CPU seconds are
 reported beside the figures.
@@ -42,6 +51,7 @@ reported beside the figures.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 import sys
@@ -56,6 +66,13 @@ from partgrasp.mesh import Mesh, load_mesh, simplify
 
 DEFAULT_DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "shrec07-dev"
 METHODS = ("fast_marching", "heat", "dijkstra")
+MODEL_METHODS = METHODS + ("heat_split", "fast_marching_fallback")
+#: The issue's accuracy target for μ (max pointwise relative error).
+TARGET_REL_MAX = 0.02
+#: SHREC'07 watertight classes, 20 consecutive ids each (the data set's README).
+CLASSES = ("human", "cup", "glasses", "airplane", "ant", "chair", "octopus", "table", "teddy",
+           "hand", "plier", "fish", "bird", "spring", "armadillo", "bust", "mech", "bearing",
+           "vase", "fourleg")
 
 
 def _mmp():
@@ -131,40 +148,136 @@ def _meshes(data: Path, quick: bool) -> list[tuple[Mesh, bool]]:
     return out
 
 
-def _pipeline_reference(mesh: Mesh, bases: np.ndarray, area: np.ndarray, pg) -> np.ndarray:
+class _MMPCache:
+    """MMP distance fields from single base vertices, optionally kept on disk (one .npy each)."""
+
+    def __init__(self, mesh: Mesh, pg, root: Path | None):
+        self._mesh, self._pg, self._algo = mesh, pg, None
+        self.dir = None
+        if root is not None:
+            h = hashlib.sha1(np.ascontiguousarray(mesh.vertices).tobytes())
+            h.update(np.ascontiguousarray(mesh.faces).tobytes())
+            self.dir = root / h.hexdigest()[:20]
+            self.dir.mkdir(parents=True, exist_ok=True)
+        self.solves = 0
+
+    def distance(self, b: int) -> np.ndarray:
+        path = self.dir / f"{int(b)}.npy" if self.dir is not None else None
+        if path is not None and path.is_file():
+            return np.load(path)
+        if self._algo is None:
+            self._algo = self._pg.PyGeodesicAlgorithmExact(self._mesh.vertices,
+                                                           self._mesh.faces.astype(np.int32))
+        d = np.asarray(self._algo.geodesicDistances(np.array([b], dtype=np.int32), None)[0])
+        self.solves += 1
+        if path is not None:
+            tmp = path.with_suffix(".tmp.npy")
+            np.save(tmp, d)
+            tmp.replace(path)  # atomic: an interrupted run leaves no truncated field
+        return d
+
+
+def _pipeline_reference(mesh: Mesh, bases: np.ndarray, area: np.ndarray, pg,
+                        cache: _MMPCache | None = None) -> np.ndarray:
     """μ*_raw from MMP distances to the given bases (their exact Voronoi cells as weights)."""
-    algo = pg.PyGeodesicAlgorithmExact(mesh.vertices, mesh.faces.astype(np.int32))
-    dist = np.stack([algo.geodesicDistances(np.array([b], dtype=np.int32), None)[0]
-                     for b in bases], axis=1)
+    cache = cache or _MMPCache(mesh, pg, None)
+    dist = np.stack([cache.distance(int(b)) for b in bases], axis=1)
     return _mu_from(dist, area)
+
+
+def _class_of(source: str) -> str:
+    stem = Path(source.split(" @ ")[0]).stem
+    i = int(stem) if stem.isdigit() else 0
+    return CLASSES[(i - 1) // 20] if 1 <= i <= 20 * len(CLASSES) else "other"
+
+
+def _mu(mesh: Mesh, method: str, bases: int):
+    if method == "heat_split":
+        return integral_geodesic(mesh, n_bases=bases, method="heat", heat_max_edge_ratio=2.0)
+    if method == "fast_marching_fallback":
+        return integral_geodesic(mesh, n_bases=bases, method="fast_marching", unfold_obtuse=False)
+    return integral_geodesic(mesh, n_bases=bases, method=method)
+
+
+def _summary(rows: list[dict], methods: list[str]) -> dict:
+    """Per class and overall: worst and mean rel_max per method; the models over the target."""
+    out: dict = {"target_rel_max": TARGET_REL_MAX, "per_method": {}}
+    for method in methods:
+        vals = [(r["mesh"], _class_of(r["mesh"]), r["methods"][method]["pipeline_bases"])
+                for r in rows if method in r["methods"]]
+        per_class: dict = {}
+        for _, cls, e in vals:
+            per_class.setdefault(cls, []).append(e["rel_max"])
+        worst = max(vals, key=lambda t: t[2]["rel_max"])
+        out["per_method"][method] = {
+            "models": len(vals),
+            "worst": {"mesh": worst[0], "rel_max": worst[2]["rel_max"]},
+            "mean_rel_max": float(np.mean([e["rel_max"] for _, _, e in vals])),
+            "over_target": sorted(((m, e["rel_max"]) for m, _, e in vals
+                                   if e["rel_max"] >= TARGET_REL_MAX), key=lambda t: -t[1]),
+            "per_class": {c: {"worst_rel_max": float(max(v)), "mean_rel_max": float(np.mean(v))}
+                          for c, v in per_class.items()},
+        }
+    deltas = [(r["mesh"], r["fast_marching_vs_fallback"]["norm_max"]) for r in rows
+              if "fast_marching_vs_fallback" in r]
+    if deltas:
+        worst = max(deltas, key=lambda t: t[1])
+        out["fast_marching_vs_fallback"] = {
+            "max_norm_delta": {"mesh": worst[0], "value": worst[1]},
+            "mean_of_max_norm_delta": float(np.mean([d for _, d in deltas]))}
+    return out
 
 
 def _models(args: argparse.Namespace, pg) -> int:
     """--models: each SHREC'07 model, each method, against MMP from the method's own bases."""
+    methods = [m.strip() for m in args.methods.split(",")]
+    for m in methods:
+        if m not in MODEL_METHODS:
+            raise SystemExit(f"--methods: unknown method {m!r} (one of {', '.join(MODEL_METHODS)})")
+    if args.models.strip() == "all":
+        ids = sorted(int(p.stem) for p in (args.data / "off").glob("*.off"))
+    else:
+        ids = [int(m) for m in args.models.split(",")]
     rows = []
-    for mid in args.models.split(","):
-        mesh = load_mesh(args.data / "off" / f"{mid.strip()}.off")
+    for i, mid in enumerate(ids):
+        mesh = load_mesh(args.data / "off" / f"{mid}.off")
         if args.size:
             mesh = _sized(mesh, args.size)
         area = vertex_areas(mesh)
+        cache = _MMPCache(mesh, pg, args.cache)
         row: dict = {"mesh": mesh.source, "vertices": mesh.n_vertices, "methods": {}}
-        # heat_split: the heat method on the copy with edges over 2 mean lengths split.
-        for method in METHODS + ("heat_split",):
+        mus = {}
+        for method in methods:
             c = time.process_time()
-            if method == "heat_split":
-                ig = integral_geodesic(mesh, n_bases=args.bases, method="heat",
-                                       heat_max_edge_ratio=2.0)
-            else:
-                ig = integral_geodesic(mesh, n_bases=args.bases, method=method)
-            entry = {"cpu_s": time.process_time() - c}
-            ref = _pipeline_reference(mesh, np.asarray(ig.bases), area, pg)
+            ig = _mu(mesh, method, args.bases)
+            entry: dict = {"cpu_s": time.process_time() - c}
+            ref = _pipeline_reference(mesh, np.asarray(ig.bases), area, pg, cache)
             entry["pipeline_bases"] = _errors(np.asarray(ig.mu_raw), ref, True)
+            rel = np.abs(np.asarray(ig.mu_raw) - ref) / ref
+            worst = int(np.argmax(rel))
+            # Where the worst error sits: a base vertex, or how far (in the exact μ's normalised
+            # range) from the extremes, to tell a degenerate base from a smooth-region error.
+            entry["worst_vertex"] = {
+                "vertex": worst, "is_base": bool(np.isin(worst, ig.bases)),
+                "mu_exact_normalised": float((ref[worst] - ref.min()) / (ref.max() - ref.min()))}
             row["methods"][method] = entry
-            print(f"{mesh.source} {method}: {json.dumps(entry)}", file=sys.stderr)
+            mus[method] = np.asarray(ig.mu)
+        if "fast_marching" in mus and "fast_marching_fallback" in mus:
+            delta = np.abs(mus["fast_marching"] - mus["fast_marching_fallback"])
+            row["fast_marching_vs_fallback"] = {"norm_max": float(delta.max()),
+                                                "norm_mean": float(delta.mean())}
+        row["mmp_solves"] = cache.solves
         rows.append(row)
-    json.dump({"benchmark": "mu_accuracy", "partgrasp": __version__,
-               "exact_geodesics": "pygeodesic (MMP)", "bases": args.bases, "meshes": rows},
-              sys.stdout, indent=2)
+        brief = {m: round(e["pipeline_bases"]["rel_max"], 5) for m, e in row["methods"].items()}
+        print(f"[{i + 1}/{len(ids)}] {mesh.source} ({mesh.n_vertices}): {json.dumps(brief)}",
+              file=sys.stderr, flush=True)
+    out: dict = {"benchmark": "mu_accuracy", "partgrasp": __version__,
+                 "exact_geodesics": "pygeodesic (MMP)", "bases": args.bases,
+                 "size": args.size or None}
+    if args.summary:
+        out["summary"] = _summary(rows, methods)
+    out["meshes"] = rows
+    json.dump(out, sys.stdout, indent=2)
     print()
     return 0
 
@@ -178,6 +291,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--models", help="comma-separated SHREC'07 ids of --data (e.g. 1,21,101)")
     ap.add_argument("--size", type=int, default=0,
                     help="with --models: resample each to this many vertices (0: as shipped)")
+    ap.add_argument("--methods", default="fast_marching,heat,dijkstra,heat_split",
+                    help=f"with --models: comma-separated, of {', '.join(MODEL_METHODS)}")
+    ap.add_argument("--cache", type=Path, default=None,
+                    help="with --models: keep MMP distance fields in this directory")
+    ap.add_argument("--summary", action="store_true",
+                    help="with --models: per-class and overall worst figures per method")
     args = ap.parse_args(argv)
     ref_bases = 64 if args.quick else args.ref_bases
     pg = _mmp()

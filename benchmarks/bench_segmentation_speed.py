@@ -11,6 +11,12 @@ target (under 0.5 s of one core, decimation included) is met.
 The paper (Intel 2.16 GHz): 11.8 s for 2,011 vertices, 243 s for 8,653, about 5 min for 20K.
 
     python benchmarks/bench_segmentation_speed.py [--data DIR] [--repeat 3] [--limit N]
+    python benchmarks/bench_segmentation_speed.py --geodesic fast_marching --models 1,141 \
+        --sizes 10000 --limit 0 --no-dev
+
+``--geodesic`` passes segment's geodesic method (default: segment's own default); ``--models``
+resamples each of these SHREC'07 models to every one of ``--sizes``; ``--no-dev`` skips the
+per-model rows of the development set.
 """
 
 from __future__ import annotations
@@ -68,18 +74,29 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--limit", type=int, default=0, help="at most this many dev models (0: all)")
     ap.add_argument("--analysis-vertices", type=int, default=3000,
                     help="second configuration: decimate to this size for μ")
+    ap.add_argument("--geodesic", default=None,
+                    help="segment's geodesic method (default: segment's default)")
+    ap.add_argument("--models", default="1", help="SHREC'07 ids to resample to --sizes (1)")
+    ap.add_argument("--sizes", default=",".join(map(str, PAPER_SECONDS)),
+                    help="comma-separated vertex counts")
+    ap.add_argument("--no-dev", action="store_true", help="skip the development-set rows")
     args = ap.parse_args(argv)
+    kw = {"geodesic": args.geodesic} if args.geodesic else {}
 
     off = args.data / "off"
-    base = load_mesh(off / "1.off") if (off / "1.off").is_file() else make_object("human").to_mesh()
+    bases = []
+    for mid in args.models.split(","):
+        path = off / f"{mid.strip()}.off"
+        bases.append(load_mesh(path) if path.is_file() else make_object("human").to_mesh())
     t0 = time.perf_counter()
     sized = []
-    for n in PAPER_SECONDS:
+    for base, n in [(b, int(n)) for b in bases for n in args.sizes.split(",")]:
         mesh = _sized(base, n)
-        row = {"target_vertices": n, "paper_s": PAPER_SECONDS[n],
-               "default": _run(mesh, args.repeat),
-               "decimated": _run(mesh, args.repeat, analysis_vertices=args.analysis_vertices)}
-        if PAPER_SECONDS[n]:
+        row = {"mesh": mesh.source, "target_vertices": n, "paper_s": PAPER_SECONDS.get(n),
+               "default": _run(mesh, args.repeat, **kw),
+               "decimated": _run(mesh, args.repeat, analysis_vertices=args.analysis_vertices,
+                                 **kw)}
+        if PAPER_SECONDS.get(n):
             row["speedup_vs_paper_default"] = (PAPER_SECONDS[n]
                                                / row["default"]["median_cpu_s"]["total"])
         if n == TARGET["vertices"]:
@@ -92,11 +109,13 @@ def main(argv: list[str] | None = None) -> int:
 
     dev = []
     paths = sorted(off.glob("*.off"), key=lambda p: int(p.stem)) if off.is_dir() else []
+    if args.no_dev:
+        paths = []
     if args.limit:
         paths = paths[: args.limit]
     for i, p in enumerate(paths):
         mesh = load_mesh(p)
-        dev.append({"model": p.stem, **_run(mesh, 1)})
+        dev.append({"model": p.stem, **_run(mesh, 1, **kw)})
         print(f"[{i + 1}/{len(paths)}] {p.stem}: {dev[-1]['median_s']['total']:.2f} s", file=sys.stderr)
     totals = np.array([d["median_cpu_s"]["total"] for d in dev]) if dev else np.array([])
     out = {

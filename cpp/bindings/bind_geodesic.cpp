@@ -43,10 +43,11 @@ void bind_geodesic(py::module_ m) {
 
   py::class_<DijkstraGeodesicSolver, GeodesicSolver>(m, "DijkstraGeodesicSolver",
                                                      "Dijkstra / fast-marching geodesics.")
-      .def(py::init<const VertexRef&, const FaceRef&, bool>(), py::arg("vertices"),
+      .def(py::init<const VertexRef&, const FaceRef&, bool, bool>(), py::arg("vertices"),
            py::arg("faces"), py::arg("triangle_updates") = false,
-           py::call_guard<py::gil_scoped_release>())
-      .def("triangle_updates", &DijkstraGeodesicSolver::triangle_updates);
+           py::arg("unfold_obtuse") = true, py::call_guard<py::gil_scoped_release>())
+      .def("triangle_updates", &DijkstraGeodesicSolver::triangle_updates)
+      .def("unfold_obtuse", &DijkstraGeodesicSolver::unfold_obtuse);
 
   // arg_v gives the defaults a Python spelling, so the generated stubs show a valid expression.
   m.def("geodesic_distance", &geodesic_distance, py::arg("vertices"), py::arg("faces"),
@@ -59,7 +60,8 @@ void bind_geodesic(py::module_ m) {
       .def_readwrite("sampling", &IntegralGeodesicOptions::sampling)
       .def_readwrite("method", &IntegralGeodesicOptions::method)
       .def_readwrite("seed", &IntegralGeodesicOptions::seed)
-      .def_readwrite("heat_max_edge_ratio", &IntegralGeodesicOptions::heat_max_edge_ratio);
+      .def_readwrite("heat_max_edge_ratio", &IntegralGeodesicOptions::heat_max_edge_ratio)
+      .def_readwrite("unfold_obtuse", &IntegralGeodesicOptions::unfold_obtuse);
 
   py::class_<IntegralGeodesicResult>(m, "IntegralGeodesicResult", "μ and how it was obtained.")
       .def_readonly("mu", &IntegralGeodesicResult::mu)

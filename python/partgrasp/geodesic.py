@@ -232,6 +232,11 @@ class DijkstraGeodesicSolver(_Solver):
         its metrication error (about 7% mean on an icosphere). ``True``: a vertex may also be
         reached across a triangle whose other two vertices are final, the fast-marching update,
         which brings the error to a few tenths of a percent at two to three times the cost.
+    unfold_obtuse : bool
+        With triangle updates: split every obtuse angle by a virtual edge to a vertex found by
+        unfolding its neighbours into its plane (Kimmel & Sethian 1998), so the update there is
+        a true, causal triangle update (``True``, default); ``False`` keeps the edge update at
+        obtuse angles (the behaviour before session 6, for comparisons). Ignored otherwise.
 
     Raises
     ------
@@ -241,11 +246,11 @@ class DijkstraGeodesicSolver(_Solver):
 
     __slots__ = ()
 
-    def __init__(self, mesh: Mesh, *, triangle_updates: bool = False):
+    def __init__(self, mesh: Mesh, *, triangle_updates: bool = False, unfold_obtuse: bool = True):
         self._mesh = _check_mesh(mesh, "DijkstraGeodesicSolver")
         try:
             self._solver = _cg.DijkstraGeodesicSolver(
-                mesh.vertices, mesh.faces, bool(triangle_updates)
+                mesh.vertices, mesh.faces, bool(triangle_updates), bool(unfold_obtuse)
             )
         except GeometryError as exc:
             raise _with_source(exc, mesh) from None
@@ -254,6 +259,11 @@ class DijkstraGeodesicSolver(_Solver):
     def triangle_updates(self) -> bool:
         """Whether fast-marching triangle updates are on."""
         return bool(self._solver.triangle_updates())
+
+    @property
+    def unfold_obtuse(self) -> bool:
+        """Whether obtuse angles are split by unfolding (only with triangle updates)."""
+        return bool(self._solver.unfold_obtuse())
 
 
 def geodesic_solver(
@@ -358,6 +368,7 @@ def integral_geodesic(
     method: GeodesicMethod = "fast_marching",
     seed: int = 0,
     heat_max_edge_ratio: float = 0.0,
+    unfold_obtuse: bool = True,
 ) -> IntegralGeodesicResult:
     """The integral geodesic function μ of Hilaga et al. (2001), normalised to [0, 1].
 
@@ -386,6 +397,9 @@ def integral_geodesic(
         Seed of the ``"area_uniform"`` draw (ignored otherwise), >= 0.
     heat_max_edge_ratio : float
         With ``method="heat"``: :class:`HeatGeodesicSolver`'s ``max_edge_ratio`` (0: off).
+    unfold_obtuse : bool
+        With ``method="fast_marching"``: :class:`DijkstraGeodesicSolver`'s ``unfold_obtuse``
+        (``False`` only to compare with the edge fallback at obtuse angles).
 
     Returns
     -------
@@ -425,6 +439,7 @@ def integral_geodesic(
     opts.method = _method(method, "integral_geodesic")
     opts.seed = int(seed)
     opts.heat_max_edge_ratio = float(heat_max_edge_ratio)
+    opts.unfold_obtuse = bool(unfold_obtuse)
     try:
         r = _cg.integral_geodesic(mesh.vertices, mesh.faces, opts)
     except GeometryError as exc:

@@ -178,6 +178,72 @@ def test_fast_marching_on_obtuse_triangles_matches_great_circles():
         assert rel.mean() < 0.005 and rel.max() < 0.02, (source, rel.mean(), rel.max())
 
 
+def _brick_slab(rows: int, h: float, cols: int = 24, w: float = 1.0, depth: float = 0.5):
+    """A closed box whose top (z = 0, [0, cols·w] × [0, rows·h]) is a brick pattern: rows of
+    w-long edges, every other row shifted by w/2, so nearly every top face is an isosceles
+    triangle with apex angle 2·atan(w / 2h) (137° for h = 0.2 w, 171° for h = 0.04 w). The
+    bottom (z = −depth) is the same pattern, the sides are quads. Returns the mesh and the mask
+    of top vertices, whose exact geodesic distance to a top vertex is the planar one (the top is
+    convex: a path over the sides projects into it and is no shorter)."""
+    pts, grid = [], []
+    for i in range(rows + 1):
+        if i % 2 == 0:
+            xs = np.arange(cols + 1) * w
+        else:
+            xs = np.r_[0.0, (np.arange(cols) + 0.5) * w, cols * w]
+        grid.append(list(range(len(pts), len(pts) + len(xs))))
+        pts.extend((x, i * h, 0.0) for x in xs)
+    top_v = np.array(pts)
+    faces = []
+    for lo, up in zip(grid[:-1], grid[1:]):  # zip the two rows by x, counter-clockwise from +z
+        i = j = 0
+        while i < len(lo) - 1 or j < len(up) - 1:
+            if j == len(up) - 1 or (i < len(lo) - 1 and top_v[lo[i + 1], 0] <= top_v[up[j + 1], 0]):
+                faces.append((lo[i], lo[i + 1], up[j]))
+                i += 1
+            else:
+                faces.append((lo[i], up[j + 1], up[j]))
+                j += 1
+    top = np.array(faces)
+    n = len(top_v)
+    loop = (grid[0] + [r[-1] for r in grid[1:]] + grid[-1][::-1][1:]
+            + [r[0] for r in grid[::-1][1:-1]])
+    sides = [f for a, b in zip(loop, loop[1:] + loop[:1]) for f in ((b, a, a + n), (b, a + n, b + n))]
+    bottom_v = top_v - [0.0, 0.0, depth]
+    mesh = Mesh(np.vstack([top_v, bottom_v]), np.vstack([top, top[:, ::-1] + n, sides]))
+    return mesh, np.arange(2 * n) < n
+
+
+@pytest.mark.parametrize(("h", "fallback_min", "unfolded_max"), [(0.08, 1.2e-3, 2e-5),
+                                                                   (0.04, 3e-3, 5e-4)])
+def test_obtuse_angles_are_unfolded_on_a_brick_slab(h, fallback_min, unfolded_max):
+    # Kimmel & Sethian's split of obtuse angles (dijkstra.cpp): on the brick top (apex angles
+    # 157° and 171°) the edge fallback at obtuse angles leaves a max relative error of 0.18% and
+    # 0.42% (measured), the unfolded updates 0.0003% and 0.011%: the planar answer up to the
+    # strips that are too narrow to unfold within kMaxUnfoldSteps.
+    mesh, top = _brick_slab(rows=int(round(9 / h)), h=h)
+    v = mesh.vertices
+    source = int(np.flatnonzero(top)[np.argmin(np.linalg.norm(v[top] - [7.0, 3.1, 0.0], axis=1))])
+    exact = np.linalg.norm(v[:, :2] - v[source, :2], axis=1)
+    keep = top & (exact > 2.0)
+    worst = {}
+    for unfold in (False, True):
+        solver = DijkstraGeodesicSolver(mesh, triangle_updates=True, unfold_obtuse=unfold)
+        assert solver.unfold_obtuse is unfold
+        d = solver.distance(source)
+        worst[unfold] = float((np.abs(d[keep] - exact[keep]) / exact[keep]).max())
+    assert worst[False] > fallback_min, worst
+    assert worst[True] < unfolded_max, worst
+
+
+def test_unfold_obtuse_needs_triangle_updates(sphere):
+    assert not DijkstraGeodesicSolver(sphere, unfold_obtuse=True).unfold_obtuse
+    mu_on = integral_geodesic(sphere, n_bases=8, unfold_obtuse=True).mu_raw
+    mu_off = integral_geodesic(sphere, n_bases=8, unfold_obtuse=False).mu_raw
+    # icosphere faces are acute: nothing to unfold, the same μ either way.
+    np.testing.assert_allclose(mu_on, mu_off, rtol=1e-12)
+
+
 # -- properties ------------------------------------------------------------------------------------
 @pytest.mark.parametrize("method", METHODS)
 def test_distances_are_symmetric_and_zero_at_the_source(method, torus):

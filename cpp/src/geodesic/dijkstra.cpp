@@ -11,6 +11,18 @@
 // patch and otherwise a first-order correction; where it does not apply (obtuse triangles,
 // inconsistent distances) the edge update remains. Updates only ever lower a distance, so the
 // result is never longer than plain Dijkstra's (which only overestimates).
+//
+// Obtuse angles (Kimmel & Sethian 1998, §"Obtuse triangles"; the same splitting is used by
+// Sethian & Vladimirsky's "Fast methods for the Eikonal and related Hamilton-Jacobi equations on
+// unstructured meshes", PNAS 97, 2000): at a vertex C whose angle in triangle ABC exceeds 90°,
+// the ray that reaches C through AB may come from a direction in which A or B is FARTHER from
+// the source than C, so the update through AB is not available when C should become final
+// (non-causal) and C is settled by an edge path. The remedy is to unfold the triangles beyond AB
+// into the plane of ABC, along the bisector of the angle at C, until a vertex D lands in the
+// "acute section" (the directions within 90° of both CA and CB), and to add the virtual
+// triangles ACD and DCB: their angles at C are acute, so their updates are causal. The walk is
+// done once per obtuse corner at construction; a query treats each virtual triangle like a real
+// one (triggered when its second base vertex becomes final).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -60,23 +72,61 @@ Wing unfold(const Eigen::Vector3d& A, const Eigen::Vector3d& B, const Eigen::Vec
   return {c, static_cast<float>(cx), static_cast<float>(cy)};
 }
 
+// A virtual triangle (C; P, Q) of an obtuse corner C, stored under base vertex P: the other base
+// vertex Q, |PQ| in the unfolding, and C's planar coordinates with P at the origin and Q on +x.
+struct VirtualWing {
+  std::int32_t other;
+  float ab;
+  Wing w;
+};
+
+// An obtuse corner's unfolding walk crosses at most this many triangles. Angles within a degree
+// or two of 180° (slivers of decimated meshes) have a section too narrow to reach in a bounded
+// strip, and keep the edge fallback; far unfoldings would also drift from the surface on curved
+// meshes (the development is exact only for the strip itself). On the brick-pattern test slab
+// (171° angles) 12 steps leave 0.01% error against 0.4% for the fallback.
+constexpr int kMaxUnfoldSteps = 12;
+
+// The point-source update of C and its virtual source S = (sx, sy) in the wing's frame.
+struct Update {
+  double d = kInf;  // +inf: no update
+  double sx = 0, sy = 0;
+};
+
 // Distance at C through the triangle from final distances da at A and db at B (|AB| = ab), or
 // +inf when the unfolded straight ray from the virtual source does not enter C through AB.
-double unfold_update(const Wing& w, double ab, double da, double db) {
-  if (!(w.cy > 0)) return kInf;
+Update unfold_update(const Wing& w, double ab, double da, double db) {
+  if (!(w.cy > 0)) return {};
   // Virtual source S below AB. No intersection means |da − db| > |AB|: the two distances are
   // not consistent with a single straight front through this edge.
   const double sx = (da * da - db * db + ab * ab) / (2 * ab);
   const double sy2 = da * da - sx * sx;
-  if (sy2 < 0) return kInf;
+  if (sy2 < 0) return {};
   const double sy = -std::sqrt(sy2);
   // Where S→C crosses y = 0; the update holds only if that is on the segment AB.
   const double cx = w.cx, cy = w.cy;
   const double x = sx + (-sy / (cy - sy)) * (cx - sx);
-  if (x < 0 || x > ab) return kInf;
+  if (x < 0 || x > ab) return {};
   const double dx = cx - sx, dy = cy - sy;
-  return std::sqrt(dx * dx + dy * dy);
+  return {std::sqrt(dx * dx + dy * dy), sx, sy};
 }
+
+// Front consistency. Two final distances always define SOME virtual source, but it is a real
+// (unfolded) source only if the geodesics that reached A and B arrive from it, i.e. belong to
+// one straight family through AB. Where they do not (A and B reached round different sides of a
+// feature, typical of the long edges of decimated meshes), S is fictitious and |SC| can be far
+// shorter than any path: on SHREC'07 table 141 at 10K vertices an edge of 0.9 (half the table)
+// gave 0.757 for a vertex at exact distance 0.949, and the error spread to its fan (μ 4.1%
+// off). So a distance set by a triangle update keeps the direction it arrived from, and a
+// triangle update is used only if the directions at A and B, projected into the triangle's
+// plane, point away from S (within 90°: kFrontCos). Distances set by an edge update carry no
+// direction (an edge path's direction says little about the front's) and are not tested, nor
+// are directions mostly out of the plane (a crease between the faces the front came over and
+// this one, where the projection says nothing). Measured (max relative error of μ against MMP,
+// 32 pipeline bases): a 60° cone and edge directions tested too cost accuracy elsewhere (SHREC'07
+// human 4: 1.4% -> 2.6%); this test gives 1.6% there and 1.2% on the decimated table.
+constexpr double kFrontCos = 0.0;
+constexpr double kMinProjection = 0.5;  // test only directions at most 60° out of the plane
 
 }  // namespace
 
@@ -90,11 +140,20 @@ struct DijkstraGeodesicSolver::Graph {
   // at A, are wings[2e] and wings[2e + 1]. Indexed by half-edge so that the query's edge loop,
   // which reads done[B] anyway, finds the triangles to update in the same pass.
   std::vector<Wing> wings;
+  // Virtual triangles of obtuse corners (Kimmel & Sethian), CSR by base vertex: the entries of
+  // P are vwings[voffset[P] .. voffset[P+1]). Empty when obtuse unfolding is off.
+  std::vector<Index> voffset;
+  std::vector<VirtualWing> vwings;
+  // Vertex positions (triangle updates only): the front-consistency test needs each triangle's
+  // plane in space.
+  std::vector<Eigen::Vector3d> points;
 };
 
 DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const FaceRef& faces,
-                                               bool triangle_updates)
-    : GeodesicSolver(vertices.rows()), triangle_updates_(triangle_updates) {
+                                               bool triangle_updates, bool unfold_obtuse)
+    : GeodesicSolver(vertices.rows()),
+      triangle_updates_(triangle_updates),
+      unfold_obtuse_(triangle_updates && unfold_obtuse) {
   // One component: otherwise distances across components are infinite and μ undefined. The
   // rest of the check keeps both solvers' preconditions identical, so results are comparable.
   mesh::check_closed_manifold(vertices, faces, "DijkstraGeodesicSolver");
@@ -149,6 +208,99 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
         }
       }
   }
+  if (unfold_obtuse_) build_virtual_wings(points, faces);
+  if (triangle_updates_) g.points = std::move(points);
+}
+
+void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector3d>& points,
+                                                 const FaceRef& faces) {
+  Graph& g = *graph_;
+  const Index n = n_vertices();
+  const Index m = faces.rows();
+  auto half_edge = [&](Index a, Index b) {
+    const auto first = g.nbr.begin() + g.offset[a], last = g.nbr.begin() + g.offset[a + 1];
+    return static_cast<std::size_t>(
+        std::lower_bound(first, last, static_cast<std::int32_t>(b)) - g.nbr.begin());
+  };
+  // The third vertex of the face that holds directed half-edge x→y in its orientation (closed
+  // and consistently oriented: each directed half-edge is in exactly one face).
+  std::vector<std::int32_t> apex(g.nbr.size(), -1);
+  for (Index f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k)
+      apex[half_edge(faces(f, k), faces(f, (k + 1) % 3))] =
+          static_cast<std::int32_t>(faces(f, (k + 2) % 3));
+
+  using V2 = Eigen::Vector2d;
+  auto cross = [](const V2& u, const V2& v) { return u.x() * v.y() - u.y() * v.x(); };
+  // Virtual triangles found, as (C, P, Q, planar P, planar Q) with C at the planar origin.
+  struct Found {
+    Index c, p, q;
+    V2 p2, q2;
+  };
+  std::vector<Found> found;
+  for (Index f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k) {
+      // Face (a, b, c) is counter-clockwise, so is C→A→B: with C at the origin and A on +x, B has
+      // y > 0 and every triangle unfolded from here stays counter-clockwise.
+      const Index a = faces(f, k), b = faces(f, (k + 1) % 3), c = faces(f, (k + 2) % 3);
+      const Eigen::Vector3d ca = points[a] - points[c], cb = points[b] - points[c];
+      if (ca.dot(cb) >= 0) continue;  // not obtuse at C
+      const double la = ca.norm();
+      const double bx = ca.dot(cb) / la;
+      const V2 a2(la, 0.0), b2(bx, std::sqrt(std::max(0.0, cb.squaredNorm() - bx * bx)));
+      // The acute section {u : u·CA > 0, u·CB > 0} is symmetric about the bisector of ACB.
+      const V2 ray = a2 / a2.norm() + b2 / b2.norm();
+      Index p = a, q = b;
+      V2 p2 = a2, q2 = b2;
+      for (int step = 0; step < kMaxUnfoldSteps; ++step) {
+        // The face beyond edge P→Q holds Q→P and is Q→P→D counter-clockwise: D lies to the left
+        // of Q→P, placed from its true edge lengths (the development of the strip).
+        const Index d = apex[half_edge(q, p)];
+        if (d == c) break;  // the strip wrapped round to C (tiny closed meshes)
+        const double lpq = (p2 - q2).norm();
+        const V2 e = (p2 - q2) / lpq, nrm(-e.y(), e.x());
+        const double lqd2 = (points[d] - points[q]).squaredNorm();
+        const double lpd2 = (points[d] - points[p]).squaredNorm();
+        const double x = (lqd2 - lpd2 + lpq * lpq) / (2 * lpq);
+        const V2 d2 = q2 + x * e + std::sqrt(std::max(0.0, lqd2 - x * x)) * nrm;
+        if (d2.dot(a2) > 0 && d2.dot(b2) > 0) {
+          found.push_back({c, a, d, a2, d2});
+          found.push_back({c, d, b, d2, b2});
+          break;
+        }
+        // D is outside the section, on one side of the bisector: the bisector leaves the face
+        // through the edge between D and the vertex on the other side.
+        if ((cross(ray, d2) > 0) == (cross(ray, p2) > 0)) {
+          p = d;
+          p2 = d2;
+        } else {
+          q = d;
+          q2 = d2;
+        }
+      }
+    }
+
+  // Each virtual triangle is stored under both base vertices, like the wings of a real edge.
+  auto planar = [](const V2& origin, const V2& axis_end, const V2& apex2, Index c) {
+    const Eigen::Vector3d o(origin.x(), origin.y(), 0), x(axis_end.x(), axis_end.y(), 0);
+    const Eigen::Vector3d t(apex2.x(), apex2.y(), 0);
+    return unfold(o, x, t, static_cast<std::int32_t>(c));
+  };
+  g.voffset.assign(static_cast<std::size_t>(n + 1), 0);
+  for (const Found& t : found) {
+    ++g.voffset[t.p + 1];
+    ++g.voffset[t.q + 1];
+  }
+  for (Index v = 0; v < n; ++v) g.voffset[v + 1] += g.voffset[v];
+  g.vwings.resize(2 * found.size());
+  std::vector<Index> fill(g.voffset.begin(), g.voffset.end() - 1);
+  const V2 origin = V2::Zero();
+  for (const Found& t : found) {
+    const float lpq = static_cast<float>((t.p2 - t.q2).norm());
+    // unfold() works in the frame origin → axis_end; C is the planar origin here.
+    g.vwings[fill[t.p]++] = {static_cast<std::int32_t>(t.q), lpq, planar(t.p2, t.q2, origin, t.c)};
+    g.vwings[fill[t.q]++] = {static_cast<std::int32_t>(t.p), lpq, planar(t.q2, t.p2, origin, t.c)};
+  }
 }
 
 DijkstraGeodesicSolver::~DijkstraGeodesicSolver() = default;
@@ -172,12 +324,45 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
     label[sources[i]] = static_cast<std::int32_t>(i);
     heap.emplace(0.0, sources[i]);
   }
+  // The unit direction each tentative distance arrived from through a triangle (zero at the
+  // sources and after edge updates: not tested).
+  std::vector<Eigen::Vector3f> dir;
+  if (triangle_updates_) dir.assign(static_cast<std::size_t>(n), Eigen::Vector3f::Zero());
   auto relax = [&](Index u, double du, std::int32_t from) {
     if (du < d[u]) {
       d[u] = du;
       label[u] = from;
       heap.emplace(du, u);
+      return true;
     }
+    return false;
+  };
+  // Update the third vertex of a triangle whose two base vertices are final; a third vertex that
+  // is already final is reopened if the update shortens it (see kReopen).
+  auto triangle = [&](const Wing& w, Index a, Index b, double ab, double da, double db,
+                      std::int32_t from) {
+    const Update up = unfold_update(w, ab, da, db);
+    const double du = up.d;
+    if (!(done[w.c] ? du < d[w.c] * (1 - kReopen) : du < d[w.c])) return;
+    // The triangle's plane: x along A→B, y towards C (Gram-Schmidt, so that it also serves the
+    // virtual triangles, whose base vertices are not joined by an edge).
+    const Eigen::Vector3d& pa = g.points[a];
+    const Eigen::Vector3d ex = (g.points[b] - pa).normalized();
+    const Eigen::Vector3d ac = g.points[w.c] - pa;
+    const Eigen::Vector3d ey = (ac - ac.dot(ex) * ex).normalized();
+    auto consistent = [&](Index v, double px, double py, double dist) {
+      const Eigen::Vector3d t = dir[v].cast<double>();
+      const double tx = t.dot(ex), ty = t.dot(ey);
+      const double len = std::sqrt(tx * tx + ty * ty);
+      if (len < kMinProjection) return true;
+      return (tx * px + ty * py) >= kFrontCos * len * dist;
+    };
+    // S→A and S→B in the plane.
+    if (!consistent(a, -up.sx, -up.sy, da) || !consistent(b, ab - up.sx, -up.sy, db)) return;
+    done[w.c] = 0;
+    relax(w.c, du, from);
+    const Eigen::Vector3d arrive = ((w.cx - up.sx) * ex + (w.cy - up.sy) * ey) / du;
+    dir[w.c] = arrive.cast<float>();
   };
   while (!heap.empty()) {
     const auto [dv, v] = heap.top();
@@ -187,21 +372,22 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
     for (Index e = g.offset[v]; e < g.offset[v + 1]; ++e) {
       const Index b = g.nbr[e];
       if (!done[b]) {
-        relax(b, dv + g.length[e], label[v]);
+        if (relax(b, dv + g.length[e], label[v]) && triangle_updates_)
+          dir[b] = Eigen::Vector3f::Zero();
       } else if (triangle_updates_ && label[b] == label[v]) {
         // v and b are final: the triangles on either side of edge vb can update their third
-        // vertex (each triangle is met when its second vertex becomes final); a third vertex
-        // that is already final is reopened if the update shortens it (see kReopen).
-        for (int side = 0; side < 2; ++side) {
-          const Wing& w = g.wings[2 * e + side];
-          const double du = unfold_update(w, g.length[e], dv, d[b]);
-          if (!done[w.c]) {
-            relax(w.c, du, label[v]);
-          } else if (du < d[w.c] * (1 - kReopen)) {
-            done[w.c] = 0;
-            relax(w.c, du, label[v]);
-          }
-        }
+        // vertex (each triangle is met when its second vertex becomes final).
+        for (int side = 0; side < 2; ++side)
+          triangle(g.wings[2 * e + side], v, b, g.length[e], dv, d[b], label[v]);
+      }
+    }
+    if (unfold_obtuse_) {
+      // Virtual triangles of obtuse corners with v as one base vertex: updated once both base
+      // vertices are final, as above.
+      for (Index e = g.voffset[v]; e < g.voffset[v + 1]; ++e) {
+        const VirtualWing& vw = g.vwings[e];
+        if (done[vw.other] && label[vw.other] == label[v])
+          triangle(vw.w, v, vw.other, vw.ab, dv, d[vw.other], label[v]);
       }
     }
   }

@@ -154,6 +154,9 @@ IntegralGeodesicResult integral_geodesic(const VertexRef& vertices, const FaceRe
   if (options.method == GeodesicMethod::Heat && options.heat_max_edge_ratio != 0)
     solver = std::make_unique<HeatGeodesicSolver>(vertices, faces, true,
                                                   options.heat_max_edge_ratio);
+  else if (options.method == GeodesicMethod::FastMarching)
+    solver = std::make_unique<DijkstraGeodesicSolver>(vertices, faces, true,
+                                                      options.unfold_obtuse);
   else
     solver = make_geodesic_solver(vertices, faces, options.method);
   IntegralGeodesicResult out;

@@ -136,9 +136,11 @@ class DijkstraGeodesicSolver(GeodesicSolver):
     """
     Dijkstra / fast-marching geodesics.
     """
-    def __init__(self, vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], triangle_updates: bool = False) -> None:
+    def __init__(self, vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], triangle_updates: bool = False, unfold_obtuse: bool = True) -> None:
         ...
     def triangle_updates(self) -> bool:
+        ...
+    def unfold_obtuse(self) -> bool:
         ...
 class IntegralGeodesicOptions:
     """
@@ -146,6 +148,7 @@ class IntegralGeodesicOptions:
     """
     method: GeodesicMethod
     sampling: BaseSampling
+    unfold_obtuse: bool
     def __init__(self) -> None:
         ...
     @property

@@ -147,19 +147,25 @@ class HeatGeodesicSolver final : public GeodesicSolver {
 /// triangle whose other two vertices are final (Kimmel & Sethian's fast marching, with the
 /// point-source unfolding of Novotni & Klein): the error drops to a few tenths of a percent on
 /// good meshes (exact on developable ones) and about 1% on decimated scans, at two to three
-/// times the cost of plain Dijkstra. Where the unfolding does not apply (obtuse triangles) the
-/// edge update remains; distances are never longer than plain Dijkstra's. With several sources a
-/// triangle update only combines vertices reached from the same source.
+/// times the cost of plain Dijkstra. At an obtuse angle the update through the opposite edge is
+/// not causal (the front can reach the vertex before both base vertices); with `unfold_obtuse`
+/// (the default) each obtuse angle is split by a virtual edge to a vertex found by unfolding the
+/// neighbouring triangles into its plane (Kimmel & Sethian 1998), so both halves are acute
+/// triangle updates; without it only the edge update remains there. Distances are never longer
+/// than plain Dijkstra's. With several sources a triangle update only combines vertices reached
+/// from the same source. `unfold_obtuse` is ignored without `triangle_updates`.
 ///
 /// Precondition: a closed, oriented, single-component 2-manifold (checked; GeometryError).
 class DijkstraGeodesicSolver final : public GeodesicSolver {
  public:
   DijkstraGeodesicSolver(const VertexRef& vertices, const FaceRef& faces,
-                         bool triangle_updates = false);
+                         bool triangle_updates = false, bool unfold_obtuse = true);
   ~DijkstraGeodesicSolver() override;
 
   /// @brief True when triangle (fast-marching) updates are on.
   bool triangle_updates() const { return triangle_updates_; }
+  /// @brief True when obtuse angles are split by unfolding (only with triangle updates).
+  bool unfold_obtuse() const { return unfold_obtuse_; }
   GeodesicMethod method() const override {
     return triangle_updates_ ? GeodesicMethod::FastMarching : GeodesicMethod::Dijkstra;
   }
@@ -169,8 +175,10 @@ class DijkstraGeodesicSolver final : public GeodesicSolver {
 
  private:
   struct Graph;
+  void build_virtual_wings(const std::vector<Eigen::Vector3d>& points, const FaceRef& faces);
   std::unique_ptr<Graph> graph_;
   bool triangle_updates_;
+  bool unfold_obtuse_;
 };
 
 /// @brief Builds the solver for `method` (Heat: intrinsic Delaunay; FastMarching: Dijkstra with
@@ -213,6 +221,9 @@ struct IntegralGeodesicOptions {
   std::uint64_t seed = 0;
   /// Heat only: HeatGeodesicSolver's max_edge_ratio (0: the mesh as given).
   double heat_max_edge_ratio = 0.0;
+  /// FastMarching only: DijkstraGeodesicSolver's unfold_obtuse (false: the edge fallback at
+  /// obtuse angles, as before session 6; kept for comparisons).
+  bool unfold_obtuse = true;
 };
 
 /// @brief The integral geodesic function and how it was obtained.
