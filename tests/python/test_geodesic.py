@@ -219,7 +219,7 @@ def _brick_slab(rows: int, h: float, cols: int = 24, w: float = 1.0, depth: floa
 def test_obtuse_angles_are_unfolded_on_a_brick_slab(h, fallback_min, unfolded_max):
     # Kimmel & Sethian's split of obtuse angles (dijkstra.cpp): on the brick top (apex angles
     # 157° and 171°) the edge fallback at obtuse angles leaves a max relative error of 0.18% and
-    # 0.42% (measured), the unfolded updates 0.0003% and 0.011%: the planar answer up to the
+    # 0.42% (measured), the unfolded updates 3e-8 and 0.011%: the planar answer up to the
     # strips that are too narrow to unfold within kMaxUnfoldSteps.
     mesh, top = _brick_slab(rows=int(round(9 / h)), h=h)
     v = mesh.vertices

@@ -87,46 +87,23 @@ struct VirtualWing {
 // (171° angles) 12 steps leave 0.01% error against 0.4% for the fallback.
 constexpr int kMaxUnfoldSteps = 12;
 
-// The point-source update of C and its virtual source S = (sx, sy) in the wing's frame.
-struct Update {
-  double d = kInf;  // +inf: no update
-  double sx = 0, sy = 0;
-};
-
 // Distance at C through the triangle from final distances da at A and db at B (|AB| = ab), or
 // +inf when the unfolded straight ray from the virtual source does not enter C through AB.
-Update unfold_update(const Wing& w, double ab, double da, double db) {
-  if (!(w.cy > 0)) return {};
+double unfold_update(const Wing& w, double ab, double da, double db) {
+  if (!(w.cy > 0)) return kInf;
   // Virtual source S below AB. No intersection means |da − db| > |AB|: the two distances are
   // not consistent with a single straight front through this edge.
   const double sx = (da * da - db * db + ab * ab) / (2 * ab);
   const double sy2 = da * da - sx * sx;
-  if (sy2 < 0) return {};
+  if (sy2 < 0) return kInf;
   const double sy = -std::sqrt(sy2);
   // Where S→C crosses y = 0; the update holds only if that is on the segment AB.
   const double cx = w.cx, cy = w.cy;
   const double x = sx + (-sy / (cy - sy)) * (cx - sx);
-  if (x < 0 || x > ab) return {};
+  if (x < 0 || x > ab) return kInf;
   const double dx = cx - sx, dy = cy - sy;
-  return {std::sqrt(dx * dx + dy * dy), sx, sy};
+  return std::sqrt(dx * dx + dy * dy);
 }
-
-// Front consistency. Two final distances always define SOME virtual source, but it is a real
-// (unfolded) source only if the geodesics that reached A and B arrive from it, i.e. belong to
-// one straight family through AB. Where they do not (A and B reached round different sides of a
-// feature, typical of the long edges of decimated meshes), S is fictitious and |SC| can be far
-// shorter than any path: on SHREC'07 table 141 at 10K vertices an edge of 0.9 (half the table)
-// gave 0.757 for a vertex at exact distance 0.949, and the error spread to its fan (μ 4.1%
-// off). So a distance set by a triangle update keeps the direction it arrived from, and a
-// triangle update is used only if the directions at A and B, projected into the triangle's
-// plane, point away from S (within 90°: kFrontCos). Distances set by an edge update carry no
-// direction (an edge path's direction says little about the front's) and are not tested, nor
-// are directions mostly out of the plane (a crease between the faces the front came over and
-// this one, where the projection says nothing). Measured (max relative error of μ against MMP,
-// 32 pipeline bases): a 60° cone and edge directions tested too cost accuracy elsewhere (SHREC'07
-// human 4: 1.4% -> 2.6%); this test gives 1.6% there and 1.2% on the decimated table.
-constexpr double kFrontCos = 0.0;
-constexpr double kMinProjection = 0.5;  // test only directions at most 60° out of the plane
 
 }  // namespace
 
@@ -144,9 +121,6 @@ struct DijkstraGeodesicSolver::Graph {
   // P are vwings[voffset[P] .. voffset[P+1]). Empty when obtuse unfolding is off.
   std::vector<Index> voffset;
   std::vector<VirtualWing> vwings;
-  // Vertex positions (triangle updates only): the front-consistency test needs each triangle's
-  // plane in space.
-  std::vector<Eigen::Vector3d> points;
 };
 
 DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const FaceRef& faces,
@@ -209,7 +183,6 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
       }
   }
   if (unfold_obtuse_) build_virtual_wings(points, faces);
-  if (triangle_updates_) g.points = std::move(points);
 }
 
 void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector3d>& points,
@@ -324,45 +297,23 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
     label[sources[i]] = static_cast<std::int32_t>(i);
     heap.emplace(0.0, sources[i]);
   }
-  // The unit direction each tentative distance arrived from through a triangle (zero at the
-  // sources and after edge updates: not tested).
-  std::vector<Eigen::Vector3f> dir;
-  if (triangle_updates_) dir.assign(static_cast<std::size_t>(n), Eigen::Vector3f::Zero());
   auto relax = [&](Index u, double du, std::int32_t from) {
     if (du < d[u]) {
       d[u] = du;
       label[u] = from;
       heap.emplace(du, u);
-      return true;
     }
-    return false;
   };
   // Update the third vertex of a triangle whose two base vertices are final; a third vertex that
   // is already final is reopened if the update shortens it (see kReopen).
-  auto triangle = [&](const Wing& w, Index a, Index b, double ab, double da, double db,
-                      std::int32_t from) {
-    const Update up = unfold_update(w, ab, da, db);
-    const double du = up.d;
-    if (!(done[w.c] ? du < d[w.c] * (1 - kReopen) : du < d[w.c])) return;
-    // The triangle's plane: x along A→B, y towards C (Gram-Schmidt, so that it also serves the
-    // virtual triangles, whose base vertices are not joined by an edge).
-    const Eigen::Vector3d& pa = g.points[a];
-    const Eigen::Vector3d ex = (g.points[b] - pa).normalized();
-    const Eigen::Vector3d ac = g.points[w.c] - pa;
-    const Eigen::Vector3d ey = (ac - ac.dot(ex) * ex).normalized();
-    auto consistent = [&](Index v, double px, double py, double dist) {
-      const Eigen::Vector3d t = dir[v].cast<double>();
-      const double tx = t.dot(ex), ty = t.dot(ey);
-      const double len = std::sqrt(tx * tx + ty * ty);
-      if (len < kMinProjection) return true;
-      return (tx * px + ty * py) >= kFrontCos * len * dist;
-    };
-    // S→A and S→B in the plane.
-    if (!consistent(a, -up.sx, -up.sy, da) || !consistent(b, ab - up.sx, -up.sy, db)) return;
-    done[w.c] = 0;
-    relax(w.c, du, from);
-    const Eigen::Vector3d arrive = ((w.cx - up.sx) * ex + (w.cy - up.sy) * ey) / du;
-    dir[w.c] = arrive.cast<float>();
+  auto triangle = [&](const Wing& w, double ab, double da, double db, std::int32_t from) {
+    const double du = unfold_update(w, ab, da, db);
+    if (!done[w.c]) {
+      relax(w.c, du, from);
+    } else if (du < d[w.c] * (1 - kReopen)) {
+      done[w.c] = 0;
+      relax(w.c, du, from);
+    }
   };
   while (!heap.empty()) {
     const auto [dv, v] = heap.top();
@@ -372,13 +323,12 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
     for (Index e = g.offset[v]; e < g.offset[v + 1]; ++e) {
       const Index b = g.nbr[e];
       if (!done[b]) {
-        if (relax(b, dv + g.length[e], label[v]) && triangle_updates_)
-          dir[b] = Eigen::Vector3f::Zero();
+        relax(b, dv + g.length[e], label[v]);
       } else if (triangle_updates_ && label[b] == label[v]) {
         // v and b are final: the triangles on either side of edge vb can update their third
         // vertex (each triangle is met when its second vertex becomes final).
         for (int side = 0; side < 2; ++side)
-          triangle(g.wings[2 * e + side], v, b, g.length[e], dv, d[b], label[v]);
+          triangle(g.wings[2 * e + side], g.length[e], dv, d[b], label[v]);
       }
     }
     if (unfold_obtuse_) {
@@ -387,7 +337,7 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
       for (Index e = g.voffset[v]; e < g.voffset[v + 1]; ++e) {
         const VirtualWing& vw = g.vwings[e];
         if (done[vw.other] && label[vw.other] == label[v])
-          triangle(vw.w, v, vw.other, vw.ab, dv, d[vw.other], label[v]);
+          triangle(vw.w, vw.ab, dv, d[vw.other], label[v]);
       }
     }
   }
