@@ -11,6 +11,18 @@
 // patch and otherwise a first-order correction; where it does not apply (obtuse triangles,
 // inconsistent distances) the edge update remains. Updates only ever lower a distance, so the
 // result is never longer than plain Dijkstra's (which only overestimates).
+//
+// Obtuse angles (Kimmel & Sethian 1998, §"Obtuse triangles"; the same splitting is used by
+// Sethian & Vladimirsky's "Fast methods for the Eikonal and related Hamilton-Jacobi equations on
+// unstructured meshes", PNAS 97, 2000): at a vertex C whose angle in triangle ABC exceeds 90°,
+// the ray that reaches C through AB may come from a direction in which A or B is FARTHER from
+// the source than C, so the update through AB is not available when C should become final
+// (non-causal) and C is settled by an edge path. The remedy is to unfold the triangles beyond AB
+// into the plane of ABC, along the bisector of the angle at C, until a vertex D lands in the
+// "acute section" (the directions within 90° of both CA and CB), and to add the virtual
+// triangles ACD and DCB: their angles at C are acute, so their updates are causal. The walk is
+// done once per obtuse corner at construction; a query treats each virtual triangle like a real
+// one (triggered when its second base vertex becomes final).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -60,6 +72,21 @@ Wing unfold(const Eigen::Vector3d& A, const Eigen::Vector3d& B, const Eigen::Vec
   return {c, static_cast<float>(cx), static_cast<float>(cy)};
 }
 
+// A virtual triangle (C; P, Q) of an obtuse corner C, stored under base vertex P: the other base
+// vertex Q, |PQ| in the unfolding, and C's planar coordinates with P at the origin and Q on +x.
+struct VirtualWing {
+  std::int32_t other;
+  float ab;
+  Wing w;
+};
+
+// An obtuse corner's unfolding walk crosses at most this many triangles. Angles within a degree
+// or two of 180° (slivers of decimated meshes) have a section too narrow to reach in a bounded
+// strip, and keep the edge fallback; far unfoldings would also drift from the surface on curved
+// meshes (the development is exact only for the strip itself). On the brick-pattern test slab
+// (171° angles) 12 steps leave 0.01% error against 0.4% for the fallback.
+constexpr int kMaxUnfoldSteps = 12;
+
 // Distance at C through the triangle from final distances da at A and db at B (|AB| = ab), or
 // +inf when the unfolded straight ray from the virtual source does not enter C through AB.
 double unfold_update(const Wing& w, double ab, double da, double db) {
@@ -90,11 +117,17 @@ struct DijkstraGeodesicSolver::Graph {
   // at A, are wings[2e] and wings[2e + 1]. Indexed by half-edge so that the query's edge loop,
   // which reads done[B] anyway, finds the triangles to update in the same pass.
   std::vector<Wing> wings;
+  // Virtual triangles of obtuse corners (Kimmel & Sethian), CSR by base vertex: the entries of
+  // P are vwings[voffset[P] .. voffset[P+1]). Empty when obtuse unfolding is off.
+  std::vector<Index> voffset;
+  std::vector<VirtualWing> vwings;
 };
 
 DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const FaceRef& faces,
-                                               bool triangle_updates)
-    : GeodesicSolver(vertices.rows()), triangle_updates_(triangle_updates) {
+                                               bool triangle_updates, bool unfold_obtuse)
+    : GeodesicSolver(vertices.rows()),
+      triangle_updates_(triangle_updates),
+      unfold_obtuse_(triangle_updates && unfold_obtuse) {
   // One component: otherwise distances across components are infinite and μ undefined. The
   // rest of the check keeps both solvers' preconditions identical, so results are comparable.
   mesh::check_closed_manifold(vertices, faces, "DijkstraGeodesicSolver");
@@ -149,6 +182,98 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
         }
       }
   }
+  if (unfold_obtuse_) build_virtual_wings(points, faces);
+}
+
+void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector3d>& points,
+                                                 const FaceRef& faces) {
+  Graph& g = *graph_;
+  const Index n = n_vertices();
+  const Index m = faces.rows();
+  auto half_edge = [&](Index a, Index b) {
+    const auto first = g.nbr.begin() + g.offset[a], last = g.nbr.begin() + g.offset[a + 1];
+    return static_cast<std::size_t>(
+        std::lower_bound(first, last, static_cast<std::int32_t>(b)) - g.nbr.begin());
+  };
+  // The third vertex of the face that holds directed half-edge x→y in its orientation (closed
+  // and consistently oriented: each directed half-edge is in exactly one face).
+  std::vector<std::int32_t> apex(g.nbr.size(), -1);
+  for (Index f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k)
+      apex[half_edge(faces(f, k), faces(f, (k + 1) % 3))] =
+          static_cast<std::int32_t>(faces(f, (k + 2) % 3));
+
+  using V2 = Eigen::Vector2d;
+  auto cross = [](const V2& u, const V2& v) { return u.x() * v.y() - u.y() * v.x(); };
+  // Virtual triangles found, as (C, P, Q, planar P, planar Q) with C at the planar origin.
+  struct Found {
+    Index c, p, q;
+    V2 p2, q2;
+  };
+  std::vector<Found> found;
+  for (Index f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k) {
+      // Face (a, b, c) is counter-clockwise, so is C→A→B: with C at the origin and A on +x, B has
+      // y > 0 and every triangle unfolded from here stays counter-clockwise.
+      const Index a = faces(f, k), b = faces(f, (k + 1) % 3), c = faces(f, (k + 2) % 3);
+      const Eigen::Vector3d ca = points[a] - points[c], cb = points[b] - points[c];
+      if (ca.dot(cb) >= 0) continue;  // not obtuse at C
+      const double la = ca.norm();
+      const double bx = ca.dot(cb) / la;
+      const V2 a2(la, 0.0), b2(bx, std::sqrt(std::max(0.0, cb.squaredNorm() - bx * bx)));
+      // The acute section {u : u·CA > 0, u·CB > 0} is symmetric about the bisector of ACB.
+      const V2 ray = a2 / a2.norm() + b2 / b2.norm();
+      Index p = a, q = b;
+      V2 p2 = a2, q2 = b2;
+      for (int step = 0; step < kMaxUnfoldSteps; ++step) {
+        // The face beyond edge P→Q holds Q→P and is Q→P→D counter-clockwise: D lies to the left
+        // of Q→P, placed from its true edge lengths (the development of the strip).
+        const Index d = apex[half_edge(q, p)];
+        if (d == c) break;  // the strip wrapped round to C (tiny closed meshes)
+        const double lpq = (p2 - q2).norm();
+        const V2 e = (p2 - q2) / lpq, nrm(-e.y(), e.x());
+        const double lqd2 = (points[d] - points[q]).squaredNorm();
+        const double lpd2 = (points[d] - points[p]).squaredNorm();
+        const double x = (lqd2 - lpd2 + lpq * lpq) / (2 * lpq);
+        const V2 d2 = q2 + x * e + std::sqrt(std::max(0.0, lqd2 - x * x)) * nrm;
+        if (d2.dot(a2) > 0 && d2.dot(b2) > 0) {
+          found.push_back({c, a, d, a2, d2});
+          found.push_back({c, d, b, d2, b2});
+          break;
+        }
+        // D is outside the section, on one side of the bisector: the bisector leaves the face
+        // through the edge between D and the vertex on the other side.
+        if ((cross(ray, d2) > 0) == (cross(ray, p2) > 0)) {
+          p = d;
+          p2 = d2;
+        } else {
+          q = d;
+          q2 = d2;
+        }
+      }
+    }
+
+  // Each virtual triangle is stored under both base vertices, like the wings of a real edge.
+  auto planar = [](const V2& origin, const V2& axis_end, const V2& apex2, Index c) {
+    const Eigen::Vector3d o(origin.x(), origin.y(), 0), x(axis_end.x(), axis_end.y(), 0);
+    const Eigen::Vector3d t(apex2.x(), apex2.y(), 0);
+    return unfold(o, x, t, static_cast<std::int32_t>(c));
+  };
+  g.voffset.assign(static_cast<std::size_t>(n + 1), 0);
+  for (const Found& t : found) {
+    ++g.voffset[t.p + 1];
+    ++g.voffset[t.q + 1];
+  }
+  for (Index v = 0; v < n; ++v) g.voffset[v + 1] += g.voffset[v];
+  g.vwings.resize(2 * found.size());
+  std::vector<Index> fill(g.voffset.begin(), g.voffset.end() - 1);
+  const V2 origin = V2::Zero();
+  for (const Found& t : found) {
+    const float lpq = static_cast<float>((t.p2 - t.q2).norm());
+    // unfold() works in the frame origin → axis_end; C is the planar origin here.
+    g.vwings[fill[t.p]++] = {static_cast<std::int32_t>(t.q), lpq, planar(t.p2, t.q2, origin, t.c)};
+    g.vwings[fill[t.q]++] = {static_cast<std::int32_t>(t.p), lpq, planar(t.q2, t.p2, origin, t.c)};
+  }
 }
 
 DijkstraGeodesicSolver::~DijkstraGeodesicSolver() = default;
@@ -179,6 +304,17 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
       heap.emplace(du, u);
     }
   };
+  // Update the third vertex of a triangle whose two base vertices are final; a third vertex that
+  // is already final is reopened if the update shortens it (see kReopen).
+  auto triangle = [&](const Wing& w, double ab, double da, double db, std::int32_t from) {
+    const double du = unfold_update(w, ab, da, db);
+    if (!done[w.c]) {
+      relax(w.c, du, from);
+    } else if (du < d[w.c] * (1 - kReopen)) {
+      done[w.c] = 0;
+      relax(w.c, du, from);
+    }
+  };
   while (!heap.empty()) {
     const auto [dv, v] = heap.top();
     heap.pop();
@@ -190,18 +326,18 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
         relax(b, dv + g.length[e], label[v]);
       } else if (triangle_updates_ && label[b] == label[v]) {
         // v and b are final: the triangles on either side of edge vb can update their third
-        // vertex (each triangle is met when its second vertex becomes final); a third vertex
-        // that is already final is reopened if the update shortens it (see kReopen).
-        for (int side = 0; side < 2; ++side) {
-          const Wing& w = g.wings[2 * e + side];
-          const double du = unfold_update(w, g.length[e], dv, d[b]);
-          if (!done[w.c]) {
-            relax(w.c, du, label[v]);
-          } else if (du < d[w.c] * (1 - kReopen)) {
-            done[w.c] = 0;
-            relax(w.c, du, label[v]);
-          }
-        }
+        // vertex (each triangle is met when its second vertex becomes final).
+        for (int side = 0; side < 2; ++side)
+          triangle(g.wings[2 * e + side], g.length[e], dv, d[b], label[v]);
+      }
+    }
+    if (unfold_obtuse_) {
+      // Virtual triangles of obtuse corners with v as one base vertex: updated once both base
+      // vertices are final, as above.
+      for (Index e = g.voffset[v]; e < g.voffset[v + 1]; ++e) {
+        const VirtualWing& vw = g.vwings[e];
+        if (done[vw.other] && label[vw.other] == label[v])
+          triangle(vw.w, vw.ab, dv, d[vw.other], label[v]);
       }
     }
   }
