@@ -34,9 +34,9 @@ CLASS_IDS = {"human": range(1, 6), "cup": range(21, 26), "table": range(141, 146
 FAILS = {
     5: "10/13 .seg files fail: a segment of 11-65% of the area (the torso) has only 27-49% in "
        "one of our parts",
-    21: "13/15 fail: the cup body (87-94% of the area) is cut in two by our parts (41-45% in "
-        "the largest), so body and handle are not separate",
-    25: "11/12 fail: the cup body (83-100%) is cut in two (43-48% in one of our parts)",
+    21: "13/15 fail: the cup body (87-94% of the area) is cut into three of our parts (41-45% "
+        "in the largest); the handle is a part of its own",
+    25: "11/12 fail: the cup body (83-100%) is cut into several of our parts (43-48% in one)",
     141: "14/14 fail: the table top (75-82%) is cut in halves (40-47%) and two legs merge into "
          "them, 4 distinct parts of 5",
     381: "9/13 fail: the body (55-69%) is cut across (40-48%) and legs share parts",
