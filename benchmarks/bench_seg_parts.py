@@ -228,7 +228,7 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"{r['n_parts']} parts, {r['cpu_s']:.2f} s CPU", file=sys.stderr)
     summary = {c: {"passed": sum(r["passed"] for r in results.values() if r["class"] == c),
                    "models": sum(1 for r in results.values() if r["class"] == c)}
-               for c in classes}
+               for c in classes if any(r["class"] == c for r in results.values())}
     print(json.dumps({"min_share": MIN_SHARE, "expected": EXPECTED, "summary": summary,
                       "models": results}, indent=1))
     if not args.json_only:
