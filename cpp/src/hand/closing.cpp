@@ -179,29 +179,47 @@ class ObbQueryTree {
   }
 
   // Every triangle the box (centre c, axes R columns, half extents h) overlaps, appended to
-  // `out` in no particular order (the caller orders them). The same node culling and the same
-  // exact leaf test as any_overlap(), without the early exit.
+  // `out` in no particular order (the caller orders them).
   void all_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
                     std::vector<int>& out) const {
-    if (nodes_.empty()) return;
+    visit_overlaps(c, R, h, [&out](int tri) {
+      out.push_back(tri);
+      return false;
+    });
+  }
+
+  // Whether the box (centre c, axes R columns, half extents h) overlaps any triangle.
+  bool any_overlap(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                   const Eigen::Vector3d& h) const {
+    return visit_overlaps(c, R, h, [](int) { return true; });
+  }
+
+ private:
+  // Calls on_hit(triangle) for every triangle the box overlaps, in the tree's depth-first order,
+  // until it returns true; returns whether it did. One traversal serves both queries, so the
+  // culling and the exact leaf test cannot drift apart.
+  template <class OnHit>
+  bool visit_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                      const Eigen::Vector3d& h, OnHit&& on_hit) const {
+    if (nodes_.empty()) return false;
     const Eigen::Matrix3d A = R.cwiseAbs();
-    const Eigen::Vector3d ext = A * h;
+    const Eigen::Vector3d ext = A * h;  // the box's AABB half extents
     int stack[128];
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
       const Node& n = nodes_[static_cast<size_t>(stack[--top])];
-      const Eigen::Vector3d& nc = n.centre;
-      const Eigen::Vector3d& nh = n.half;
-      const Eigen::Vector3d d = nc - c;
-      if ((d.cwiseAbs() - ext - nh).maxCoeff() > 0.0) continue;
+      const Eigen::Vector3d d = n.centre - c;
+      // World axes (the AABB test), then the box's own axes.
+      if ((d.cwiseAbs() - ext - n.half).maxCoeff() > 0.0) continue;
       const Eigen::Vector3d dl = (R.transpose() * d).cwiseAbs();
-      if ((dl - h - A.transpose() * nh).maxCoeff() > 0.0) continue;
+      if ((dl - h - A.transpose() * n.half).maxCoeff() > 0.0) continue;
       if (n.left < 0) {
         for (int i = n.begin; i < n.end; ++i) {
           const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
-          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2])) {
-            out.push_back(tri_[static_cast<size_t>(i)]);
+          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2]) &&
+              on_hit(tri_[static_cast<size_t>(i)])) {
+            return true;
           }
         }
         continue;
@@ -211,41 +229,9 @@ class ObbQueryTree {
       stack[top++] = n.left;
       stack[top++] = n.right;
     }
-  }
-
-  // Whether the box (centre c, axes R columns, half extents h) overlaps any triangle.
-  bool any_overlap(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
-                   const Eigen::Vector3d& h) const {
-    if (nodes_.empty()) return false;
-    const Eigen::Matrix3d A = R.cwiseAbs();
-    const Eigen::Vector3d ext = A * h;  // the box's AABB half extents
-    int stack[128];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const Node& n = nodes_[static_cast<size_t>(stack[--top])];
-      const Eigen::Vector3d& nc = n.centre;
-      const Eigen::Vector3d& nh = n.half;
-      const Eigen::Vector3d d = nc - c;
-      // World axes (the AABB test), then the box's own axes.
-      if ((d.cwiseAbs() - ext - nh).maxCoeff() > 0.0) continue;
-      const Eigen::Vector3d dl = (R.transpose() * d).cwiseAbs();
-      if ((dl - h - A.transpose() * nh).maxCoeff() > 0.0) continue;
-      if (n.left < 0) {
-        for (int i = n.begin; i < n.end; ++i) {
-          const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
-          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2])) return true;
-        }
-        continue;
-      }
-      if (top + 2 > 128) return true;  // cannot happen for < 2^64 triangles; stay conservative
-      stack[top++] = n.left;
-      stack[top++] = n.right;
-    }
     return false;
   }
 
- private:
   // A node's box as centre and half extents, the form both queries test (computed once here
   // by the same expressions the queries used per visit, so the same values).
   struct Node {
