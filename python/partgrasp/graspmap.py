@@ -850,12 +850,10 @@ def hand_headroom(mesh: Mesh, face_parts: ArrayLike, part: int, *, floor_z: floa
     Raises
     ------
     InvalidInputError
-        For a part with no faces.
+        For ``face_parts`` that are not one non-negative integer per face, or a part with no
+        faces.
     """
-    labels = np.asarray(face_parts, dtype=np.int64).reshape(-1)
-    if len(labels) != len(mesh.faces):
-        raise InvalidInputError(f"face_parts has {len(labels)} labels for {len(mesh.faces)} "
-                                "faces")
+    labels, _ = _labels(mesh, face_parts, None)
     if not np.any(labels == part):
         raise InvalidInputError(f"part {part} has no faces")
     points, faces = sample_surface(mesh, n_samples, np.random.default_rng(seed))

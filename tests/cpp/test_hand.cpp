@@ -54,6 +54,29 @@ void box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Vertices& V, Face
       1, 3, 5, 3, 7, 5;
 }
 
+// A 64-sided bar above a box, one mesh: vertices shared by many triangles (the box's corners by
+// up to six, the bar's cap centres by 64), where equal contact depths test the candidate order.
+void bar_and_box(Vertices& V, Faces& F) {
+  Vertices V1, V2;
+  Faces F1, F2;
+  cylinder_y({0.0, 0.0, 0.12}, 0.02, 0.2, 64, V1, F1);
+  box({-0.05, -0.04, 0.02}, {0.05, 0.04, 0.06}, V2, F2);
+  V.resize(V1.rows() + V2.rows(), 3);
+  V << V1, V2;
+  F.resize(F1.rows() + F2.rows(), 3);
+  F << F1, (F2.array() + V1.rows()).matrix();
+}
+
+// A random hand pose within `reach` of (0, 0, 0.1) and random joints.
+void random_hand(std::mt19937& g, std::uniform_real_distribution<double>& u, double reach,
+                 Eigen::Isometry3d& X, Joints& q) {
+  X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(kPi * u(g), Eigen::Vector3d(u(g), u(g), u(g)).normalized())
+                   .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(reach * u(g), reach * u(g), 0.1 + reach * u(g));
+  q = Joints(0.5 * (1 + u(g)) * kPi, 1.2 * (1 + u(g)), 1.2 * (1 + u(g)), 1.2 * (1 + u(g)));
+}
+
 }  // namespace
 
 TEST(BarrettKinematics, OpenHandGeometry) {
@@ -236,14 +259,9 @@ TEST(BarrettClosing, RejectsOpenMeshAndBadArguments) {
 
 TEST(BarrettClosing, OwnTreeAnswersLikeBulletCandidates) {
   // A bar and a box: random hand poses and joints, both candidate paths, the same answers.
-  Vertices V1, V2;
-  Faces F1, F2;
-  cylinder_y({0.0, 0.0, 0.12}, 0.02, 0.2, 64, V1, F1);
-  box({-0.05, -0.04, 0.02}, {0.05, 0.04, 0.06}, V2, F2);
-  Vertices V(V1.rows() + V2.rows(), 3);
-  V << V1, V2;
-  Faces F(F1.rows() + F2.rows(), 3);
-  F << F1, (F2.array() + V1.rows()).matrix();
+  Vertices V;
+  Faces F;
+  bar_and_box(V, F);
   ClosingOptions ref;
   ref.bullet_candidates = true;
   GraspSimulator fast(V, F), slow(V, F, ref);
@@ -251,11 +269,9 @@ TEST(BarrettClosing, OwnTreeAnswersLikeBulletCandidates) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int hits = 0;
   for (int i = 0; i < 300; ++i) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = Eigen::AngleAxisd(kPi * u(g), Eigen::Vector3d(u(g), u(g), u(g)).normalized())
-                     .toRotationMatrix();
-    X.translation() = Eigen::Vector3d(0.15 * u(g), 0.15 * u(g), 0.1 + 0.15 * u(g));
-    const Joints q(0.5 * (1 + u(g)) * kPi, 1.2 * (1 + u(g)), 1.2 * (1 + u(g)), 1.2 * (1 + u(g)));
+    Eigen::Isometry3d X;
+    Joints q;
+    random_hand(g, u, 0.15, X, q);
     const bool a = fast.in_collision(X, q, coupled_distal(q));
     ASSERT_EQ(a, slow.in_collision(X, q, coupled_distal(q))) << "pose " << i;
     hits += a;
@@ -277,14 +293,9 @@ TEST(BarrettClosing, ContactsFromTheOwnTreeEqualBulletsContacts) {
   // is not stable, so only the same candidate order gives the same face): a box (its corners
   // shared by up to six triangles) and a bar (its caps' centres by 64), hand poses near them,
   // the closing's contact distance and a wide one.
-  Vertices V1, V2;
-  Faces F1, F2;
-  cylinder_y({0.0, 0.0, 0.12}, 0.02, 0.2, 64, V1, F1);
-  box({-0.05, -0.04, 0.02}, {0.05, 0.04, 0.06}, V2, F2);
-  Vertices V(V1.rows() + V2.rows(), 3);
-  V << V1, V2;
-  Faces F(F1.rows() + F2.rows(), 3);
-  F << F1, (F2.array() + V1.rows()).matrix();
+  Vertices V;
+  Faces F;
+  bar_and_box(V, F);
   ClosingOptions ref;
   ref.bullet_candidates = true;
   GraspSimulator fast(V, F), slow(V, F, ref);
@@ -292,11 +303,9 @@ TEST(BarrettClosing, ContactsFromTheOwnTreeEqualBulletsContacts) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int with_contacts = 0;
   for (int i = 0; i < 400; ++i) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = Eigen::AngleAxisd(kPi * u(g), Eigen::Vector3d(u(g), u(g), u(g)).normalized())
-                     .toRotationMatrix();
-    X.translation() = Eigen::Vector3d(0.12 * u(g), 0.12 * u(g), 0.1 + 0.12 * u(g));
-    const Joints q(0.5 * (1 + u(g)) * kPi, 1.2 * (1 + u(g)), 1.2 * (1 + u(g)), 1.2 * (1 + u(g)));
+    Eigen::Isometry3d X;
+    Joints q;
+    random_hand(g, u, 0.12, X, q);
     const double reach = i % 2 == 0 ? 0.0005 : 0.01;
     const auto a = fast.contacts(X, q, coupled_distal(q), reach);
     const auto b = slow.contacts(X, q, coupled_distal(q), reach);
