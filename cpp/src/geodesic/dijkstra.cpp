@@ -28,7 +28,6 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <queue>
 #include <utility>
 
 #include "partgrasp/common/errors.hpp"
@@ -56,10 +55,36 @@ constexpr double kReopen = 1e-4;
 // 12 bytes: the wings are the largest array a query streams through (two per half-edge), and
 // the query is memory-bound, so single precision for the planar coordinates halves its traffic.
 // Their rounding (~1e-7 relative) is far below the update's own discretisation error.
+//
+// The top bit of the vertex word says whether the angle at C is acute (C outside the circle on
+// AB as diameter). Then an accepted update is never below min(d(A), d(B)): |SC| < r with
+// r = min(|SA|, |SB|) puts C in the part of the disk D(S, r) beyond line AB, whose chord lies
+// in AB (A and B are outside the open disk, and the crossing point of S→C must be on AB) and
+// which, as a minor segment, lies inside the circle on that chord as diameter, hence inside
+// the circle on AB. So a final C at most min(d(A), d(B)) cannot be reopened by this triangle
+// and the query skips the update (the usual case: most triangle updates of a query are for
+// vertices already final, met again when the last vertex of a triangle becomes final). The
+// skip is exact, results do not change.
 struct Wing {
-  std::int32_t c;  // the vertex the update is for
-  float cx, cy;    // its planar coordinates
+  std::uint32_t word;  // the vertex the update is for, | kAcuteBit when the angle at C is acute
+  float cx, cy;        // its planar coordinates
+  static constexpr std::uint32_t kAcuteBit = 0x80000000u;
+  std::int32_t c() const { return static_cast<std::int32_t>(word & ~kAcuteBit); }
+  bool acute() const { return (word & kAcuteBit) != 0; }
 };
+
+// Relative margin of the acute test (1e-3 of |AB|²): corners within a fraction of a degree of
+// 90° count as obtuse, so the float rounding of the planar coordinates and of a virtual
+// triangle's |PQ| (which the query reads in single precision) cannot invalidate the bound.
+constexpr double kAcuteMargin = 1e-3;
+
+Wing make_wing(std::int32_t c, double ab, double cx, double cy) {
+  const float fx = static_cast<float>(cx), fy = static_cast<float>(cy);
+  const double px = fx, py = fy;
+  // C outside the circle on AB as diameter: (cx − ab/2)² + cy² > (ab/2)².
+  const bool acute = px * (px - ab) + py * py > kAcuteMargin * ab * ab;
+  return {static_cast<std::uint32_t>(c) | (acute ? Wing::kAcuteBit : 0u), fx, fy};
+}
 
 Wing unfold(const Eigen::Vector3d& A, const Eigen::Vector3d& B, const Eigen::Vector3d& C,
             std::int32_t c) {
@@ -69,7 +94,7 @@ Wing unfold(const Eigen::Vector3d& A, const Eigen::Vector3d& B, const Eigen::Vec
   const double cx = (ac2 - bc2 + ab * ab) / (2 * ab);
   // Validation rejects zero-area faces, so cy > 0 up to round-off; clamp the round-off.
   const double cy = std::sqrt(std::max(0.0, ac2 - cx * cx));
-  return {c, static_cast<float>(cx), static_cast<float>(cy)};
+  return make_wing(c, ab, cx, cy);
 }
 
 // A virtual triangle (C; P, Q) of an obtuse corner C, stored under base vertex P: the other base
@@ -105,6 +130,88 @@ double unfold_update(const Wing& w, double ab, double da, double db) {
   return std::sqrt(dx * dx + dy * dy);
 }
 
+// The query's priority queue: an indexed 4-ary min-heap on (distance, vertex) with decrease-key,
+// so every vertex has at most one entry. It replaces a lazy-deletion std::priority_queue whose
+// stale duplicates (a vertex is lowered several times by edge and triangle updates) made it two
+// to three times longer. Both order entries by the same total order (distance, then vertex id)
+// and hold the same live entries, so the pop sequence, and hence every distance, is identical;
+// only the cost changes. Four children per node halve the depth, and the four keys of a node's
+// children are adjacent in memory (cf. the d-ary heaps of Johnson 1975, and LaMarca & Ladner
+// 1996 on their cache behaviour).
+class VertexHeap {
+ public:
+  void reset(std::size_t n) {
+    pos_.assign(n, -1);
+    heap_.clear();
+  }
+  bool empty() const { return heap_.empty(); }
+  // Insert v with key, or lower its key (callers only ever lower it).
+  void push_or_decrease(double key, std::int32_t v) {
+    std::int32_t i = pos_[v];
+    if (i < 0) {
+      i = static_cast<std::int32_t>(heap_.size());
+      heap_.push_back({key, v});
+    } else {
+      heap_[i].key = key;
+    }
+    sift_up(i);
+  }
+  // Remove and return the minimum entry.
+  std::pair<double, std::int32_t> pop() {
+    const Entry top = heap_.front();
+    pos_[top.v] = -1;
+    const Entry last = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) {
+      heap_[0] = last;
+      pos_[last.v] = 0;
+      sift_down(0);
+    }
+    return {top.key, top.v};
+  }
+
+ private:
+  struct Entry {
+    double key;
+    std::int32_t v;
+  };
+  static bool less(const Entry& a, const Entry& b) {
+    return a.key < b.key || (a.key == b.key && a.v < b.v);
+  }
+  void sift_up(std::int32_t i) {
+    const Entry e = heap_[i];
+    while (i > 0) {
+      const std::int32_t parent = (i - 1) / 4;
+      if (!less(e, heap_[parent])) break;
+      heap_[i] = heap_[parent];
+      pos_[heap_[i].v] = i;
+      i = parent;
+    }
+    heap_[i] = e;
+    pos_[e.v] = i;
+  }
+  void sift_down(std::int32_t i) {
+    const Entry e = heap_[i];
+    const std::int32_t size = static_cast<std::int32_t>(heap_.size());
+    for (;;) {
+      const std::int32_t first = 4 * i + 1;
+      if (first >= size) break;
+      std::int32_t best = first;
+      const std::int32_t end = std::min(first + 4, size);
+      for (std::int32_t c = first + 1; c < end; ++c)
+        if (less(heap_[c], heap_[best])) best = c;
+      if (!less(heap_[best], e)) break;
+      heap_[i] = heap_[best];
+      pos_[heap_[i].v] = i;
+      i = best;
+    }
+    heap_[i] = e;
+    pos_[e.v] = i;
+  }
+  std::vector<Entry> heap_;
+  std::vector<std::int32_t> pos_;  // index of each vertex's entry, -1 when it has none
+};
+
 }  // namespace
 
 struct DijkstraGeodesicSolver::Graph {
@@ -121,6 +228,11 @@ struct DijkstraGeodesicSolver::Graph {
   // P are vwings[voffset[P] .. voffset[P+1]). Empty when obtuse unfolding is off.
   std::vector<Index> voffset;
   std::vector<VirtualWing> vwings;
+  // Per-query state, kept between queries so that μ's 32 solves allocate nothing after the
+  // first (the solver is documented as not safe for concurrent queries).
+  std::vector<char> done;
+  std::vector<std::int32_t> label;
+  VertexHeap heap;
 };
 
 DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const FaceRef& faces,
@@ -165,7 +277,7 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
 
   if (triangle_updates_) {
     // Each half-edge gets one wing from each of its two faces (closed manifold: exactly two).
-    g.wings.assign(2 * half.size(), Wing{-1, 0.0f, 0.0f});
+    g.wings.assign(2 * half.size(), Wing{0, 0.0f, 0.0f});
     std::vector<char> filled(half.size(), 0);
     auto half_edge = [&](Index a, Index b) {
       const auto first = g.nbr.begin() + g.offset[a], last = g.nbr.begin() + g.offset[a + 1];
@@ -279,46 +391,47 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
 DijkstraGeodesicSolver::~DijkstraGeodesicSolver() = default;
 
 VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
-  const Graph& g = *graph_;
+  Graph& g = *graph_;
   const Index n = n_vertices();
   VectorXd d = VectorXd::Constant(n, kInf);
-  std::vector<char> done(static_cast<std::size_t>(n), 0);
+  std::vector<char>& done = g.done;
+  done.assign(static_cast<std::size_t>(n), 0);
   // Which source each tentative distance comes from. A triangle update combines two vertices'
   // distances into one virtual source, which is meaningful only when both were reached from the
   // same source; across the boundary between two fronts it would invent a source in between and
   // underestimate, so there only the edge update applies.
-  std::vector<std::int32_t> label(static_cast<std::size_t>(n), -1);
-  // Lazy-deletion binary heap: stale entries are skipped when popped. Ties pop in vertex order
-  // (pair comparison), so results do not depend on the heap's internals.
-  using Entry = std::pair<double, Index>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
+  std::vector<std::int32_t>& label = g.label;
+  label.assign(static_cast<std::size_t>(n), -1);
+  // Ties pop in vertex order, so results do not depend on the heap's internals.
+  VertexHeap& heap = g.heap;
+  heap.reset(static_cast<std::size_t>(n));
   for (std::size_t i = 0; i < sources.size(); ++i) {
     d[sources[i]] = 0;
     label[sources[i]] = static_cast<std::int32_t>(i);
-    heap.emplace(0.0, sources[i]);
+    heap.push_or_decrease(0.0, static_cast<std::int32_t>(sources[i]));
   }
   auto relax = [&](Index u, double du, std::int32_t from) {
     if (du < d[u]) {
       d[u] = du;
       label[u] = from;
-      heap.emplace(du, u);
+      heap.push_or_decrease(du, static_cast<std::int32_t>(u));
     }
   };
   // Update the third vertex of a triangle whose two base vertices are final; a third vertex that
   // is already final is reopened if the update shortens it (see kReopen).
   auto triangle = [&](const Wing& w, double ab, double da, double db, std::int32_t from) {
+    const std::int32_t c = w.c();
+    if (done[c] && w.acute() && d[c] <= std::min(da, db)) return;  // cannot reopen (see Wing)
     const double du = unfold_update(w, ab, da, db);
-    if (!done[w.c]) {
-      relax(w.c, du, from);
-    } else if (du < d[w.c] * (1 - kReopen)) {
-      done[w.c] = 0;
-      relax(w.c, du, from);
+    if (!done[c]) {
+      relax(c, du, from);
+    } else if (du < d[c] * (1 - kReopen)) {
+      done[c] = 0;
+      relax(c, du, from);
     }
   };
   while (!heap.empty()) {
-    const auto [dv, v] = heap.top();
-    heap.pop();
-    if (done[v] || dv > d[v]) continue;
+    const auto [dv, v] = heap.pop();
     done[v] = 1;
     for (Index e = g.offset[v]; e < g.offset[v + 1]; ++e) {
       const Index b = g.nbr[e];
