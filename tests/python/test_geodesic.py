@@ -236,6 +236,48 @@ def test_obtuse_angles_are_unfolded_on_a_brick_slab(h, fallback_min, unfolded_ma
     assert worst[True] < unfolded_max, worst
 
 
+def _plate_with_a_long_edge(H: float, h: float, eps: float = 0.05):
+    """A closed unit-square plate of thickness H whose top has the edge A–B across its whole
+    width (A, B at eps from the left and right rims) with apexes C, D at ±h off its midpoint;
+    the bottom is a fan round its centre. Returns (mesh, bottom centre, C, D)."""
+    top = [(0, 0), (1, 0), (1, 1), (0, 1), (eps, 0.5), (1 - eps, 0.5), (0.5, 0.5 + h),
+           (0.5, 0.5 - h)]
+    p0, p1, p2, p3, a, b, c, d = range(8)
+    bottom = [(0, 0), (1, 0), (1, 1), (0, 1), (0.5, 0.5)]
+    v = [(x, y, H) for x, y in top] + [(x, y, 0.0) for x, y in bottom]
+    q = [8 + i for i in range(5)]
+    f = [(a, d, b), (a, b, c), (a, c, p3), (c, p2, p3), (c, b, p2), (p0, a, p3), (b, p1, p2),
+         (p0, d, a), (p0, p1, d), (d, p1, b)]
+    f += [(q[4], q[(i + 1) % 4], q[i]) for i in range(4)]
+    f += [t for i in range(4) for t in ((q[i], q[(i + 1) % 4], (i + 1) % 4),
+                                        (q[i], (i + 1) % 4, i))]
+    return Mesh(np.array(v, dtype=float), np.array(f)), q[4], c, d
+
+
+@pytest.mark.parametrize(("H", "h"), [(0.1, 0.1), (0.1, 0.2), (0.05, 0.1)])
+def test_no_fictitious_source_across_a_long_edge(H, h):
+    # From the bottom centre, A and B are reached over the left and right rims (distance
+    # 0.5 + H + eps each), C over the far rim: exactly 1 + H − h (the straight line in the
+    # unfolding across that rim). The two ends of A–B define a virtual source S only
+    # 0.33-0.37 below A–B, and the update S→C gave 0.50-0.67 before the far-side test
+    # (dijkstra.cpp, fictitious_source: D lies inside S A B but is much farther than |SD|),
+    # 26-48% short. With it every vertex is exact up to round-off (measured 1.5e-8; the plate
+    # is flat between the rims, so the fast-marching updates are exact).
+    mesh, source, c, d = _plate_with_a_long_edge(H, h)
+    dist = DijkstraGeodesicSolver(mesh, triangle_updates=True).distance(source)
+    assert dist[c] == pytest.approx(1 + H - h, rel=1e-5)
+    assert dist[d] == pytest.approx(1 + H - h, rel=1e-5)
+    # Every other vertex against its analytic distance: the corners of the top over a rim, the
+    # rest by symmetry from the same unfoldings (the plate is the polyhedron itself).
+    x, y, z = mesh.vertices.T
+    to_rim = np.minimum.reduce([
+        np.hypot(0.5 + H + x, y - 0.5), np.hypot(0.5 + H + (1 - x), y - 0.5),
+        np.hypot(0.5 + H + y, x - 0.5), np.hypot(0.5 + H + (1 - y), x - 0.5)])
+    exact = np.where(z > 0, to_rim, np.hypot(x - 0.5, y - 0.5))
+    far = exact > 0.1
+    assert np.max(np.abs(dist[far] - exact[far]) / exact[far]) < 1e-5
+
+
 def test_unfold_obtuse_needs_triangle_updates(sphere):
     assert not DijkstraGeodesicSolver(sphere, unfold_obtuse=True).unfold_obtuse
     mu_on = integral_geodesic(sphere, n_bases=8, unfold_obtuse=True).mu_raw

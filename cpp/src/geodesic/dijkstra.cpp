@@ -130,6 +130,40 @@ double unfold_update(const Wing& w, double ab, double da, double db) {
   return std::sqrt(dx * dx + dy * dy);
 }
 
+// Far-side test of a triangle update through edge AB (Surazhsky et al. 2005 keep, for every
+// window of an edge, the source it comes from and propagate it only where it is visible; the
+// point-source update keeps no such record, so it is checked here). Any two final distances
+// d(A), d(B) with |d(A) − d(B)| <= |AB| define a virtual source S, but S is a real (unfolded)
+// source only if the front that reached A and B came from S across the triangle ABD on the far
+// side of AB. Then D, if it lies inside the unfolded triangle S A B, is on a straight ray from
+// S to AB and its distance is at most |SD| (up to the solver's own error). Where A and B were
+// reached round different sides of a feature (the long edges of decimated meshes), S is
+// fictitious, |SC| can be far shorter than any path, and D is much farther than |SD|: on
+// SHREC'07 table 141 at 10K vertices an edge of 0.90 gave 0.769 for a vertex at exact distance
+// 0.951 (MMP), with d(D) >= 0.76 against |SD| = 0.38. The update is refused when d(D), final
+// or tentative, exceeds (1 + kFarSideTolerance)·|SD|; the edge update stays. Measured on
+// SHREC'07 1 and 141 at 10K and cup 24 (all 32 pipeline bases, every update with D inside):
+// d(D)/|SD| is at most 1.013-1.023 at the 99.9th percentile where the update is not too short,
+// and about 2 at the table's fictitious sources, so 10% separates the two with margin on both
+// sides. Virtual triangles (obtuse corners) have no single far-side triangle and are not tested.
+constexpr double kFarSideTolerance = 0.1;
+
+bool fictitious_source(const Wing& far, double ab, double da, double db, double dd) {
+  const double sx = (da * da - db * db + ab * ab) / (2 * ab);
+  const double sy = -std::sqrt(std::max(0.0, da * da - sx * sx));
+  // The far wing was unfolded on its own side (y > 0); mirror it to S's side.
+  const double px = far.cx, py = -static_cast<double>(far.cy);
+  // Strictly inside the triangle A = (0, 0), B = (ab, 0), S: the same sign of all three edges.
+  auto side = [](double ax, double ay, double bx, double by, double x, double y) {
+    return (bx - ax) * (y - ay) - (by - ay) * (x - ax);
+  };
+  const double s1 = side(0, 0, ab, 0, px, py);
+  const double s2 = side(ab, 0, sx, sy, px, py);
+  const double s3 = side(sx, sy, 0, 0, px, py);
+  const bool inside = (s1 < 0 && s2 < 0 && s3 < 0) || (s1 > 0 && s2 > 0 && s3 > 0);
+  return inside && dd > (1 + kFarSideTolerance) * std::hypot(px - sx, py - sy);
+}
+
 // The query's priority queue: an indexed 4-ary min-heap on (distance, vertex) with decrease-key,
 // so every vertex has at most one entry. It replaces a lazy-deletion std::priority_queue whose
 // stale duplicates (a vertex is lowered several times by edge and triangle updates) made it two
@@ -419,10 +453,12 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
   };
   // Update the third vertex of a triangle whose two base vertices are final; a third vertex that
   // is already final is reopened if the update shortens it (see kReopen).
-  auto triangle = [&](const Wing& w, double ab, double da, double db, std::int32_t from) {
+  auto triangle = [&](const Wing& w, const Wing* far, double ab, double da, double db,
+                      std::int32_t from) {
     const std::int32_t c = w.c();
     if (done[c] && w.acute() && d[c] <= std::min(da, db)) return;  // cannot reopen (see Wing)
     const double du = unfold_update(w, ab, da, db);
+    if (far && du < d[c] && fictitious_source(*far, ab, da, db, d[far->c()])) return;
     if (!done[c]) {
       relax(c, du, from);
     } else if (du < d[c] * (1 - kReopen)) {
@@ -441,7 +477,8 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
         // v and b are final: the triangles on either side of edge vb can update their third
         // vertex (each triangle is met when its second vertex becomes final).
         for (int side = 0; side < 2; ++side)
-          triangle(g.wings[2 * e + side], g.length[e], dv, d[b], label[v]);
+          triangle(g.wings[2 * e + side], &g.wings[2 * e + 1 - side], g.length[e], dv, d[b],
+                   label[v]);
       }
     }
     if (unfold_obtuse_) {
@@ -450,7 +487,7 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
       for (Index e = g.voffset[v]; e < g.voffset[v + 1]; ++e) {
         const VirtualWing& vw = g.vwings[e];
         if (done[vw.other] && label[vw.other] == label[v])
-          triangle(vw.w, vw.ab, dv, d[vw.other], label[v]);
+          triangle(vw.w, nullptr, vw.ab, dv, d[vw.other], label[v]);
       }
     }
   }
