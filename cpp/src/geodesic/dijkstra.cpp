@@ -99,10 +99,14 @@ Wing unfold(const Eigen::Vector3d& A, const Eigen::Vector3d& B, const Eigen::Vec
 
 // A virtual triangle (C; P, Q) of an obtuse corner C, stored under base vertex P: the other base
 // vertex Q, |PQ| in the unfolding, and C's planar coordinates with P at the origin and Q on +x.
+// When P–Q is also a real edge (the last triangle of the unfolding strip has it), `far` is the
+// triangle beyond it, away from C, unfolded on its own side like a real edge's second wing, so
+// the far-side test (fictitious_source) applies; otherwise far.cy is 0 and the test is skipped.
 struct VirtualWing {
   std::int32_t other;
   float ab;
   Wing w;
+  Wing far;
 };
 
 // An obtuse corner's unfolding walk crosses at most this many triangles. Angles within a degree
@@ -145,7 +149,8 @@ double unfold_update(const Wing& w, double ab, double da, double db) {
 // SHREC'07 1 and 141 at 10K and cup 24 (all 32 pipeline bases, every update with D inside):
 // d(D)/|SD| is at most 1.013-1.023 at the 99.9th percentile where the update is not too short,
 // and about 2 at the table's fictitious sources, so 10% separates the two with margin on both
-// sides. Virtual triangles (obtuse corners) have no single far-side triangle and are not tested.
+// sides. A virtual triangle (obtuse corner) is tested when its base is a real edge (then it has
+// a far-side triangle); otherwise its base crosses the surface and there is none.
 constexpr double kFarSideTolerance = 0.1;
 
 bool fictitious_source(const Wing& far, double ab, double da, double db, double dd) {
@@ -355,6 +360,7 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
   struct Found {
     Index c, p, q;
     V2 p2, q2;
+    Index far;  // apex of the real triangle beyond P–Q away from C, or -1 (P–Q not an edge)
   };
   std::vector<Found> found;
   for (Index f = 0; f < m; ++f)
@@ -383,8 +389,11 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
         const double x = (lqd2 - lpd2 + lpq * lpq) / (2 * lpq);
         const V2 d2 = q2 + x * e + std::sqrt(std::max(0.0, lqd2 - x * x)) * nrm;
         if (d2.dot(a2) > 0 && d2.dot(b2) > 0) {
-          found.push_back({c, a, d, a2, d2});
-          found.push_back({c, d, b, d2, b2});
+          // The strip's last triangle is Q→P→D: when P is still A, A–D is its edge P→D and the
+          // triangle beyond holds D→P; when Q is still B, D–B is its edge D→Q and the triangle
+          // beyond holds Q→D.
+          found.push_back({c, a, d, a2, d2, p == a ? apex[half_edge(d, p)] : -1});
+          found.push_back({c, d, b, d2, b2, q == b ? apex[half_edge(q, d)] : -1});
           break;
         }
         // D is outside the section, on one side of the bisector: the bisector leaves the face
@@ -417,8 +426,16 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
   for (const Found& t : found) {
     const float lpq = static_cast<float>((t.p2 - t.q2).norm());
     // unfold() works in the frame origin → axis_end; C is the planar origin here.
-    g.vwings[fill[t.p]++] = {static_cast<std::int32_t>(t.q), lpq, planar(t.p2, t.q2, origin, t.c)};
-    g.vwings[fill[t.q]++] = {static_cast<std::int32_t>(t.p), lpq, planar(t.q2, t.p2, origin, t.c)};
+    // The far triangle is unfolded from the true edge lengths in space (P–Q is a real edge).
+    const Wing none{0, 0.0f, 0.0f};
+    const Wing far_p = t.far < 0 ? none : unfold(points[t.p], points[t.q], points[t.far],
+                                                 static_cast<std::int32_t>(t.far));
+    const Wing far_q = t.far < 0 ? none : unfold(points[t.q], points[t.p], points[t.far],
+                                                 static_cast<std::int32_t>(t.far));
+    g.vwings[fill[t.p]++] = {static_cast<std::int32_t>(t.q), lpq, planar(t.p2, t.q2, origin, t.c),
+                             far_p};
+    g.vwings[fill[t.q]++] = {static_cast<std::int32_t>(t.p), lpq, planar(t.q2, t.p2, origin, t.c),
+                             far_q};
   }
 }
 
@@ -487,7 +504,7 @@ VectorXd DijkstraGeodesicSolver::compute(const std::vector<Index>& sources) {
       for (Index e = g.voffset[v]; e < g.voffset[v + 1]; ++e) {
         const VirtualWing& vw = g.vwings[e];
         if (done[vw.other] && label[vw.other] == label[v])
-          triangle(vw.w, nullptr, vw.ab, dv, d[vw.other], label[v]);
+          triangle(vw.w, vw.far.cy > 0 ? &vw.far : nullptr, vw.ab, dv, d[vw.other], label[v]);
       }
     }
   }
