@@ -259,7 +259,7 @@ def test_no_fictitious_source_across_a_long_edge(H, h):
     # From the bottom centre, A and B are reached over the left and right rims (distance
     # 0.5 + H + eps each), C over the far rim: exactly 1 + H − h (the straight line in the
     # unfolding across that rim). The two ends of A–B define a virtual source S only
-    # 0.33-0.37 below A–B, and the update S→C gave 0.50-0.67 before the far-side test
+    # 0.40-0.47 below A–B, and the update S→C gave 0.50-0.67 before the far-side test
     # (dijkstra.cpp, fictitious_source: D lies inside S A B but is much farther than |SD|),
     # 26-48% short. With it every vertex is exact up to round-off (measured 1.5e-8; the plate
     # is flat between the rims, so the fast-marching updates are exact).
