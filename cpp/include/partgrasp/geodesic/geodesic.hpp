@@ -153,7 +153,12 @@ class HeatGeodesicSolver final : public GeodesicSolver {
 /// neighbouring triangles into its plane (Kimmel & Sethian 1998), so both halves are acute
 /// triangle updates; without it only the edge update remains there. Distances are never longer
 /// than plain Dijkstra's. With several sources a triangle update only combines vertices reached
-/// from the same source. `unfold_obtuse` is ignored without `triangle_updates`.
+/// from the same source. An update whose virtual source is contradicted by the triangle on the
+/// far side of its edge (that triangle's apex lies between the source and the edge but is more
+/// than 10% farther than the source would make it) is refused: the two ends of a long edge
+/// reached round different sides of a feature otherwise invent a source and underestimate
+/// (SHREC'07 table 141 at 10K vertices: μ 4.1% -> 2.0% off). `unfold_obtuse` is ignored without
+/// `triangle_updates`.
 ///
 /// Precondition: a closed, oriented, single-component 2-manifold (checked; GeometryError).
 class DijkstraGeodesicSolver final : public GeodesicSolver {
