@@ -165,6 +165,12 @@ void bind_graspmap(py::module_ m) {
         d["seconds_vote"] = s.seconds_vote;
         d["seconds_quality"] = s.seconds_quality;
         d["seconds"] = s.seconds;
+        d["seconds_start_in_collision"] = s.seconds_start_in_collision;
+        d["seconds_no_contact"] = s.seconds_no_contact;
+        d["seconds_off_part"] = s.seconds_off_part;
+        d["seconds_rejected"] = s.seconds_rejected;
+        d["seconds_kept"] = s.seconds_kept;
+        d["seconds_kept_quality"] = s.seconds_kept_quality;
         return d;
       });
 

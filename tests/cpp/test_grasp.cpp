@@ -2,6 +2,7 @@
 // Known answers of the wrench-space quality (Ferrari–Canny ε, force closure by the 6-D hull).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <random>
 
@@ -227,4 +228,51 @@ TEST(GraspQuality, WolfeRejectionKeepsQhullsOutcomeNearAFacet) {
   }
   EXPECT_GT(rejected, 20);
   EXPECT_GT(closure, 3);
+}
+
+// The exact acceptance of a 3-D projection (a tetrahedron of Wolfe's final corral holding the
+// origin more than 1e-6 scale inside) keeps qhull's outcome: force parts whose hull has a
+// triangle facet around the origin's foot at 1e-9 .. 1e-2 from it, on either side (inside:
+// the origin that far in; outside: that far out), 17-46 points behind it, torque parts around
+// the origin. Every projection test and every full evaluation equals qhull's alone, and sets
+// pass and fail on both sides of the 1e-6 margin and of kRelTol.
+TEST(GraspQuality, InsideCertificateKeepsQhullsProjectionOutcome) {
+  std::mt19937 gen(29);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double gaps[] = {1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-3, 1e-2};
+  int pass = 0, fail = 0, pass_below_margin = 0;
+  for (int trial = 0; trial < 280; ++trial) {
+    Eigen::Vector3d n(U(gen), U(gen), U(gen));
+    n.normalize();
+    const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+    const double gap = gaps[trial % 7] * ((trial / 7) % 2 == 0 ? 1.0 : -1.0);
+    const int m = 20 + trial % 30;
+    Wrenches W(m, 6);
+    for (int i = 0; i < m; ++i) {
+      Eigen::Vector3d f, t(U(gen), U(gen), U(gen));
+      if (i < 3) {
+        // The facet n·f = gap: a triangle about the origin's foot (circumradius 1 ± 0.2).
+        const double a = 2.0 * kPi * i / 3.0 + 0.2 * U(gen);
+        f = (1.0 + 0.2 * U(gen)) * (std::cos(a) * e1 + std::sin(a) * e2) + gap * n;
+      } else {
+        f = 1.5 * U(gen) * e1 + 1.5 * U(gen) * e2 + (gap - 0.05 - (U(gen) + 1.0)) * n;
+      }
+      W.row(i) << f.transpose(), t.transpose();
+    }
+    const bool a = projections_contain_origin(W, 0);
+    for (const int iterations : {1, SEPARATION_ITERATIONS}) {
+      ASSERT_EQ(a, projections_contain_origin(W, iterations)) << "trial " << trial;
+    }
+    const Quality qa = wrench_hull_quality(W, 0), qb = wrench_hull_quality(W);
+    ASSERT_EQ(qa.force_closure, qb.force_closure) << "trial " << trial;
+    ASSERT_EQ(qa.stage, qb.stage) << "trial " << trial;
+    ASSERT_EQ(qa.epsilon, qb.epsilon);
+    ASSERT_EQ(qa.volume, qb.volume);
+    pass += a;
+    fail += !a;
+    pass_below_margin += a && gap < 1e-6;
+  }
+  EXPECT_GT(pass, 80);
+  EXPECT_GT(fail, 120);
+  EXPECT_GT(pass_below_margin, 20);  // inside by 1e-8 .. 1e-7: qhull decides these
 }

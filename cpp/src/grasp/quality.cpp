@@ -163,7 +163,7 @@ bool separated_from_origin(const double* data, int stride, int dim, int n, doubl
 enum class Wolfe { Separated, Inside, Unknown };
 
 Wolfe separated_by_wolfe(const double* data, int stride, int dim, int n, double scale,
-                         int max_major) {
+                         int max_major, std::vector<int>* corral = nullptr) {
   if (n == 0) return Wolfe::Separated;
   auto row = [&](int i) {
     return Eigen::Map<const Eigen::VectorXd>(data + static_cast<std::ptrdiff_t>(i) * stride, dim);
@@ -193,7 +193,11 @@ Wolfe separated_by_wolfe(const double* data, int stride, int dim, int n, double 
   };
   for (int major = 0; major < max_major; ++major) {
     const double xx = x.squaredNorm();
-    if (xx <= 1e-24 * scale * scale) return Wolfe::Inside;
+    if (xx <= 1e-24 * scale * scale) {
+      // The corral's points hold the origin (up to round-off): the caller may test them.
+      if (corral != nullptr) *corral = S;
+      return Wolfe::Inside;
+    }
     int j = 0;
     const double lo = certificate(j);
     if (lo > 1e-12 * std::sqrt(xx) * scale) return Wolfe::Separated;
@@ -251,6 +255,46 @@ Wolfe separated_by_wolfe(const double* data, int stride, int dim, int n, double 
   return Wolfe::Unknown;
 }
 
+// Smallest margin (relative to the wrench scale) by which a tetrahedron of
+// the set must hold the origin to pass a 3-D projection without qhull (see inside_certified).
+constexpr double kInsideMargin = 1e-6;
+
+// An exact acceptance of a 3-D projection, the mirror of the rejection: when Wolfe's algorithm
+// ends with a corral of four points whose tetrahedron holds the origin at distance > 1e-6 scale
+// from each of its face planes, the projected hull (a superset) holds the origin at least that
+// far inside, so qhull's distance, which the joggle (QJ, ~1e-11 relative) moves by far less
+// than the gap to kRelTol (1e-9), would pass it: the set passes without qhull. Any other corral
+// (fewer points: the origin on an edge or a face of the corral; a thin tetrahedron) decides
+// nothing and qhull runs as before. Measured on SHREC'07 table 145, table 143 and fourleg 385
+// (session 7): the two 3-D qhull calls of every set that passes the projections were 0.13-0.35
+// s of the 0.9-2.2 s a four-part map costs.
+bool inside_certified(const double* data, int stride, const std::vector<int>& S, double scale) {
+  if (S.size() != 4) return false;
+  Eigen::Vector3d v[4];
+  for (int a = 0; a < 4; ++a) {
+    v[a] = Eigen::Map<const Eigen::Vector3d>(data + static_cast<std::ptrdiff_t>(S[a]) * stride);
+  }
+  const double margin = kInsideMargin * scale;
+  for (int a = 0; a < 4; ++a) {
+    // The face opposite v[a]; the origin must lie on v[a]'s side of its plane, farther than
+    // `margin` from it.
+    const Eigen::Vector3d& p = v[(a + 1) % 4];
+    const Eigen::Vector3d& q = v[(a + 2) % 4];
+    const Eigen::Vector3d& r = v[(a + 3) % 4];
+    Eigen::Vector3d nrm = (q - p).cross(r - p);
+    const double len = nrm.norm();
+    if (!(len > 0.0)) return false;
+    nrm /= len;
+    double side = nrm.dot(v[a] - p);
+    if (side < 0.0) {
+      nrm = -nrm;
+      side = -side;
+    }
+    if (!(side > margin) || !(-nrm.dot(p) > margin)) return false;
+  }
+  return true;
+}
+
 // The exact rejection before a qhull call: Wolfe's algorithm, and Gilbert's iteration only where
 // Wolfe's ended in a numerical dead end (where it converged inside, Gilbert's 1000 steps, ~0.1
 // ms on a 6-D set, cannot find a certificate either); iterations 0 turn both off (qhull alone).
@@ -281,9 +325,21 @@ bool projections_contain_origin(const Eigen::Ref<const Wrenches>& W, int separat
     const Eigen::RowVector3d mean = P.colwise().mean();
     Eigen::JacobiSVD<Eigen::MatrixXd> svd((P.rowwise() - mean).eval());
     if (svd.singularValues()[2] <= kRelTol * scale * std::sqrt(double(P.rows()))) return false;
-    if (certified_outside(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
-                          separation_iterations)) {
-      return false;
+    if (separation_iterations > 0) {
+      std::vector<int> corral;
+      switch (separated_by_wolfe(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
+                                 WOLFE_MAJOR_ITERATIONS, &corral)) {
+        case Wolfe::Separated: return false;
+        case Wolfe::Inside:
+          if (inside_certified(P.data(), 3, corral, scale)) continue;
+          break;
+        case Wolfe::Unknown:
+          if (separated_from_origin(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
+                                    separation_iterations)) {
+            return false;
+          }
+          break;
+      }
     }
     const Hull h = origin_distance(P.data(), 3, static_cast<int>(P.rows()), false);
     if (!h.ok || !(h.distance > kRelTol * scale)) return false;

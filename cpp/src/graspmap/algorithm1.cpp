@@ -378,6 +378,7 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   while (static_cast<int>(out.kept.size()) < o.per_part &&
          st.trials - st.start_in_collision < o.max_trials && st.draws < max_draws) {
     ++st.draws;
+    const auto t_draw = std::chrono::steady_clock::now();
     // -- 1. start point and approach direction u (pointing from the part toward the hand) --
     const bool surface_mode = rng.bernoulli(o.surface_probability);
     Eigen::Vector3d target, u, across;
@@ -508,10 +509,12 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     st.seconds_closing += seconds_since(t0);
     if (r.status == hand::ClosingStatus::StartInCollision) {
       ++st.start_in_collision;
+      st.seconds_start_in_collision += seconds_since(t_draw);
       continue;
     }
     if (r.status != hand::ClosingStatus::Closed) {
       ++st.no_contact;
+      st.seconds_no_contact += seconds_since(t_draw);
       continue;
     }
     // -- 4. supports (exact, on the hand that closed), vote, then quality --
@@ -526,6 +529,7 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
       if (!closed_ok || !open_ok) {
         ++st.rejected_support;
         if (!closed_ok) ++st.rejected_support_closed;
+        st.seconds_off_part += seconds_since(t_draw);
         continue;
       }
     }
@@ -536,6 +540,7 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     st.seconds_vote += seconds_since(t0);
     if (v.part != part) {
       ++st.closed_off_part;
+      st.seconds_off_part += seconds_since(t_draw);
       continue;
     }
     t0 = std::chrono::steady_clock::now();
@@ -545,13 +550,17 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
       N.row(static_cast<Eigen::Index>(i)) = r.contacts[i].normal.transpose();
     }
     r.quality = grasp::evaluate_contacts(P, N, qo);
-    st.seconds_quality += seconds_since(t0);
+    const double q_seconds = seconds_since(t0);
+    st.seconds_quality += q_seconds;
     if (!r.quality.force_closure) {
       if (r.quality.stage == 1) ++st.rejected_rank;
       else if (r.quality.stage == 2) ++st.rejected_projection;
       else ++st.rejected_hull;
+      st.seconds_rejected += seconds_since(t_draw);
       continue;
     }
+    st.seconds_kept += seconds_since(t_draw);
+    st.seconds_kept_quality += q_seconds;
     ++st.force_closure;
     if (surface_mode) ++st.surface_force_closure;
     out.kept.push_back({std::move(r), roll, offset, v.share, surface_mode});

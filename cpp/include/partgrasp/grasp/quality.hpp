@@ -56,7 +56,9 @@ Wrenches primitive_wrenches(const Eigen::Ref<const Vertices>& points,
 /// and of their torque parts (two 3-D hulls). A necessary condition of force closure: the
 /// projection of an origin-centred 6-D ball of radius ε inside the wrench hull is a 3-D ball of
 /// radius ε inside the projected hull. It costs tens of microseconds against milliseconds for
-/// the 6-D hull, and rejects most non-closure contact sets of a grasp sampler.
+/// the 6-D hull, and rejects most non-closure contact sets of a grasp sampler. A projection
+/// passes without qhull when Wolfe's algorithm ends on a tetrahedron of the set that holds the
+/// origin more than 1e-6 scale inside (the hull, a superset, then passes qhull's test too).
 bool projections_contain_origin(const Eigen::Ref<const Wrenches>& wrenches);
 
 /// @brief Iterations of the exact rejection before each qhull call (since session 7 the

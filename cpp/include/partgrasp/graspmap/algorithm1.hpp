@@ -209,6 +209,14 @@ struct PartGraspStats {
   double seconds_vote = 0.0;
   double seconds_quality = 0.0;
   double seconds = 0.0;
+  /// Wall clock of this thread per outcome class, from the draw to its decision (what each
+  /// class of trial costs; the support-draw drops are in none of them).
+  double seconds_start_in_collision = 0.0;
+  double seconds_no_contact = 0.0;
+  double seconds_off_part = 0.0;       ///< closed_off_part (and rejected_support).
+  double seconds_rejected = 0.0;       ///< rejected_rank / _projection / _hull.
+  double seconds_kept = 0.0;           ///< force_closure trials, quality included.
+  double seconds_kept_quality = 0.0;   ///< Of those, the quality evaluation (the 6-D hull).
 };
 
 struct PartGraspResult {
