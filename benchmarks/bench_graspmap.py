@@ -136,17 +136,28 @@ _OUTCOMES = ("rejected_support_draw", "start_in_collision", "no_contact", "rejec
              "force_closure")
 
 
+_OUTCOME_SECONDS = ("start_in_collision", "no_contact", "off_part", "rejected", "kept",
+                    "kept_quality")
+
+
 #: The two settings of ``--shrec``: the paper's (the object alone: OpenRAVE disables the other
 #: bodies while it generates a grasp map) and ours (standing on the floor, a support).
 SETTINGS = ("free", "floor")
 
 
 def _shrec_map(mesh: Mesh, labels: np.ndarray, tags: list[str], tag: str, floor: bool,
-               options: PartBasedOptions, seed: int) -> dict:
+               options: PartBasedOptions, seed: int, repeat: int = 1) -> dict:
     sup = [Support.floor(np.eye(4))] if floor else None
     gm = compute_grasp_map(mesh, labels, [tag], part_tags=tags, seed=seed, options=options,
                            supports=sup)
     s = gm.stats
+    # CPU seconds on a shared machine vary by tens of percent from run to run (the other core's
+    # load); the same map again (bitwise the same: seeded) gives the minimum, the least disturbed.
+    runs = [round(s["cpu_seconds"], 3)]
+    for _ in range(repeat - 1):
+        again = compute_grasp_map(mesh, labels, [tag], part_tags=tags, seed=seed,
+                                  options=options, supports=sup)
+        runs.append(round(again.stats["cpu_seconds"], 3))
     parts = {}
     for pid, ps in s["per_part"].items():
         b = gm.blocks[int(pid)]
@@ -158,10 +169,13 @@ def _shrec_map(mesh: Mesh, labels: np.ndarray, tags: list[str], tag: str, floor:
             "mean_contact_share": round(float(b.share.mean()), 4) if len(b) else None,
             "cpu_seconds": round(ps["cpu_seconds"], 3),
             "outcomes": {k: ps[k] for k in _OUTCOMES},
+            # Wall seconds of the sampler per outcome class (where the part's CPU goes).
+            "outcome_seconds": {k: round(ps[f"seconds_{k}"], 4) for k in _OUTCOME_SECONDS},
         }
     return {
-        "cpu_seconds": round(s["cpu_seconds"], 3),
-        "under_1s_cpu": s["cpu_seconds"] < 1.0,
+        "cpu_seconds": min(runs),
+        "cpu_seconds_runs": runs,
+        "under_1s_cpu": min(runs) < 1.0,
         "met_target": all(v["kept"] >= options.per_part for v in parts.values()),
         "kept": s["kept"], "trials": s["trials"], "draws": s["draws"],
         "parts": parts,
@@ -172,7 +186,7 @@ def _shrec_map(mesh: Mesh, labels: np.ndarray, tags: list[str], tag: str, floor:
 def run_shrec(root: str, classes: Sequence[str], per_part: int, max_trials: int,
               seeds: int | Sequence[int], cache: str | None = None,
               settings: Sequence[str] = SETTINGS, options: PartBasedOptions | None = None,
-              models: Sequence[int] = ()) -> dict:
+              models: Sequence[int] = (), repeat: int = 1) -> dict:
     """Algorithm 1 on every dev model of ``classes`` in each of ``settings`` (see the module
     docstring), side by side per model; the full record for the first of ``seeds``, the kept
     counts for every seed."""
@@ -213,7 +227,8 @@ def run_shrec(root: str, classes: Sequence[str], per_part: int, max_trials: int,
                 print(f"{key}: no part tagged {tag} ({tags})", file=sys.stderr)
                 continue
             for st in settings:
-                entry[st] = _shrec_map(mesh, labels, tags, tag, st == "floor", opts, seeds[0])
+                entry[st] = _shrec_map(mesh, labels, tags, tag, st == "floor", opts, seeds[0],
+                                       repeat)
                 # Other seeds (another eq. (1)-(2) sample and another trial stream): a part's
                 # count short of 20 varies a lot from seed to seed on the floor.
                 entry[st]["kept_by_seed"] = {str(seeds[0]): [
@@ -398,6 +413,9 @@ def main(argv: Sequence[str] | None = None) -> dict:
     p.add_argument("--seeds", default="",
                    help="with --shrec: several seeds (e.g. 0,1,2); the full record is the first's")
     p.add_argument("--models", default="", help="with --shrec: only these model ids (e.g. 381,23)")
+    p.add_argument("--repeat", type=int, default=1,
+                   help="with --shrec: compute each first-seed map this many times and report "
+                        "the least CPU seconds (all runs in cpu_seconds_runs)")
     args = p.parse_args(argv)
     if args.shrec is not None:
         from pathlib import Path
@@ -411,7 +429,8 @@ def main(argv: Sequence[str] | None = None) -> dict:
             report = run_shrec(args.shrec, [c for c in args.classes.split(",") if c],
                                args.per_part, args.max_trials, seeds, args.cache,
                                [t for t in args.settings.split(",") if t],
-                               models=[int(m) for m in args.models.split(",") if m])
+                               models=[int(m) for m in args.models.split(",") if m],
+                               repeat=max(1, args.repeat))
         print(json.dumps(report, indent=2))
         return report
     exps = [e for e in args.experiments.split(",") if e]
