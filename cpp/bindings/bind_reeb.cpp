@@ -53,6 +53,7 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("thin_wall_thickness", &PartOptions::thin_wall_thickness)
       .def_readwrite("merge_starts_part", &PartOptions::merge_starts_part)
       .def_readwrite("concavity_to_narrowest", &PartOptions::concavity_to_narrowest)
+      .def_readwrite("concavity_girth_exponent", &PartOptions::concavity_girth_exponent)
       .def_readwrite("merge_follows_continuations", &PartOptions::merge_follows_continuations)
       .def_readwrite("flat_merge_keeps_tips_apart", &PartOptions::flat_merge_keeps_tips_apart)
       .def_readwrite("tip_persistence", &PartOptions::tip_persistence)
@@ -83,7 +84,8 @@ void bind_reeb(py::module_& m) {
       .def_readonly("edges", &PartSegmentation::edges)
       .def_readonly("merged_small_parts", &PartSegmentation::merged_small_parts)
       .def_readonly("merged_flat_junctions", &PartSegmentation::merged_flat_junctions)
-      .def_readonly("merged_thin_walls", &PartSegmentation::merged_thin_walls);
+      .def_readonly("merged_thin_walls", &PartSegmentation::merged_thin_walls)
+      .def_readonly("merge_log", &PartSegmentation::merge_log);
 
   m.def("segment_parts", &segment_parts, py::arg("vertices"), py::arg("faces"), py::arg("graph"),
         py::arg("options"), py::call_guard<py::gil_scoped_release>(),

@@ -289,6 +289,7 @@ def segment(
     thin_wall_thickness: float = 0.06,
     merge_starts_part: bool = False,
     concavity_to_narrowest: bool = False,
+    concavity_girth_exponent: float = 1.0,
     merge_follows_continuations: bool = True,
     flat_merge_keeps_tips_apart: bool = True,
     tip_persistence: float = 0.34,
@@ -340,8 +341,9 @@ def segment(
     concavity_along_levels : bool
         Count a crease only in proportion to how well it follows the level sets.
     concavity_radius : float
-        When > 0 (the default), attribute each crease to the nearest junction isoline within
-        this fraction of the bounding-box diagonal; 0 uses the level window instead. On the
+        When > 0 (the default), attribute each crease to a junction isoline within this
+        fraction of the bounding-box diagonal (the nearest, scaled by girth: see
+        ``concavity_girth_exponent``); 0 uses the level window instead. On the
         SHREC'07 development set (95 models) 0.08 gave 1−RI 0.204 / GCE 0.174 / LCE 0.121 /
         CD 0.293 against 0.220 / 0.182 / 0.127 / 0.299 for the window (chosen among 6 variants
         on that same set: the figures are tuned, not held out).
@@ -359,7 +361,18 @@ def segment(
         (seeds 0-9 of six objects) against 41, but fails the SHREC human property test.
     concavity_to_narrowest : bool
         Give each concave crease to the narrowest junction within ``concavity_radius`` (the
-        protrusion whose base it rings) rather than the nearest one. Off by default (see above).
+        protrusion whose base it rings) rather than the nearest one. Off by default: it
+        sends a waist's crease to a thin leg beside it (SHREC'07 ants 81-85, octopus 121-122).
+    concavity_girth_exponent : float
+        Give each crease edge to the junction isoline point minimising d · girth^α (d its
+        distance, girth the junction's isoline length, α this exponent; 0 is the nearest
+        junction). With 1, the default, the crease ringing a table leg's base goes to the leg's
+        own junction although the wide isoline across the top passes nearer to part of it, so
+        the leg is not merged into the top as creaseless and the top's isoline is not kept as a
+        crease (SHREC'07 table 141: two legs were in the top's halves, and the top was in three
+        pieces). Side by side on cached μ (heat / fast marching): built-in objects 48 -> 50 /
+        52 -> 52 of 60, dev 1−RI 0.2041 -> 0.1993 / 0.2077 -> 0.1966, SHREC'07 per-class
+        check 16 -> 17 / 11 -> 13 of 25 (README, segmentation).
     merge_follows_continuations : bool
         At a merge, join only the lower branches the node continues (their only upper neighbour,
         or the dominant one by ``dominance_ratio``: the test a node with one lower neighbour
@@ -460,6 +473,7 @@ def segment(
     opts.thin_wall_thickness = float(thin_wall_thickness)
     opts.merge_starts_part = bool(merge_starts_part)
     opts.concavity_to_narrowest = bool(concavity_to_narrowest)
+    opts.concavity_girth_exponent = float(concavity_girth_exponent)
     opts.merge_follows_continuations = bool(merge_follows_continuations)
     opts.flat_merge_keeps_tips_apart = bool(flat_merge_keeps_tips_apart)
     opts.tip_persistence = float(tip_persistence)
@@ -519,12 +533,14 @@ def segment(
         "merged_thin_walls": int(seg.merged_thin_walls),
         "merge_starts_part": bool(merge_starts_part),
         "concavity_to_narrowest": bool(concavity_to_narrowest),
+        "concavity_girth_exponent": float(concavity_girth_exponent),
         "merge_follows_continuations": bool(merge_follows_continuations),
         "flat_merge_keeps_tips_apart": bool(flat_merge_keeps_tips_apart),
         "tip_persistence": float(tip_persistence),
         "splits_count_absorbed": bool(splits_count_absorbed),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
+        "merge_log": [str(line) for line in seg.merge_log],
     }
     return Segmentation(
         mesh=mesh,

@@ -64,10 +64,10 @@ _EXPECTED = {
 # Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
 # shows up): a fourleg's tail stays in the body (a continuation of it, no split), table legs
 # merge into the top (a leg continues the top's corner once a cap beside it is absorbed: see
-# splits_count_absorbed), a cup's body splits into strips, a chair's back or leg or a plier's
+# splits_count_absorbed), a chair's back or leg or a plier's
 # jaw junction is judged creaseless.
 _KNOWN_FAILURES = {
-    "table": {1, 5, 7}, "cup": {6, 9}, "chair": {7, 8}, "plier": {2},
+    "table": {1, 5, 7}, "cup": set(), "chair": {7, 8}, "plier": {2},
     "fourleg": {1, 3, 7, 8}, "human": set(),
 }
 
@@ -130,12 +130,22 @@ def test_creaseless_merges_keep_two_tips_apart():
     def leg_labels(seg):
         return [_majority(seg.face_labels, obj.face_parts == g, area)[0] for g in legs]
 
-    fused = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=False)
+    # Creases go to the nearest junction here (concavity_girth_exponent=0): scaled by girth, the
+    # hip creases go to the legs' own junctions and the legs stay apart without the tip rule too.
+    fused = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=False,
+                    concavity_girth_exponent=0.0)
     assert len(set(leg_labels(fused))) == 1
-    seg = segment(mesh, geodesic="fast_marching")
+    seg = segment(mesh, geodesic="fast_marching", concavity_girth_exponent=0.0)
     assert len(set(leg_labels(seg))) == 2
+    by_girth = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=False)
+    assert len(set(leg_labels(by_girth))) == 2
     assert seg.params["flat_merge_keeps_tips_apart"] is True
     assert seg.params["merged_flat_junctions"] < fused.params["merged_flat_junctions"]
+    # The merge log has one line per merge, and names the junction the tip rule kept.
+    log = seg.params["merge_log"]
+    assert sum(line.startswith("flat junction") for line in log) == seg.params[
+        "merged_flat_junctions"]
+    assert any(line.startswith("kept (tips)") for line in log)
 
 
 def test_only_persistent_maxima_are_tips():

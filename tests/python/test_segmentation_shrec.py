@@ -37,8 +37,6 @@ FAILS = {
     21: "13/15 fail: the cup body (87-94% of the area) is cut into three of our parts (41-45% "
         "in the largest); the handle is a part of its own",
     25: "11/12 fail: the cup body (83-100%) is cut into several of our parts (43-48% in one)",
-    141: "14/14 fail: the table top (75-82%) is cut in halves (40-47%) and two legs merge into "
-         "them, 4 distinct parts of 5",
     381: "9/13 fail: the body (55-69%) is cut across (40-48%) and legs share parts",
     382: "15/15 fail: too few distinct parts (legs or leg pieces share our parts), body split",
     383: "12/12 fail: body cut across (34-46%), legs pairwise in one of our parts",

@@ -376,6 +376,9 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     throw InvalidInputError(cat("segment_parts: thin_wall_share must lie in [0, 1] and "
                                 "thin_wall_thickness be >= 0, got ", options.thin_wall_share, " and ",
                                 options.thin_wall_thickness));
+  if (!(options.concavity_girth_exponent >= 0 && options.concavity_girth_exponent <= 8))
+    throw InvalidInputError(cat("segment_parts: concavity_girth_exponent must lie in [0, 8], got ",
+                                options.concavity_girth_exponent));
   if (!(options.tip_persistence >= 0 && options.tip_persistence <= 1))
     throw InvalidInputError(cat("segment_parts: tip_persistence must lie in [0, 1], got ",
                                 options.tip_persistence));
@@ -606,9 +609,15 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
               // Narrowest mode: the crease belongs to the thinnest junction within reach (the
               // protrusion it rings: a leg's hip, not the wide isoline across the body beside
               // it), the nearer one among equals; otherwise simply the nearest.
-              const double girth = options.concavity_to_narrowest
-                                       ? graph.edges[graph.isoline_edge(i)].boundary_length
-                                       : 0.0;
+              double girth = options.concavity_to_narrowest
+                                 ? graph.edges[graph.isoline_edge(i)].boundary_length
+                                 : 0.0;
+              // Girth-scaled distance (see PartOptions::concavity_girth_exponent): the sort key
+              // is d * girth^alpha, compared through its square.
+              if (!options.concavity_to_narrowest && options.concavity_girth_exponent > 0) {
+                girth = d2 * std::pow(graph.edges[graph.isoline_edge(i)].boundary_length,
+                                      2 * options.concavity_girth_exponent);
+              }
               if (girth < best_girth || (girth == best_girth && d2 < best)) {
                 best_girth = girth;
                 best = d2;
@@ -687,6 +696,19 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
 
     std::vector<double> area(P, 0.0);
     for (Index nd = 0; nd < N; ++nd) area[label[nd]] += graph.nodes[nd].area;
+    // For the merge log: a part as "area% [lo-hi levels] tips".
+    auto describe = [&](Index p) {
+      Index lo = graph.levels, hi = -1;
+      int n_tips = 0;
+      for (Index nd = 0; nd < N; ++nd) {
+        if (label[nd] != p || !active(nd)) continue;
+        lo = std::min(lo, graph.nodes[nd].level);
+        hi = std::max(hi, graph.nodes[nd].level);
+        if (up[nd].empty() && tip_levels[nd] >= min_tip_levels - 1e-9) ++n_tips;
+      }
+      const long permille = std::lround(1000 * area[p] / total_area);
+      return cat(permille / 10, ".", permille % 10, "% [", lo, "-", hi, "] tips ", n_tips);
+    };
     // The smallest part below the threshold that touches another part goes first; merging one at
     // a time lets the branches around it be re-decided without it.
     Index victim = -1;
@@ -719,6 +741,8 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         }
       }
       if (best) {
+        out.merge_log.push_back(cat("thin wall: ", describe(label[resolve(best->lower)]), " + ",
+                                    describe(label[resolve(best->upper)]), " share ", best_share));
         forced.emplace_back(best->lower, best->upper);
         ++out.merged_thin_walls;
         continue;
@@ -733,6 +757,10 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       double best_score = options.concavity_threshold;
       const ReebEdge* best = nullptr;
       const bool nearest = options.concavity_radius > 0;
+      // For the log: the flattest junction the tip rule blocked, and the flattest one kept.
+      double blocked_score = INFINITY, kept_score = INFINITY;
+      const ReebEdge* blocked = nullptr;
+      const ReebEdge* kept = nullptr;
       const auto per_edge = nearest ? attributed_concavity(label) : std::vector<double>{};
       // Tips per part: maxima of f (nodes with nothing above) that are still active, i.e. whose
       // part was not absorbed as too small (a table top's corner caps are); see
@@ -745,16 +773,42 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         const auto& e = graph.edges[ei];
         const Index a = resolve(e.lower), b = resolve(e.upper);
         if (label[a] == label[b] || e.boundary_length <= 0) continue;
-        if (tips[label[a]] > 0 && tips[label[b]] > 0) continue;
         const double crease = nearest ? per_edge[ei]
                                       : window_concavity(a, label, -1) + window_concavity(b, label, +1);
         const double score = crease / e.boundary_length;
+        if (tips[label[a]] > 0 && tips[label[b]] > 0) {
+          if (score < blocked_score) {
+            blocked_score = score;
+            blocked = &e;
+          }
+          continue;
+        }
+        if (score < kept_score) {
+          kept_score = score;
+          kept = &e;
+        }
         if (score < best_score) {
           best_score = score;
           best = &e;
         }
       }
-      if (!best) break;
+      if (!best) {
+        if (blocked)
+          out.merge_log.push_back(cat("kept (tips) at level ", graph.nodes[blocked->upper].level,
+                                      ": ", describe(label[resolve(blocked->lower)]), " + ",
+                                      describe(label[resolve(blocked->upper)]), " crease/length ",
+                                      blocked_score));
+        if (kept)
+          out.merge_log.push_back(cat("kept (crease) at level ", graph.nodes[kept->upper].level,
+                                      ": ", describe(label[resolve(kept->lower)]), " + ",
+                                      describe(label[resolve(kept->upper)]), " crease/length ",
+                                      kept_score));
+        break;
+      }
+      out.merge_log.push_back(cat("flat junction at level ", graph.nodes[best->upper].level, ": ",
+                                  describe(label[resolve(best->lower)]), " + ",
+                                  describe(label[resolve(best->upper)]), " crease/length ",
+                                  best_score));
       forced.emplace_back(best->lower, best->upper);
       ++out.merged_flat_junctions;
       continue;
@@ -775,6 +829,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     Index target = -1;
     for (const auto& [node, len] : shared)
       if (label[node] == target_part && (target < 0 || len > shared[target])) target = node;
+    out.merge_log.push_back(cat("small part: ", describe(victim), " into ", describe(target_part)));
     for (Index nd = 0; nd < N; ++nd)
       if (active(nd) && label[nd] == victim) absorbed[nd] = target;
     ++out.merged_small_parts;

@@ -14,6 +14,7 @@
 /// per-vertex approximations.
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "partgrasp/common/types.hpp"
@@ -97,6 +98,14 @@ struct PartOptions {
   /// within the radius instead of the nearest, so that the crease around a protrusion's base
   /// counts for the protrusion's own junction and not for a wide junction that passes close by.
   bool concavity_to_narrowest = false;
+  /// With `concavity_radius` > 0 and not `concavity_to_narrowest`: give each crease edge to the
+  /// junction isoline point minimising d * girth^alpha (d its distance, girth the junction's
+  /// isoline length), alpha this exponent. 0 is the plain nearest junction; large alpha tends to
+  /// `concavity_to_narrowest`. Between them a crease ringing a protrusion's base goes to the
+  /// protrusion's own narrow junction although a wide junction's isoline passes nearer to part of
+  /// it, while a crease lying on a junction (d -> 0) stays with that junction. 1 by default
+  /// (PartOptions is the C++ default of partgrasp.segment).
+  double concavity_girth_exponent = 1.0;
   /// At a merge of comparable branches (a loop closing), start a new part instead of joining
   /// every branch into one; the concavity criterion then erases the junctions without a crease
   /// (the middle of a handle) and keeps those with one (where a handle meets a body).
@@ -163,6 +172,9 @@ struct PartSegmentation {
   Index merged_small_parts = 0;  ///< how many parts the small-region filter absorbed
   Index merged_flat_junctions = 0;  ///< how many junctions the concavity criterion removed
   Index merged_thin_walls = 0;  ///< how many junctions the thin-wall rule removed
+  /// One line per merge, in order: which rule merged which two parts (their area shares, f ranges
+  /// and tips) and its score, so a wrong part can be traced to the step that made it.
+  std::vector<std::string> merge_log;
 };
 
 /// @brief Runs the merge filter on a Reeb graph built from the same mesh and function.
