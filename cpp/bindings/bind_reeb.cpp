@@ -57,7 +57,8 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("merge_follows_continuations", &PartOptions::merge_follows_continuations)
       .def_readwrite("flat_merge_keeps_tips_apart", &PartOptions::flat_merge_keeps_tips_apart)
       .def_readwrite("tip_persistence", &PartOptions::tip_persistence)
-      .def_readwrite("splits_count_absorbed", &PartOptions::splits_count_absorbed);
+      .def_readwrite("splits_count_absorbed", &PartOptions::splits_count_absorbed)
+      .def_readwrite("narrowing_ratio", &PartOptions::narrowing_ratio);
 
   py::class_<Part>(m, "Part", "A part: Reeb nodes between critical nodes.")
       .def_readonly("nodes", &Part::nodes)

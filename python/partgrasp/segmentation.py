@@ -294,6 +294,7 @@ def segment(
     flat_merge_keeps_tips_apart: bool = True,
     tip_persistence: float = 0.34,
     splits_count_absorbed: bool = False,
+    narrowing_ratio: float = 2.0,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -402,6 +403,17 @@ def segment(
         Off by default: whether such a cap forms depends on μ's fine detail, so the built-in
         table's leg boundaries then moved between a pose and its rotated, scaled copy (area
         agreement 0.92 against 0.99 without it).
+    narrowing_ratio : float
+        A node that continues the part below it starts a part of its own when the isoline
+        below its lower neighbour is at least this many times longer than the one between
+        them: an abrupt narrowing of the level set is a part boundary even where the number of
+        level-set components does not change (a leg leaving a table top's edge once the corner
+        cap beside it was absorbed, a fourleg's tail leaving the rump). It reads isoline lengths
+        only, so unlike ``splits_count_absorbed`` it does not depend on whether a tiny sibling
+        formed. 0 disables; 2 (the default) is ``dominance_ratio``'s value, not tuned. Side by
+        side on cached μ with the girth-scaled creases (heat / fast marching): built-in objects
+        50 -> 58 / 52 -> 57 of 60 (held-out seeds 5-9: 24 -> 29 / 26 -> 28), dev 1−RI
+        0.1993 -> 0.1935 / 0.1966 -> 0.1891, SHREC'07 per-class check 17 -> 17 / 13 -> 14.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -478,6 +490,7 @@ def segment(
     opts.flat_merge_keeps_tips_apart = bool(flat_merge_keeps_tips_apart)
     opts.tip_persistence = float(tip_persistence)
     opts.splits_count_absorbed = bool(splits_count_absorbed)
+    opts.narrowing_ratio = float(narrowing_ratio)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 
@@ -538,6 +551,7 @@ def segment(
         "flat_merge_keeps_tips_apart": bool(flat_merge_keeps_tips_apart),
         "tip_persistence": float(tip_persistence),
         "splits_count_absorbed": bool(splits_count_absorbed),
+        "narrowing_ratio": float(narrowing_ratio),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
         "merge_log": [str(line) for line in seg.merge_log],

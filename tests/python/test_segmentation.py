@@ -62,13 +62,10 @@ _EXPECTED = {
     "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
 }
 # Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
-# shows up): a fourleg's tail stays in the body (a continuation of it, no split), table legs
-# merge into the top (a leg continues the top's corner once a cap beside it is absorbed: see
-# splits_count_absorbed), a chair's back or leg or a plier's
-# jaw junction is judged creaseless.
+# shows up): a chair's leg or a plier's jaw junction is judged creaseless.
 _KNOWN_FAILURES = {
-    "table": {1, 5, 7}, "cup": set(), "chair": {7, 8}, "plier": {2},
-    "fourleg": {1, 3, 7, 8}, "human": set(),
+    "table": set(), "cup": set(), "chair": {8}, "plier": {2},
+    "fourleg": set(), "human": set(),
 }
 
 
@@ -146,6 +143,26 @@ def test_creaseless_merges_keep_two_tips_apart():
     assert sum(line.startswith("flat junction") for line in log) == seg.params[
         "merged_flat_junctions"]
     assert any(line.startswith("kept (tips)") for line in log)
+
+
+def test_a_narrowing_continuation_starts_a_part():
+    # Built-in fourleg seed 1: the tail leaves the rump without a split of the level set (one
+    # component in, one out), so without the narrowing rule it stays in the body's part.
+    obj = make_object("fourleg", seed=1)
+    mesh = obj.to_mesh()
+    area = mesh.face_areas()
+    tail = obj.face_parts == _gt_parts(obj, "tail")[0]
+    body = obj.face_parts == _gt_parts(obj, "body")[0]
+
+    def apart(seg):
+        return _majority(seg.face_labels, tail, area)[0] != _majority(seg.face_labels, body,
+                                                                       area)[0]
+
+    assert not apart(segment(mesh, narrowing_ratio=0.0))
+    seg = segment(mesh)
+    assert apart(seg) and seg.params["narrowing_ratio"] == pytest.approx(2.0)
+    with pytest.raises(InvalidInputError, match="narrowing_ratio"):
+        segment(mesh, narrowing_ratio=0.5)
 
 
 def test_only_persistent_maxima_are_tips():
@@ -244,13 +261,14 @@ def test_shrec_human_limbs_are_parts(model_id):
 
 def test_a_split_survives_the_absorption_of_a_small_branch():
     # Built-in table seed 1: a leg starts a part at a split beside a small cap of the top's
-    # corner; once the cap was absorbed as too small, the leg became a continuation of the top.
+    # corner; once the cap was absorbed as too small, the leg became a continuation of the top
+    # (without the narrowing rule, which now separates it by the girth drop alone).
     obj = make_object("table", seed=1)
     mesh = obj.to_mesh()
     area = mesh.face_areas()
-    lost = segment(mesh)
-    seg = segment(mesh, splits_count_absorbed=True)
-    assert lost.n_parts == 4 and seg.n_parts == 5
+    lost = segment(mesh, narrowing_ratio=0.0)
+    seg = segment(mesh, splits_count_absorbed=True, narrowing_ratio=0.0)
+    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh).n_parts == 5
     assert seg.params["splits_count_absorbed"] is True
     legs = [_majority(seg.face_labels, obj.face_parts == g, area) for g in _gt_parts(obj, "leg")]
     assert len({label for label, _ in legs}) == 4 and min(share for _, share in legs) > 0.8
@@ -260,10 +278,13 @@ def test_absorbing_a_corner_cap_keeps_the_leg_beside_it():
     # SHREC'07 table 145 with fast-marching μ: a leg starts a part at a split beside a small cap of
     # the top's corner; once the cap was absorbed the leg became a continuation of the top.
     mesh = load_mesh(shrec_path(145))
-    lost = segment(mesh, geodesic="fast_marching")
-    seg = segment(mesh, geodesic="fast_marching", splits_count_absorbed=True)
+    # The narrowing rule (default) separates that leg by the girth drop alone.
+    lost = segment(mesh, geodesic="fast_marching", narrowing_ratio=0.0)
+    seg = segment(mesh, geodesic="fast_marching", splits_count_absorbed=True, narrowing_ratio=0.0)
     assert lost.n_parts == 4
     assert seg.n_parts == 5 and sorted(p.relative_area for p in seg.parts)[0] > 0.04
+    narrowed = segment(mesh, geodesic="fast_marching")
+    assert narrowed.n_parts == 5 and sorted(p.relative_area for p in narrowed.parts)[0] > 0.04
 
 
 @pytest.mark.parametrize("model_id", [21, 22])

@@ -376,6 +376,9 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     throw InvalidInputError(cat("segment_parts: thin_wall_share must lie in [0, 1] and "
                                 "thin_wall_thickness be >= 0, got ", options.thin_wall_share, " and ",
                                 options.thin_wall_thickness));
+  if (!(options.narrowing_ratio == 0 || options.narrowing_ratio >= 1))
+    throw InvalidInputError(cat("segment_parts: narrowing_ratio must be 0 or >= 1, got ",
+                                options.narrowing_ratio));
   if (!(options.concavity_girth_exponent >= 0 && options.concavity_girth_exponent <= 8))
     throw InvalidInputError(cat("segment_parts: concavity_girth_exponent must lie in [0, 8], got ",
                                 options.concavity_girth_exponent));
@@ -650,7 +653,18 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
           if (u.node == nd) mine = u.length; else other = std::max(other, u.length);
         }
         // Level-set cardinality unchanged (1 -> 1), or the dominant continuation of a split.
-        if (n_up == 1 || mine >= options.dominance_ratio * other) uf.unite(nd, p);
+        if (!(n_up == 1 || mine >= options.dominance_ratio * other)) continue;
+        if (options.narrowing_ratio > 0) {
+          // A continuation whose isoline is much shorter than the one below its lower neighbour
+          // (a leg leaving a table top's edge once the cap beside it was absorbed, a tail
+          // leaving the rump) starts a part: the girth drop is the part boundary (see
+          // PartOptions::narrowing_ratio).
+          double below = 0;
+          for (const auto& d : down[p])
+            if (active(d.node)) below += d.length;
+          if (below >= options.narrowing_ratio * mine) continue;
+        }
+        uf.unite(nd, p);
         continue;
       }
       if (options.merge_follows_continuations) {

@@ -138,6 +138,15 @@ struct PartOptions {
   /// default: whether a cap forms at all depends on μ's fine detail, so with it the built-in
   /// table's leg boundaries moved between a pose and its rotated copy (area agreement 0.92).
   bool splits_count_absorbed = false;
+  /// When > 0: a node that continues the part below it (one lower neighbour, which it
+  /// continues) starts a part instead when the isoline below that neighbour is at least this
+  /// many times longer than the isoline between them: an abrupt narrowing of the level set
+  /// (Berretti, Del Bimbo, Pala 2009 split parts where the level-set boundary changes, not only
+  /// where its cardinality does). Unlike `splits_count_absorbed` this reads only lengths of the
+  /// isolines, not whether a tiny sibling formed. A protrusion's end, where the rings shrink to
+  /// a point, then leaves a small part that the small-part rule absorbs again. 0 disables; the
+  /// default 2 is `dominance_ratio`'s value, taken over untuned.
+  double narrowing_ratio = 2.0;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
