@@ -410,10 +410,13 @@ def segment(
         level-set components does not change (a leg leaving a table top's edge once the corner
         cap beside it was absorbed, a fourleg's tail leaving the rump). It reads isoline lengths
         only, so unlike ``splits_count_absorbed`` it does not depend on whether a tiny sibling
-        formed. 0 disables; 2 (the default) is ``dominance_ratio``'s value, not tuned. Side by
-        side on cached μ with the girth-scaled creases (heat / fast marching): built-in objects
-        50 -> 58 / 52 -> 57 of 60 (held-out seeds 5-9: 24 -> 29 / 26 -> 28), dev 1−RI
-        0.1993 -> 0.1935 / 0.1966 -> 0.1891, SHREC'07 per-class check 17 -> 17 / 13 -> 14.
+        formed. Only where the branch above spans at least ``tip_persistence`` of the levels
+        (a protrusion begins), so a rounded end or a chair back's knob (SHREC'07 chair 101)
+        stays in its part. 0 disables; 2 (the default) is ``dominance_ratio``'s value, not
+        tuned. Side by side on cached μ with the girth-scaled creases (heat / fast marching):
+        built-in objects 50 -> 56 / 52 -> 56 of 60 (held-out seeds 5-9: 24 -> 28 / 26 -> 28),
+        dev 1−RI 0.1993 -> 0.1940 / 0.1966 -> 0.1898, SHREC'07 per-class check 17 -> 17 /
+        13 -> 14.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional

@@ -446,6 +446,13 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   }
   const double min_tip_levels = options.tip_persistence * static_cast<double>(graph.levels);
 
+  // Highest level reachable from each node going up the Reeb graph (nodes are ordered by level,
+  // so one sweep from the last node down suffices).
+  std::vector<Index> reach(static_cast<std::size_t>(N), 0);
+  for (Index x = N - 1; x >= 0; --x) {
+    reach[x] = graph.nodes[x].level;
+    for (const auto& u : up[x]) reach[x] = std::max(reach[x], reach[u.node]);
+  }
   std::vector<Index> absorbed(N, -1);  // node -> node of the part it was merged into
   auto resolve = [&](Index x) {
     while (absorbed[x] >= 0) x = absorbed[x];
@@ -662,7 +669,12 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
           double below = 0;
           for (const auto& d : down[p])
             if (active(d.node)) below += d.length;
-          if (below >= options.narrowing_ratio * mine) continue;
+          // Only where a protrusion begins: the branch above reaches a persistent tip's number
+          // of levels (tip_persistence), so the rounded end of a protrusion or a chair back's
+          // knob, where the rings also shrink, does not become a part of its own.
+          if (below >= options.narrowing_ratio * mine &&
+              static_cast<double>(reach[nd] - graph.nodes[nd].level) >= min_tip_levels - 1e-9)
+            continue;
         }
         uf.unite(nd, p);
         continue;

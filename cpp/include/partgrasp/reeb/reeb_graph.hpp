@@ -143,8 +143,9 @@ struct PartOptions {
   /// many times longer than the isoline between them: an abrupt narrowing of the level set
   /// (Berretti, Del Bimbo, Pala 2009 split parts where the level-set boundary changes, not only
   /// where its cardinality does). Unlike `splits_count_absorbed` this reads only lengths of the
-  /// isolines, not whether a tiny sibling formed. A protrusion's end, where the rings shrink to
-  /// a point, then leaves a small part that the small-part rule absorbs again. 0 disables; the
+  /// isolines, not whether a tiny sibling formed. Only where the branch above reaches at least
+  /// `tip_persistence` of the levels (a protrusion begins): a protrusion's rounded end or a
+  /// chair back's knob, where the rings also shrink, stays in its part. 0 disables; the
   /// default 2 is `dominance_ratio`'s value, taken over untuned.
   double narrowing_ratio = 2.0;
 };
