@@ -14,6 +14,7 @@
 /// per-vertex approximations.
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "partgrasp/common/types.hpp"
@@ -97,6 +98,14 @@ struct PartOptions {
   /// within the radius instead of the nearest, so that the crease around a protrusion's base
   /// counts for the protrusion's own junction and not for a wide junction that passes close by.
   bool concavity_to_narrowest = false;
+  /// With `concavity_radius` > 0 and not `concavity_to_narrowest`: give each crease edge to the
+  /// junction isoline point minimising d * girth^alpha (d its distance, girth the junction's
+  /// isoline length), alpha this exponent. 0 is the plain nearest junction; large alpha tends to
+  /// `concavity_to_narrowest`. Between them a crease ringing a protrusion's base goes to the
+  /// protrusion's own narrow junction although a wide junction's isoline passes nearer to part of
+  /// it, while a crease lying on a junction (d -> 0) stays with that junction. 1 by default
+  /// (PartOptions is the C++ default of partgrasp.segment).
+  double concavity_girth_exponent = 1.0;
   /// At a merge of comparable branches (a loop closing), start a new part instead of joining
   /// every branch into one; the concavity criterion then erases the junctions without a crease
   /// (the middle of a handle) and keeps those with one (where a handle meets a body).
@@ -129,6 +138,16 @@ struct PartOptions {
   /// default: whether a cap forms at all depends on μ's fine detail, so with it the built-in
   /// table's leg boundaries moved between a pose and its rotated copy (area agreement 0.92).
   bool splits_count_absorbed = false;
+  /// When > 0: a node that continues the part below it (one lower neighbour, which it
+  /// continues) starts a part instead when the isoline below that neighbour is at least this
+  /// many times longer than the isoline between them: an abrupt narrowing of the level set
+  /// (Berretti, Del Bimbo, Pala 2009 split parts where the level-set boundary changes, not only
+  /// where its cardinality does). Unlike `splits_count_absorbed` this reads only lengths of the
+  /// isolines, not whether a tiny sibling formed. Only where the branch above reaches at least
+  /// `tip_persistence` of the levels (a protrusion begins): a protrusion's rounded end or a
+  /// chair back's knob, where the rings also shrink, stays in its part. 0 disables; the
+  /// default 2 is `dominance_ratio`'s value, taken over untuned.
+  double narrowing_ratio = 2.0;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
@@ -163,6 +182,9 @@ struct PartSegmentation {
   Index merged_small_parts = 0;  ///< how many parts the small-region filter absorbed
   Index merged_flat_junctions = 0;  ///< how many junctions the concavity criterion removed
   Index merged_thin_walls = 0;  ///< how many junctions the thin-wall rule removed
+  /// One line per merge, in order: which rule merged which two parts (their area shares, f ranges
+  /// and tips) and its score, so a wrong part can be traced to the step that made it.
+  std::vector<std::string> merge_log;
 };
 
 /// @brief Runs the merge filter on a Reeb graph built from the same mesh and function.
