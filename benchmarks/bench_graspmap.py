@@ -152,7 +152,8 @@ def _shrec_map(mesh: Mesh, labels: np.ndarray, tags: list[str], tag: str, floor:
                            supports=sup)
     s = gm.stats
     # CPU seconds on a shared machine vary by tens of percent from run to run (the other core's
-    # load); the same map again (bitwise the same: seeded) gives the minimum, the least disturbed.
+    # load); the same map again (bitwise the same: seeded) gives a median, the figure the target
+    # is judged by, and the least, the least disturbed run.
     runs = [round(s["cpu_seconds"], 3)]
     for _ in range(repeat - 1):
         again = compute_grasp_map(mesh, labels, [tag], part_tags=tags, seed=seed,
@@ -173,9 +174,10 @@ def _shrec_map(mesh: Mesh, labels: np.ndarray, tags: list[str], tag: str, floor:
             "outcome_seconds": {k: round(ps[f"seconds_{k}"], 4) for k in _OUTCOME_SECONDS},
         }
     return {
-        "cpu_seconds": min(runs),
+        "cpu_seconds": round(float(np.median(runs)), 3),
+        "cpu_seconds_least": min(runs),
         "cpu_seconds_runs": runs,
-        "under_1s_cpu": min(runs) < 1.0,
+        "under_1s_cpu": float(np.median(runs)) < 1.0,
         "met_target": all(v["kept"] >= options.per_part for v in parts.values()),
         "kept": s["kept"], "trials": s["trials"], "draws": s["draws"],
         "parts": parts,
@@ -415,7 +417,8 @@ def main(argv: Sequence[str] | None = None) -> dict:
     p.add_argument("--models", default="", help="with --shrec: only these model ids (e.g. 381,23)")
     p.add_argument("--repeat", type=int, default=1,
                    help="with --shrec: compute each first-seed map this many times and report "
-                        "the least CPU seconds (all runs in cpu_seconds_runs)")
+                        "the median CPU seconds (cpu_seconds; the least in cpu_seconds_least, "
+                        "all runs in cpu_seconds_runs)")
     args = p.parse_args(argv)
     if args.shrec is not None:
         from pathlib import Path

@@ -1,10 +1,12 @@
 """The grasp-map benchmark's SHREC'07 record on a procedural cup (no data needed): repeated runs
-report the least CPU seconds, and each part's sampler time per outcome class."""
+report the median and the least CPU seconds, and each part's sampler time per outcome class."""
 
 from __future__ import annotations
 
 import importlib.util
 from pathlib import Path
+
+import numpy as np
 
 from partgrasp.graspmap import PartBasedOptions
 from partgrasp.objects import make_object
@@ -21,14 +23,16 @@ def _bench():
     return mod
 
 
-def test_repeated_map_reports_least_cpu_and_outcome_seconds():
+def test_repeated_map_reports_median_and_least_cpu_and_outcome_seconds():
     bench = _bench()
     obj = make_object("cup", seed=0)
     rec = bench._shrec_map(obj.to_mesh(), obj.face_parts, list(obj.part_tags), "handle", False,
                            PartBasedOptions(per_part=5), 0, repeat=2)
     assert len(rec["cpu_seconds_runs"]) == 2
-    assert rec["cpu_seconds"] == min(rec["cpu_seconds_runs"])
-    assert rec["under_1s_cpu"] == (rec["cpu_seconds"] < 1.0)
+    runs = rec["cpu_seconds_runs"]
+    assert rec["cpu_seconds"] == round(float(np.median(runs)), 3)
+    assert rec["cpu_seconds_least"] == min(runs) <= rec["cpu_seconds"]
+    assert rec["under_1s_cpu"] == (float(np.median(runs)) < 1.0)
     assert rec["met_target"]
     for part in rec["parts"].values():
         sec = part["outcome_seconds"]
