@@ -315,12 +315,12 @@ def segment(
         undecimated), so the default decimates only large meshes.
     geodesic : {"heat", "fast_marching", "dijkstra"}
         Geodesic distance method. Fast marching gives the more accurate μ (benchmarks/
-        bench_mu_accuracy.py: within 1.2% of the μ of exact polyhedral geodesics on every
-        SHREC'07 dev model as shipped; heat misses 2% on three) and costs less, but with this
-        filter it scores worse on the SHREC'07 development set (1−RI 0.2065 against heat's
-        0.2041: table 143's top is cut along a groove its isoline follows, cups 22 and 24) and
-        three built-in objects that pass with heat fail with it (table 8, cup 4, chair 6), so
-        heat stays the default.
+        bench_mu_accuracy.py: within 2% of the μ of exact polyhedral geodesics on 99 of the 100
+        SHREC'07 dev models as shipped, bearing 344 6.55%; heat misses 2% on 58) and costs less.
+        With this filter it passes as many built-in objects (56 of 60) and scores better on the
+        SHREC'07 development set (1−RI 0.190 against heat's 0.194), but fewer models of the
+        per-class check against the human segmentations (14 of 25 against 17: humans 4, 5 and
+        cups 22, 24 fail), so heat stays the default.
     heat_max_edge_ratio : float
         With the heat method: split edges longer than this many mean edge lengths before the
         heat flow (:class:`partgrasp.geodesic.HeatGeodesicSolver`; 0, the default, does not).

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "partgrasp/common/errors.hpp"
@@ -66,6 +67,21 @@ void bar_and_box(Vertices& V, Faces& F) {
   F.resize(F1.rows() + F2.rows(), 3);
   F << F1, (F2.array() + V1.rows()).matrix();
 }
+
+// The bar and box in two simulators: the own tree (the default) and Bullet's candidates (the
+// reference path, ClosingOptions::bullet_candidates).
+struct OwnTreeAndBullet {
+  Vertices V;
+  Faces F;
+  std::unique_ptr<GraspSimulator> fast, slow;
+  OwnTreeAndBullet() {
+    bar_and_box(V, F);
+    ClosingOptions ref;
+    ref.bullet_candidates = true;
+    fast = std::make_unique<GraspSimulator>(V, F);
+    slow = std::make_unique<GraspSimulator>(V, F, ref);
+  }
+};
 
 // A random hand pose within `reach` of (0, 0, 0.1) and random joints.
 void random_hand(std::mt19937& g, std::uniform_real_distribution<double>& u, double reach,
@@ -259,12 +275,8 @@ TEST(BarrettClosing, RejectsOpenMeshAndBadArguments) {
 
 TEST(BarrettClosing, OwnTreeAnswersLikeBulletCandidates) {
   // A bar and a box: random hand poses and joints, both candidate paths, the same answers.
-  Vertices V;
-  Faces F;
-  bar_and_box(V, F);
-  ClosingOptions ref;
-  ref.bullet_candidates = true;
-  GraspSimulator fast(V, F), slow(V, F, ref);
+  const OwnTreeAndBullet sims;
+  GraspSimulator &fast = *sims.fast, &slow = *sims.slow;
   std::mt19937 g(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int hits = 0;
@@ -293,12 +305,8 @@ TEST(BarrettClosing, ContactsFromTheOwnTreeEqualBulletsContacts) {
   // is not stable, so only the same candidate order gives the same face): a box (its corners
   // shared by up to six triangles) and a bar (its caps' centres by 64), hand poses near them,
   // the closing's contact distance and a wide one.
-  Vertices V;
-  Faces F;
-  bar_and_box(V, F);
-  ClosingOptions ref;
-  ref.bullet_candidates = true;
-  GraspSimulator fast(V, F), slow(V, F, ref);
+  const OwnTreeAndBullet sims;
+  GraspSimulator &fast = *sims.fast, &slow = *sims.slow;
   std::mt19937 g(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int with_contacts = 0;

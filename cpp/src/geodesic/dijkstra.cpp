@@ -259,6 +259,12 @@ struct DijkstraGeodesicSolver::Graph {
   std::vector<Index> offset;
   std::vector<std::int32_t> nbr;
   std::vector<double> length;
+  // Index of directed half-edge a→b in nbr / length (neighbours are sorted per vertex).
+  std::size_t half_edge(Index a, Index b) const {
+    const auto first = nbr.begin() + offset[a], last = nbr.begin() + offset[a + 1];
+    return static_cast<std::size_t>(
+        std::lower_bound(first, last, static_cast<std::int32_t>(b)) - nbr.begin());
+  }
   // Triangle updates (only when enabled): the two triangles beside half-edge e = (A→B), unfolded
   // at A, are wings[2e] and wings[2e + 1]. Indexed by half-edge so that the query's edge loop,
   // which reads done[B] anyway, finds the triangles to update in the same pass.
@@ -318,16 +324,11 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
     // Each half-edge gets one wing from each of its two faces (closed manifold: exactly two).
     g.wings.assign(2 * half.size(), Wing{0, 0.0f, 0.0f});
     std::vector<char> filled(half.size(), 0);
-    auto half_edge = [&](Index a, Index b) {
-      const auto first = g.nbr.begin() + g.offset[a], last = g.nbr.begin() + g.offset[a + 1];
-      return static_cast<std::size_t>(
-          std::lower_bound(first, last, static_cast<std::int32_t>(b)) - g.nbr.begin());
-    };
     for (Index f = 0; f < m; ++f)
       for (int k = 0; k < 3; ++k) {
         const Index a = faces(f, k), b = faces(f, (k + 1) % 3), c = faces(f, (k + 2) % 3);
         for (const auto& [x, y] : {std::pair<Index, Index>{a, b}, std::pair<Index, Index>{b, a}}) {
-          const std::size_t e = half_edge(x, y);
+          const std::size_t e = g.half_edge(x, y);
           g.wings[2 * e + filled[e]++] =
               unfold(points[x], points[y], points[c], static_cast<std::int32_t>(c));
         }
@@ -341,17 +342,12 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
   Graph& g = *graph_;
   const Index n = n_vertices();
   const Index m = faces.rows();
-  auto half_edge = [&](Index a, Index b) {
-    const auto first = g.nbr.begin() + g.offset[a], last = g.nbr.begin() + g.offset[a + 1];
-    return static_cast<std::size_t>(
-        std::lower_bound(first, last, static_cast<std::int32_t>(b)) - g.nbr.begin());
-  };
   // The third vertex of the face that holds directed half-edge x→y in its orientation (closed
   // and consistently oriented: each directed half-edge is in exactly one face).
   std::vector<std::int32_t> apex(g.nbr.size(), -1);
   for (Index f = 0; f < m; ++f)
     for (int k = 0; k < 3; ++k)
-      apex[half_edge(faces(f, k), faces(f, (k + 1) % 3))] =
+      apex[g.half_edge(faces(f, k), faces(f, (k + 1) % 3))] =
           static_cast<std::int32_t>(faces(f, (k + 2) % 3));
 
   using V2 = Eigen::Vector2d;
@@ -380,7 +376,7 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
       for (int step = 0; step < kMaxUnfoldSteps; ++step) {
         // The face beyond edge P→Q holds Q→P and is Q→P→D counter-clockwise: D lies to the left
         // of Q→P, placed from its true edge lengths (the development of the strip).
-        const Index d = apex[half_edge(q, p)];
+        const Index d = apex[g.half_edge(q, p)];
         if (d == c) break;  // the strip wrapped round to C (tiny closed meshes)
         const double lpq = (p2 - q2).norm();
         const V2 e = (p2 - q2) / lpq, nrm(-e.y(), e.x());
@@ -392,8 +388,8 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
           // The strip's last triangle is Q→P→D: when P is still A, A–D is its edge P→D and the
           // triangle beyond holds D→P; when Q is still B, D–B is its edge D→Q and the triangle
           // beyond holds Q→D.
-          found.push_back({c, a, d, a2, d2, p == a ? apex[half_edge(d, p)] : -1});
-          found.push_back({c, d, b, d2, b2, q == b ? apex[half_edge(q, d)] : -1});
+          found.push_back({c, a, d, a2, d2, p == a ? apex[g.half_edge(d, p)] : -1});
+          found.push_back({c, d, b, d2, b2, q == b ? apex[g.half_edge(q, d)] : -1});
           break;
         }
         // D is outside the section, on one side of the bisector: the bisector leaves the face

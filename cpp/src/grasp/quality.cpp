@@ -295,18 +295,18 @@ bool inside_certified(const double* data, int stride, const std::vector<int>& S,
   return true;
 }
 
-// The exact rejection before a qhull call: Wolfe's algorithm, and Gilbert's iteration only where
+// The exact test before a qhull call: Wolfe's algorithm, and Gilbert's iteration only where
 // Wolfe's ended in a numerical dead end (where it converged inside, Gilbert's 1000 steps, ~0.1
-// ms on a 6-D set, cannot find a certificate either); iterations 0 turn both off (qhull alone).
-bool certified_outside(const double* data, int stride, int dim, int n, double scale,
-                       int iterations) {
-  if (iterations <= 0) return false;
-  switch (separated_by_wolfe(data, stride, dim, n, scale, WOLFE_MAJOR_ITERATIONS)) {
-    case Wolfe::Separated: return true;
-    case Wolfe::Inside: return false;
-    case Wolfe::Unknown: break;
-  }
-  return separated_from_origin(data, stride, dim, n, scale, iterations);
+// ms on a 6-D set, cannot find a certificate either). Separated only with a certificate; Inside
+// leaves Wolfe's final corral in `corral` (when given); iterations 0 turn both off (Unknown:
+// qhull alone).
+Wolfe exact_separation(const double* data, int stride, int dim, int n, double scale,
+                       int iterations, std::vector<int>* corral = nullptr) {
+  if (iterations <= 0) return Wolfe::Unknown;
+  const Wolfe w = separated_by_wolfe(data, stride, dim, n, scale, WOLFE_MAJOR_ITERATIONS, corral);
+  if (w == Wolfe::Unknown && separated_from_origin(data, stride, dim, n, scale, iterations))
+    return Wolfe::Separated;
+  return w;
 }
 
 }  // namespace
@@ -325,22 +325,11 @@ bool projections_contain_origin(const Eigen::Ref<const Wrenches>& W, int separat
     const Eigen::RowVector3d mean = P.colwise().mean();
     Eigen::JacobiSVD<Eigen::MatrixXd> svd((P.rowwise() - mean).eval());
     if (svd.singularValues()[2] <= kRelTol * scale * std::sqrt(double(P.rows()))) return false;
-    if (separation_iterations > 0) {
-      std::vector<int> corral;
-      switch (separated_by_wolfe(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
-                                 WOLFE_MAJOR_ITERATIONS, &corral)) {
-        case Wolfe::Separated: return false;
-        case Wolfe::Inside:
-          if (inside_certified(P.data(), 3, corral, scale)) continue;
-          break;
-        case Wolfe::Unknown:
-          if (separated_from_origin(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
-                                    separation_iterations)) {
-            return false;
-          }
-          break;
-      }
-    }
+    std::vector<int> corral;
+    const Wolfe w = exact_separation(P.data(), 3, 3, static_cast<int>(P.rows()), scale,
+                                     separation_iterations, &corral);
+    if (w == Wolfe::Separated) return false;
+    if (w == Wolfe::Inside && inside_certified(P.data(), 3, corral, scale)) continue;
     const Hull h = origin_distance(P.data(), 3, static_cast<int>(P.rows()), false);
     if (!h.ok || !(h.distance > kRelTol * scale)) return false;
   }
@@ -422,8 +411,8 @@ Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W, int separation_
     q.stage = 2;
     return q;
   }
-  if (certified_outside(W.data(), 6, 6, static_cast<int>(W.rows()), scale,
-                        separation_iterations)) {
+  if (exact_separation(W.data(), 6, 6, static_cast<int>(W.rows()), scale,
+                       separation_iterations) == Wolfe::Separated) {
     q.stage = 3;
     return q;
   }

@@ -445,6 +445,11 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     }
   }
   const double min_tip_levels = options.tip_persistence * static_cast<double>(graph.levels);
+  // A tip: a maximum (nothing above) persisting over at least min_tip_levels (1e-9: the levels
+  // are integers, the threshold a product of doubles).
+  auto is_tip = [&](Index nd) {
+    return up[nd].empty() && tip_levels[nd] >= min_tip_levels - 1e-9;
+  };
 
   // Highest level reachable from each node going up the Reeb graph (nodes are ordered by level,
   // so one sweep from the last node down suffices).
@@ -730,7 +735,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         if (label[nd] != p || !active(nd)) continue;
         lo = std::min(lo, graph.nodes[nd].level);
         hi = std::max(hi, graph.nodes[nd].level);
-        if (up[nd].empty() && tip_levels[nd] >= min_tip_levels - 1e-9) ++n_tips;
+        if (is_tip(nd)) ++n_tips;
       }
       const long permille = std::lround(1000 * area[p] / total_area);
       return cat(permille / 10, ".", permille % 10, "% [", lo, "-", hi, "] tips ", n_tips);
@@ -794,7 +799,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       std::vector<int> tips(static_cast<std::size_t>(P), 0);
       if (options.flat_merge_keeps_tips_apart)
         for (Index nd = 0; nd < N; ++nd)
-          if (active(nd) && up[nd].empty() && tip_levels[nd] >= min_tip_levels - 1e-9) ++tips[label[nd]];
+          if (active(nd) && is_tip(nd)) ++tips[label[nd]];
       for (std::size_t ei = 0; ei < graph.edges.size(); ++ei) {
         const auto& e = graph.edges[ei];
         const Index a = resolve(e.lower), b = resolve(e.upper);
@@ -818,23 +823,17 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
           best = &e;
         }
       }
+      auto log_junction = [&](const char* what, const ReebEdge& e, double score) {
+        out.merge_log.push_back(cat(what, " at level ", graph.nodes[e.upper].level, ": ",
+                                    describe(label[resolve(e.lower)]), " + ",
+                                    describe(label[resolve(e.upper)]), " crease/length ", score));
+      };
       if (!best) {
-        if (blocked)
-          out.merge_log.push_back(cat("kept (tips) at level ", graph.nodes[blocked->upper].level,
-                                      ": ", describe(label[resolve(blocked->lower)]), " + ",
-                                      describe(label[resolve(blocked->upper)]), " crease/length ",
-                                      blocked_score));
-        if (kept)
-          out.merge_log.push_back(cat("kept (crease) at level ", graph.nodes[kept->upper].level,
-                                      ": ", describe(label[resolve(kept->lower)]), " + ",
-                                      describe(label[resolve(kept->upper)]), " crease/length ",
-                                      kept_score));
+        if (blocked) log_junction("kept (tips)", *blocked, blocked_score);
+        if (kept) log_junction("kept (crease)", *kept, kept_score);
         break;
       }
-      out.merge_log.push_back(cat("flat junction at level ", graph.nodes[best->upper].level, ": ",
-                                  describe(label[resolve(best->lower)]), " + ",
-                                  describe(label[resolve(best->upper)]), " crease/length ",
-                                  best_score));
+      log_junction("flat junction", *best, best_score);
       forced.emplace_back(best->lower, best->upper);
       ++out.merged_flat_junctions;
       continue;
