@@ -127,7 +127,8 @@ void bind_graspmap(py::module_ m) {
       .def_readwrite("support_tilt_deg", &SamplerOptions::support_tilt_deg)
       .def_readwrite("support_wrist", &SamplerOptions::support_wrist)
       .def_readwrite("support_predict", &SamplerOptions::support_predict)
-      .def_readwrite("max_draws", &SamplerOptions::max_draws);
+      .def_readwrite("max_draws", &SamplerOptions::max_draws)
+      .def_readwrite("junction_radius", &SamplerOptions::junction_radius);
 
   m.def(
       "part_frame",

@@ -615,6 +615,16 @@ class PartBasedOptions:
     ``end_approach_probability``). ``tilt_deg`` and ``roll_deg`` are normal deviations of the
     approach and the wrist roll. ``n_samples`` is the size of the eq. (1)-(2) surface sample;
     ``open_length`` the free ray length a surface target needs along its normal.
+    ``junction_radius`` (m) weights the surface targets of a part alone (no supports) away from
+    its junctions: a sample is drawn with weight min(1, d / junction_radius), d its distance to
+    the nearest eq. (1)-(2) sample of another part (0: uniform). Default: the palm's radius, the
+    clearance at which a palm centred on the target stops overlapping the neighbour. On SHREC'07
+    table 143 (legs 36 mm long under the top, the palm 89 mm across), 46 % of the trials of seed 0
+    started in collision and 38 % closed on the top; weighted, 39663 trials gave seeds 0-2's grasps
+    against 55891, and no dev model lost a grasp in the free setting (seeds 0-2). With supports
+    the draw stays uniform: there a part also meets the support, and neither weighting tried
+    (with or without the distance to the support) kept every dev model's floor coverage
+    (fourleg 384 lost 15 of its 220 grasps over seeds 0-2, table 142 9 of 26).
     ``max_trials_per_part`` bounds the trials whose open hand starts free of the object (a draw
     whose every roll starts in collision is found by a collision test alone, like a support
     pre-check, and counts as ``start_in_collision`` but not against the budget).
@@ -651,6 +661,7 @@ class PartBasedOptions:
     support_wrist: bool = True
     support_predict: bool = True
     max_draws_per_part: int = 0
+    junction_radius: float = _core.hand.PALM_DIAMETER / 2
 
     def _sampler(self, has_samples: bool, supports: tuple[Support, ...] = ()) -> Any:
         o = _core.graspmap.SamplerOptions()
@@ -661,6 +672,7 @@ class PartBasedOptions:
         o.support_wrist = bool(self.support_wrist)
         o.support_predict = bool(self.support_predict)
         o.max_draws = int(self.max_draws_per_part or DRAWS_PER_TRIAL * self.max_trials_per_part)
+        o.junction_radius = float(self.junction_radius)
         # A part too small to hold a surface sample is sampled along its axis only.
         o.surface_probability = self.surface_probability if has_samples else 0.0
         for name in ("local_radius", "axis_fraction", "tilt_deg", "roll_deg", "max_spread",
@@ -758,6 +770,9 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     if options.max_draws_per_part < 0:
         raise InvalidInputError(f"max_draws_per_part must be >= 0 (0: {DRAWS_PER_TRIAL} times "
                                 "the trial budget)")
+    if not (math.isfinite(options.junction_radius) and options.junction_radius >= 0):
+        raise InvalidInputError("junction_radius must be finite and >= 0 (0: uniform draw), got "
+                                f"{options.junction_radius}")
     t0, c0 = time.perf_counter(), time.process_time()
     closing = ClosingOptions()
     # The sampler votes first and evaluates only grasps on the intended part: the closing must

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "partgrasp/common/errors.hpp"
@@ -83,6 +84,29 @@ TEST(PartVoter, NearestIsExact) {
   EXPECT_THROW(PartVoter(P, IndexVector::Zero(3)), InvalidInputError);
 }
 
+TEST(PartVoter, DistanceToOtherIsExact) {
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vertices P(400, 3);
+  for (int i = 0; i < 400; ++i) P.row(i) << u(g), 0.3 * u(g), 0.05 * u(g);
+  IndexVector L(400);
+  for (int i = 0; i < 400; ++i) L[i] = P(i, 0) > 0.4 ? 2 : (P(i, 0) > -0.2 ? 1 : 0);
+  const PartVoter v(P, L);
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector3d q(1.5 * u(g), 1.5 * u(g), 1.5 * u(g));
+    const Index part = static_cast<Index>(k % 3);
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 400; ++i) {
+      if (L[i] != part) best = std::min(best, (P.row(i).transpose() - q).norm());
+    }
+    EXPECT_EQ(v.distance_to_other(q, part), best);
+  }
+  // No sample of another part: infinitely far.
+  const PartVoter one(P, IndexVector::Zero(400));
+  EXPECT_EQ(one.distance_to_other(Eigen::Vector3d::Zero(), 0),
+            std::numeric_limits<double>::infinity());
+}
+
 TEST(PartFrame, PrincipalAxisOfABar) {
   Vertices V;
   Faces F;
@@ -138,6 +162,82 @@ TEST(Algorithm1, BarGetsForceClosureGraspsDeterministically) {
   const PartGraspResult d = sample_part_grasps(sim, voter, 3, s, o, 11);
   EXPECT_TRUE(d.kept.empty());
   EXPECT_EQ(d.stats.trials, 30);
+}
+
+// The junction weights of the surface draw: saturated (every sample at least junction_radius
+// from another part's samples) they draw exactly as the uniform draw does; with supports they
+// are off; near a neighbour they move the kept grasps away from it.
+TEST(Algorithm1, JunctionWeightsOfTheSurfaceDraw) {
+  Vertices V, P, N;
+  Faces F;
+  bar(0.015, -0.1, 0.1, 32, 20, V, F);
+  side_samples(0.015, -0.1, 0.1, 2000, P, N);
+  hand::GraspSimulator sim(V, F);
+  PartSurface s{V, P, N};
+  auto same = [](const PartGraspResult& a, const PartGraspResult& b) {
+    if (a.kept.size() != b.kept.size() || a.stats.trials != b.stats.trials) return false;
+    for (size_t i = 0; i < a.kept.size(); ++i) {
+      if (!(a.kept[i].result.X_OH.matrix() == b.kept[i].result.X_OH.matrix())) return false;
+    }
+    return true;
+  };
+  // Voter samples: the bar's own (part 0) and a neighbour (part 1), either 5 m away or a ring
+  // of samples just above the bar's top end (a table top over a leg, not in the mesh).
+  auto voter_with = [&](double z, double radius) {
+    Vertices Q(P.rows() + 200, 3);
+    Q.topRows(P.rows()) = P;
+    IndexVector L = IndexVector::Zero(Q.rows());
+    for (int i = 0; i < 200; ++i) {
+      const double a = 2.0 * kPi * i / 200;
+      Q.row(P.rows() + i) << radius * std::cos(a), radius * std::sin(a), z;
+      L[P.rows() + i] = 1;
+    }
+    return PartVoter(Q, L);
+  };
+  SamplerOptions o;
+  o.per_part = 10;
+  o.max_trials = 2000;
+  o.surface_probability = 1.0;
+  const PartVoter far = voter_with(5.0, 0.015);
+  const PartGraspResult uniform = sample_part_grasps(sim, far, 0, s, o, 21);
+  ASSERT_EQ(uniform.kept.size(), 10u);
+  o.junction_radius = 0.05;
+  EXPECT_TRUE(same(uniform, sample_part_grasps(sim, far, 0, s, o, 21)));
+  const PartVoter near = voter_with(0.102, 0.015);
+  const PartGraspResult weighted = sample_part_grasps(sim, near, 0, s, o, 21);
+  ASSERT_EQ(weighted.kept.size(), 10u);
+  EXPECT_FALSE(same(uniform, weighted));
+  // Weights min(1, d / 0.05): the top 5 cm of the bar are drawn less, so the kept grasps'
+  // contacts lie lower than the uniform draw's.
+  auto mean_z = [](const PartGraspResult& r) {
+    double z = 0.0;
+    int n = 0;
+    for (const KeptGrasp& k : r.kept) {
+      for (const auto& c : k.result.contacts) {
+        z += c.point.z();
+        ++n;
+      }
+    }
+    return z / n;
+  };
+  const PartGraspResult uniform_near = [&] {
+    SamplerOptions u = o;
+    u.junction_radius = 0.0;
+    return sample_part_grasps(sim, near, 0, s, u, 21);
+  }();
+  std::printf("mean contact z: uniform %.4f, weighted %.4f\n", mean_z(uniform_near),
+              mean_z(weighted));
+  EXPECT_LT(mean_z(weighted), mean_z(uniform_near) - 0.005);
+  // Any support turns the weights off: the same grasps as the uniform draw.
+  o.supports = {{-Eigen::Vector3d::UnitZ(), 10.0, true}};
+  SamplerOptions u = o;
+  u.junction_radius = 0.0;
+  EXPECT_TRUE(same(sample_part_grasps(sim, near, 0, s, u, 21),
+                   sample_part_grasps(sim, near, 0, s, o, 21)));
+  o.junction_radius = -1.0;
+  EXPECT_THROW(sample_part_grasps(sim, near, 0, s, o, 21), InvalidInputError);
+  o.junction_radius = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(sample_part_grasps(sim, near, 0, s, o, 21), InvalidInputError);
 }
 
 TEST(Algorithm1, RejectsBadOptions) {

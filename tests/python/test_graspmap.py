@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -107,6 +109,10 @@ def test_bad_input(plier):
     with pytest.raises(GeometryError):
         compute_grasp_map(Mesh(mesh.vertices, mesh.faces[:-3]), obj.face_parts[:-3], [0],
                           options=OPTS)
+    for bad in (-0.01, float("nan"), float("inf")):
+        with pytest.raises(InvalidInputError, match="junction_radius"):
+            compute_grasp_map(mesh, obj.face_parts, ["handle"], part_tags=obj.part_tags,
+                              options=dataclasses.replace(OPTS, junction_radius=bad))
     with pytest.raises(InvalidInputError, match="not finite"):
         pregrasp_pose([0.0] * 11 + [np.nan])
     with pytest.raises(InvalidInputError, match="12 entries"):

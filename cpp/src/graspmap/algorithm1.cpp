@@ -157,7 +157,8 @@ PartVoter::PartVoter(const Eigen::Ref<const Vertices>& points,
   for (Eigen::Index i = 0; i < points.rows(); ++i) order_[fill[cell_of[i]]++] = static_cast<int>(i);
 }
 
-Index PartVoter::nearest(const Eigen::Vector3d& p) const {
+template <class Keep>
+Index PartVoter::nearest_if(const Eigen::Vector3d& p, Keep&& keep, double* d2) const {
   Eigen::Vector3i c;
   for (int k = 0; k < 3; ++k) {
     c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) / cell_)), 0, dims_[k] - 1);
@@ -178,6 +179,7 @@ Index PartVoter::nearest(const Eigen::Vector3d& p) const {
           const int cell = (z * dims_[1] + y) * dims_[0] + x;
           for (int j = start_[cell]; j < start_[cell + 1]; ++j) {
             const int i = order_[j];
+            if (!keep(i)) continue;
             const double d = (points_.row(i).transpose() - p).squaredNorm();
             // Ties to the smaller sample index: independent of the grid's visiting order.
             if (d < best || (d == best && i < best_i)) {
@@ -191,7 +193,19 @@ Index PartVoter::nearest(const Eigen::Vector3d& p) const {
     const double reach = double(r) * cell_;
     if (best_i >= 0 && best <= reach * reach) break;
   }
+  *d2 = best;
   return best_i;
+}
+
+Index PartVoter::nearest(const Eigen::Vector3d& p) const {
+  double d2 = 0.0;
+  return nearest_if(p, [](int) { return true; }, &d2);
+}
+
+double PartVoter::distance_to_other(const Eigen::Vector3d& p, Index part) const {
+  double d2 = 0.0;
+  const Index i = nearest_if(p, [&](int j) { return labels_[j] != part; }, &d2);
+  return i < 0 ? std::numeric_limits<double>::infinity() : std::sqrt(d2);
 }
 
 PartVoter::Vote PartVoter::vote(const std::vector<Eigen::Vector3d>& contacts) const {
@@ -319,6 +333,9 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     throw InvalidInputError("part samples contain a non-finite value");
   }
   check_supports(o.supports);
+  if (!(o.junction_radius >= 0.0 && std::isfinite(o.junction_radius))) {
+    throw InvalidInputError(cat("junction_radius must be finite and >= 0, got ", o.junction_radius));
+  }
   if (!(o.support_tilt_deg >= 0.0 && o.support_tilt_deg <= 90.0) || o.max_draws < 0) {
     throw InvalidInputError(cat("support_tilt_deg must be in [0, 90] and max_draws >= 0, got ",
                                 o.support_tilt_deg, " and ", o.max_draws));
@@ -369,6 +386,26 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   Rng rng(seed);
   const Eigen::Index n_samples = surface.sample_points.rows();
   const double local_r2 = o.local_radius * o.local_radius;
+  // The surface mode's draw weighted away from the part's junctions (SamplerOptions::
+  // junction_radius): a sample's weight is min(1, d / junction_radius), d its distance to the
+  // nearest eq. (1)-(2) sample of another part; `cum` holds the running sums (empty: the
+  // uniform draw, exactly as before). A short part under a bigger one (SHREC'07 table 143: legs
+  // of 36 mm under the top, the palm 89 mm across) had most trials aimed near the top start in
+  // collision or close on the top (free, seed 0: 7723 and 6458 of 16805 trials). Not with
+  // supports: there the part also meets the support, and neither weighting measured (with or
+  // without the distance to the support) kept every model's floor coverage (see the Python
+  // option's docstring).
+  std::vector<double> cum;
+  if (o.junction_radius > 0.0 && n_samples > 0 && o.supports.empty()) {
+    cum.resize(static_cast<size_t>(n_samples));
+    double total = 0.0;
+    for (Eigen::Index i = 0; i < n_samples; ++i) {
+      const double d = voter.distance_to_other(surface.sample_points.row(i).transpose(), part);
+      total += std::min(1.0, d / o.junction_radius);
+      cum[static_cast<size_t>(i)] = total;
+    }
+    if (!(total > 0.0)) cum.clear();
+  }
   std::vector<Eigen::Vector3d> pts;
   // The trial budget counts trials whose open hand starts free (approached and closed): a start
   // in collision is found by one collision test before any motion, like the support pre-check
@@ -386,7 +423,15 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     double travel_extra;
     if (surface_mode) {
       ++st.surface_trials;
-      const Eigen::Index s = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(n_samples)));
+      Eigen::Index s;
+      if (cum.empty()) {
+        s = static_cast<Eigen::Index>(rng.below(static_cast<std::uint64_t>(n_samples)));
+      } else {
+        // The first sample whose running sum exceeds x: weight w_i's share of [0, total).
+        const double x = rng.uniform() * cum.back();
+        s = std::min<Eigen::Index>(n_samples - 1,
+                                   std::upper_bound(cum.begin(), cum.end(), x) - cum.begin());
+      }
       target = surface.sample_points.row(s).transpose();
       Eigen::Vector3d n = surface.sample_normals.row(s).transpose();
       n.normalize();

@@ -80,6 +80,10 @@ class PartVoter {
   /// @brief Index of the sample nearest to p.
   Index nearest(const Eigen::Vector3d& p) const;
 
+  /// @brief Distance from p to the nearest sample whose label is not `part` (infinity when
+  /// every sample has that label).
+  double distance_to_other(const Eigen::Vector3d& p, Index part) const;
+
   struct Vote {
     Index part = -1;     ///< Winner (-1 without contacts).
     double share = 0.0;  ///< Winner's share of the votes.
@@ -91,6 +95,10 @@ class PartVoter {
   const IndexVector& labels() const { return labels_; }
 
  private:
+  // The nearest sample i with keep(i) (-1 when none), its squared distance in *d2.
+  template <class Keep>
+  Index nearest_if(const Eigen::Vector3d& p, Keep&& keep, double* d2) const;
+
   Vertices points_;
   IndexVector labels_;
   Eigen::Vector3d lo_;
@@ -160,6 +168,12 @@ struct SamplerOptions {
   bool support_predict = true;
   /// Budget of all draws (simulated or dropped by the support pre-check); 0: 20 * max_trials.
   int max_draws = 0;
+  /// Surface mode without supports: a target sample is drawn with weight min(1, d /
+  /// junction_radius), d its distance to the nearest voter sample of another part, m (targets
+  /// where the part meets its neighbour, whose trials mostly start in collision or close on the
+  /// neighbour, are drawn less); 0, or any support: uniform. The Python options set the palm's
+  /// radius.
+  double junction_radius = 0.0;
 };
 
 /// @brief The part a map is built for: its vertices (centroid and PCA axes, Algorithm 1 lines
