@@ -620,7 +620,7 @@ class PartBasedOptions:
     the nearest eq. (1)-(2) sample of another part (0: uniform). Default: the palm's radius, the
     clearance at which a palm centred on the target stops overlapping the neighbour. On SHREC'07
     table 143 (legs 36 mm long under the top, the palm 89 mm across), 46 % of the trials of seed 0
-    started in collision and 38 % closed on the top; weighted, 39663 trials gave seeds 0-2's grasps
+    started in collision and 38 % closed on another part; weighted, seeds 0-2 took 39663 trials
     against 55891, and no dev model lost a grasp in the free setting (seeds 0-2). With supports
     the draw stays uniform: there a part also meets the support, and neither weighting tried
     (with or without the distance to the support) kept every dev model's floor coverage

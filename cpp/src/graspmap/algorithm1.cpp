@@ -390,8 +390,8 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   // junction_radius): a sample's weight is min(1, d / junction_radius), d its distance to the
   // nearest eq. (1)-(2) sample of another part; `cum` holds the running sums (empty: the
   // uniform draw, exactly as before). A short part under a bigger one (SHREC'07 table 143: legs
-  // of 36 mm under the top, the palm 89 mm across) had most trials aimed near the top start in
-  // collision or close on the top (free, seed 0: 7723 and 6458 of 16805 trials). Not with
+  // of 36 mm under the top, the palm 89 mm across) had most trials start in collision or close
+  // on another part (free, seed 0: 7723 and 6458 of 16805 trials). Not with
   // supports: there the part also meets the support, and neither weighting measured (with or
   // without the distance to the support) kept every model's floor coverage (see the Python
   // option's docstring).
