@@ -31,7 +31,10 @@ Known blind spot of 3: it counts parts, so a join the issue forbids (an arm into
 be offset by a split the issue allows (the head on its own) when the person drew few segments.
 
     python benchmarks/bench_seg_parts.py [--data DIR] [--classes human,table,cup,plier,fourleg]
-        [--models 1,141] [--json-only]
+        [--models 1,141] [--geodesic {default,heat,fast_marching,dijkstra}] [--json-only]
+
+``--geodesic`` passes that method to ``segment``; ``default`` (the default) passes nothing, so
+the check measures ``segment``'s own default.
 
 Prints one JSON document on stdout (per model: pass/fail, our part count, per .seg file the
 offending segments) followed by a markdown table per class (unless --json-only); progress on
@@ -140,8 +143,11 @@ def check_one(ours: np.ndarray, human: np.ndarray, areas: np.ndarray, expected: 
 
 
 def check_model(off: Path, segs: Sequence[Path], cls: str,
-                labels: np.ndarray | None = None) -> dict[str, Any]:
+                labels: np.ndarray | None = None, *,
+                segment_options: Mapping[str, Any] | None = None) -> dict[str, Any]:
     """Segment one model (unless ``labels`` are given) and check it against all its .seg files.
+
+    ``segment_options`` are keyword arguments of ``segment`` (default: none, its defaults).
 
     Returns
     -------
@@ -153,7 +159,7 @@ def check_model(off: Path, segs: Sequence[Path], cls: str,
     cpu = None
     if labels is None:
         t0 = time.process_time()
-        labels = np.asarray(segment(mesh).face_labels).reshape(-1)
+        labels = np.asarray(segment(mesh, **dict(segment_options or {})).face_labels).reshape(-1)
         cpu = time.process_time() - t0
     areas = mesh.face_areas()
     per_seg = {}
@@ -208,6 +214,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--classes", default=",".join(CLASSES),
                    help=f"comma-separated subset of {','.join(CLASSES)}")
     p.add_argument("--models", default=None, help="comma-separated model ids (within --classes)")
+    p.add_argument("--geodesic", default="default",
+                   choices=("default", "heat", "fast_marching", "dijkstra"),
+                   help="geodesic method of segment (default: segment's own default)")
     p.add_argument("--json-only", action="store_true", help="omit the markdown tables")
     args = p.parse_args(argv)
     classes = [c.strip() for c in args.classes.split(",") if c.strip()]
@@ -219,9 +228,10 @@ def main(argv: Sequence[str] | None = None) -> int:
               if class_of(i) in classes and (wanted is None or i in wanted)]
     if not models:
         p.error(f"--data {args.data}: no model of classes {classes} with .seg files")
+    options = {} if args.geodesic == "default" else {"geodesic": args.geodesic}
     results: dict[str, dict[str, Any]] = {}
     for k, (model_id, off, segs) in enumerate(models, 1):
-        r = check_model(off, segs, class_of(model_id))
+        r = check_model(off, segs, class_of(model_id), segment_options=options)
         results[model_id] = r
         print(f"[{k}/{len(models)}] {model_id} ({r['class']}): "
               f"{'pass' if r['passed'] else 'FAIL'} {r['n_passed']}/{r['n_seg']}, "
@@ -229,7 +239,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     summary = {c: {"passed": sum(r["passed"] for r in results.values() if r["class"] == c),
                    "models": sum(1 for r in results.values() if r["class"] == c)}
                for c in classes if any(r["class"] == c for r in results.values())}
-    print(json.dumps({"min_share": MIN_SHARE, "expected": EXPECTED, "summary": summary,
+    print(json.dumps({"min_share": MIN_SHARE, "expected": EXPECTED, "geodesic": args.geodesic,
+                      "summary": summary,
                       "models": results}, indent=1))
     if not args.json_only:
         print()

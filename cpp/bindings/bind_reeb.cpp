@@ -58,7 +58,9 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("flat_merge_keeps_tips_apart", &PartOptions::flat_merge_keeps_tips_apart)
       .def_readwrite("tip_persistence", &PartOptions::tip_persistence)
       .def_readwrite("splits_count_absorbed", &PartOptions::splits_count_absorbed)
-      .def_readwrite("narrowing_ratio", &PartOptions::narrowing_ratio);
+      .def_readwrite("narrowing_ratio", &PartOptions::narrowing_ratio)
+      .def_readwrite("merge_one_level_parts", &PartOptions::merge_one_level_parts)
+      .def_readwrite("thin_wall_bridge_thickness", &PartOptions::thin_wall_bridge_thickness);
 
   py::class_<Part>(m, "Part", "A part: Reeb nodes between critical nodes.")
       .def_readonly("nodes", &Part::nodes)

@@ -18,7 +18,9 @@ The pipeline of :func:`segment`:
    branches of comparable girth start parts (and so do merges of comparable branches, where a
    loop closes), parts under ``min_part_area`` are absorbed by their neighbour, the two sides of
    one thin wall (a cup's inside and outside, which μ's level sets split at the rim) become one
-   part, and junctions without a concave crease (minima rule) are erased.
+   part (also when the band round a cup's rim lies between them), a part of a single band
+   between two critical events joins the part below, and junctions without a concave crease
+   (minima rule) are erased.
 
 Examples
 --------
@@ -295,6 +297,8 @@ def segment(
     tip_persistence: float = 0.34,
     splits_count_absorbed: bool = False,
     narrowing_ratio: float = 2.0,
+    merge_one_level_parts: bool = True,
+    thin_wall_bridge_thickness: float = 0.1,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -417,6 +421,30 @@ def segment(
         built-in objects 50 -> 56 / 52 -> 56 of 60 (held-out seeds 5-9: 24 -> 28 / 26 -> 28),
         dev 1−RI 0.1993 -> 0.1940 / 0.1966 -> 0.1898, SHREC'07 per-class check 17 -> 17 /
         13 -> 14.
+    merge_one_level_parts : bool
+        A part that is a single Reeb node (one band) between a part below and parts above
+        joins the part below. Its lower and upper critical events (a split, then another split
+        or a narrowing) lie within one band, closer than the Reeb graph at ``levels`` resolves,
+        so they are one event cut in two by where a band boundary fell (Berretti, Del Bimbo,
+        Pala 2009: a part is a chain between critical nodes, and a one-band chain has no
+        interior). SHREC'07 human 4: its shoulder saddle lies just below a band boundary with
+        fast-marching μ and just above it with exact μ, and the 2-3 % one-band pieces left
+        there failed 11 of its 12 human segmentations (1 with it off, 12 with it on). Minima
+        and tips of one band are left to ``min_part_area``.
+    thin_wall_bridge_thickness : float
+        When > 0 and no adjacent pair passes the thin-wall test, two parts that are not
+        adjacent but have at least ``thin_wall_share`` of their area across a wall thinner than
+        this (a fraction of the bounding-box diagonal) from each other are merged together with
+        the part between them (adjacent to both; the one sharing the longest boundary with
+        them). μ's level sets split a cup's inside from its outside where they leave the rim,
+        and where the rim is a rounded lip the band round it is a part of its own, so the two
+        sides never touch (SHREC'07 cups 21, 22, 24: the body in three parts). 0 disables. The
+        bridge asks more than adjacency (both sides meet one band), so it reads thicker walls
+        than ``thin_wall_thickness``: 0.1, because the walls of cups 22 and 24 are 6-10 % of
+        their diagonal (share of inside and outside across the wall from each other 0.18 /
+        0.02 at 0.06, 0.91 / 0.89 at 0.1, the same at 0.15). Chosen on those cups, so not held
+        out. With 0.1 for the adjacent rule too, a fourleg's thin tail (SHREC'07 385) had its
+        two pieces merged and recognition then tagged five legs.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -494,6 +522,8 @@ def segment(
     opts.tip_persistence = float(tip_persistence)
     opts.splits_count_absorbed = bool(splits_count_absorbed)
     opts.narrowing_ratio = float(narrowing_ratio)
+    opts.merge_one_level_parts = bool(merge_one_level_parts)
+    opts.thin_wall_bridge_thickness = float(thin_wall_bridge_thickness)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 
@@ -555,6 +585,8 @@ def segment(
         "tip_persistence": float(tip_persistence),
         "splits_count_absorbed": bool(splits_count_absorbed),
         "narrowing_ratio": float(narrowing_ratio),
+        "merge_one_level_parts": bool(merge_one_level_parts),
+        "thin_wall_bridge_thickness": float(thin_wall_bridge_thickness),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
         "merge_log": [str(line) for line in seg.merge_log],

@@ -131,10 +131,16 @@ def test_creaseless_merges_keep_two_tips_apart():
 
     # Creases go to the nearest junction here (concavity_girth_exponent=0): scaled by girth, the
     # hip creases go to the legs' own junctions and the legs stay apart without the tip rule too.
+    # So does merge_one_level_parts (the one-band crotch region then joins the part below, and
+    # the legs' junctions move), so it is off here too, to isolate the tip rule.
     fused = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=False,
-                    concavity_girth_exponent=0.0)
+                    concavity_girth_exponent=0.0, merge_one_level_parts=False)
     assert len(set(leg_labels(fused))) == 1
-    seg = segment(mesh, geodesic="fast_marching", concavity_girth_exponent=0.0)
+    assert len(set(leg_labels(segment(mesh, geodesic="fast_marching",
+                                      flat_merge_keeps_tips_apart=False,
+                                      concavity_girth_exponent=0.0)))) == 2
+    seg = segment(mesh, geodesic="fast_marching", concavity_girth_exponent=0.0,
+                  merge_one_level_parts=False)
     assert len(set(leg_labels(seg))) == 2
     by_girth = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=False)
     assert len(set(leg_labels(by_girth))) == 2
@@ -289,6 +295,36 @@ def test_absorbing_a_corner_cap_keeps_the_leg_beside_it():
     assert narrowed.n_parts == 5 and sorted(p.relative_area for p in narrowed.parts)[0] > 0.04
 
 
+def test_a_one_level_part_joins_the_part_below():
+    # SHREC'07 human 4 with fast-marching μ: the saddle where head and arms leave the shoulders
+    # lies just below a band boundary, so the shoulders split one band early and leave one-band
+    # pieces (μ range 5/24-6/24) as parts of their own; with exact μ the saddle lies above it.
+    mesh = load_mesh(shrec_path(4))
+    band = 1.0 / 24
+    off = segment(mesh, geodesic="fast_marching", merge_one_level_parts=False)
+    one_band = [p for p in off.parts if p.mu_range[1] - p.mu_range[0] <= band + 1e-9
+                and p.mu_range[0] > 0]
+    assert len(one_band) >= 2 and min(p.relative_area for p in one_band) > 0.01
+    seg = segment(mesh, geodesic="fast_marching")
+    assert seg.params["merge_one_level_parts"] is True
+    assert seg.n_parts == off.n_parts - len(one_band)
+    assert not [p for p in seg.parts if p.mu_range[1] - p.mu_range[0] <= band + 1e-9
+                and p.mu_range[0] > 0]
+
+
+@pytest.mark.parametrize("geodesic", ["heat", "fast_marching"])
+def test_a_rim_band_does_not_keep_a_cups_inside_from_its_outside(geodesic):
+    # SHREC'07 cup 21: the band round its rounded rim is a part of its own, so the inside and
+    # outside (across the wall from each other) are not adjacent and the thin-wall rule alone
+    # leaves the body in three parts.
+    mesh = load_mesh(shrec_path(21))
+    off = segment(mesh, geodesic=geodesic, thin_wall_bridge_thickness=0.0)
+    assert max(p.relative_area for p in off.parts) < 0.5
+    seg = segment(mesh, geodesic=geodesic)
+    assert any("via band" in line for line in seg.params["merge_log"])
+    assert seg.n_parts == 2 and seg.parts[0].relative_area > 0.9 and seg.cycle_rank >= 1
+
+
 @pytest.mark.parametrize("model_id", [21, 22])
 def test_shrec_cups_keep_their_loop(model_id):
     seg = segment(load_mesh(shrec_path(model_id)))
@@ -325,6 +361,7 @@ def test_two_components_are_a_clear_error():
         ({"min_part_area": 2.0}, "min_part_area"),
         ({"dominance_ratio": 0.5}, "dominance_ratio"),
         ({"thin_wall_share": 2.0}, "thin_wall_share"),
+        ({"thin_wall_bridge_thickness": -0.1}, "thin_wall_bridge_thickness"),
         ({"tip_persistence": -0.1}, "tip_persistence"),
     ],
 )

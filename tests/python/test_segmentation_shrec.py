@@ -28,15 +28,15 @@ _spec.loader.exec_module(bench)
 CLASS_IDS = {"human": range(1, 6), "cup": range(21, 26), "table": range(141, 146),
              "plier": range(201, 206), "fourleg": range(381, 386)}
 
-# Measured with `python benchmarks/bench_seg_parts.py` (session 6, segment's defaults): the
+# Measured with `python benchmarks/bench_seg_parts.py` (session 8, segment's defaults): the
 # failing .seg files of each model, and why. "Split" = the largest human segment has under half
 # of its area in any one of our parts.
 FAILS = {
     5: "10/13 .seg files fail: a segment of 11-65% of the area (the torso) has only 27-49% in "
        "one of our parts",
-    21: "13/15 fail: the cup body (87-94% of the area) is cut into three of our parts (41-45% "
-        "in the largest); the handle is a part of its own",
-    25: "11/12 fail: the cup body (83-100%) is cut into several of our parts (43-48% in one)",
+    25: "11/12 fail: the whole cup is one of our parts: the handle never leaves the outside's "
+        "part (no split of the level set where it attaches), and the inside, outside and rim "
+        "band are one wall",
     381: "9/13 fail: the body (55-69%) is cut across (40-48%) and legs share parts",
     382: "15/15 fail: too few distinct parts (legs or leg pieces share our parts), body split",
     383: "12/12 fail: body cut across (34-46%), legs pairwise in one of our parts",

@@ -271,11 +271,15 @@ struct Neighbour {
 // other way (n_u·n_v < -0.5, i.e. within 60° of anti-parallel). This is a vertex-sampled shape
 // diameter (Shapira, Shamir, Cohen-Or 2008): only points across the material qualify, so an arm
 // beside a torso (across air: u in front of v) never does. Grid hashing with the thickness as cell.
+// `dist` receives each opposite's distance (infinity where there is none): the nearest vertex
+// within a smaller thickness t is this one when its distance is below t, so one search serves
+// several thicknesses.
 std::vector<Index> opposite_vertices(const std::vector<Point>& pts,
                                      const std::vector<std::array<Index, 3>>& tris,
-                                     double thickness) {
+                                     double thickness, std::vector<double>& dist) {
   const std::size_t n = pts.size();
   std::vector<Index> opp(n, -1);
+  dist.assign(n, INFINITY);
   if (!(thickness > 0)) return opp;
   std::vector<Point> normal(n, Point{0, 0, 0});
   for (const auto& t : tris) {
@@ -356,6 +360,7 @@ std::vector<Index> opposite_vertices(const std::vector<Point>& pts,
           arg = su.id;
         }
       opp[static_cast<std::size_t>(sv.id)] = arg;
+      if (arg >= 0) dist[static_cast<std::size_t>(sv.id)] = std::sqrt(best);
     }
   }
   return opp;
@@ -376,6 +381,9 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     throw InvalidInputError(cat("segment_parts: thin_wall_share must lie in [0, 1] and "
                                 "thin_wall_thickness be >= 0, got ", options.thin_wall_share, " and ",
                                 options.thin_wall_thickness));
+  if (!(options.thin_wall_bridge_thickness >= 0))
+    throw InvalidInputError(cat("segment_parts: thin_wall_bridge_thickness must be >= 0, got ",
+                                options.thin_wall_bridge_thickness));
   if (!(options.narrowing_ratio == 0 || options.narrowing_ratio >= 1))
     throw InvalidInputError(cat("segment_parts: narrowing_ratio must be 0 or >= 1, got ",
                                 options.narrowing_ratio));
@@ -543,11 +551,16 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   }
   // Thin walls: the vertex across the wall from each vertex, and the barycentric vertex areas.
   std::vector<Index> opposite;
-  std::vector<double> vertex_area;
-  if (options.thin_wall_share > 0 && options.thin_wall_thickness > 0) {
+  std::vector<double> opposite_dist, vertex_area;
+  double wall = 0, bridge_wall = 0;  // the two thicknesses, in mesh units
+  if (options.thin_wall_share > 0 &&
+      (options.thin_wall_thickness > 0 || options.thin_wall_bridge_thickness > 0)) {
     const auto pts = md::to_points(vertices);
     const auto tris = md::to_triangles(faces);
-    opposite = opposite_vertices(pts, tris, options.thin_wall_thickness * md::bbox_diagonal(pts));
+    const double d = md::bbox_diagonal(pts);
+    wall = options.thin_wall_thickness * d;
+    bridge_wall = options.thin_wall_bridge_thickness * d;
+    opposite = opposite_vertices(pts, tris, std::max(wall, bridge_wall), opposite_dist);
     vertex_area.assign(pts.size(), 0.0);
     for (const auto& t : tris) {
       const double a = md::face_area(pts, t) / 3.0;
@@ -713,6 +726,29 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         for (const auto& d : downs) uf.unite(nd, d.node);
       }
     }
+    if (options.merge_one_level_parts) {
+      // A part of one node with one lower neighbour and something above it joins the part
+      // below (see PartOptions::merge_one_level_parts). Sizes are taken before any such union,
+      // so the decision for a node does not depend on the order of the sweep.
+      std::unordered_map<std::size_t, int> n_nodes;
+      for (Index nd = 0; nd < N; ++nd)
+        if (active(nd)) ++n_nodes[uf.find(static_cast<std::size_t>(nd))];
+      std::vector<std::pair<Index, Index>> joins;
+      for (Index nd = 0; nd < N; ++nd) {
+        if (!active(nd) || n_nodes[uf.find(static_cast<std::size_t>(nd))] != 1) continue;
+        Index below = -1;
+        int n_down = 0;
+        for (const auto& d : down[nd])
+          if (active(d.node)) {
+            ++n_down;
+            below = d.node;
+          }
+        const bool has_up = std::any_of(up[nd].begin(), up[nd].end(),
+                                        [&](const Neighbour& u) { return active(u.node); });
+        if (n_down == 1 && has_up) joins.emplace_back(nd, below);
+      }
+      for (const auto& [a, b] : joins) uf.unite(a, b);
+    }
     for (const auto& [a, b] : forced) uf.unite(resolve(a), resolve(b));
     std::map<std::size_t, Index> part_of_root;
     for (Index nd = 0; nd < N; ++nd) {
@@ -751,12 +787,16 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       // inside and the outside of a cup, split where μ's level sets run over the rim) are one
       // part. Score of a pair: the area of the vertices of either part whose opposite lies in the
       // other, over the pair's area; the highest pair at or above the threshold merges first.
-      std::map<std::pair<Index, Index>, double> across;
+      // across: within thin_wall_thickness; across_bridge: within thin_wall_bridge_thickness.
+      std::map<std::pair<Index, Index>, double> across, across_bridge;
       for (std::size_t v = 0; v < opposite.size(); ++v) {
         if (opposite[v] < 0) continue;
         const Index a = label[graph.vertex_node(static_cast<Index>(v))];
         const Index b = label[graph.vertex_node(opposite[v])];
-        if (a != b) across[{std::min(a, b), std::max(a, b)}] += vertex_area[v];
+        if (a == b) continue;
+        if (opposite_dist[v] < wall) across[{std::min(a, b), std::max(a, b)}] += vertex_area[v];
+        if (opposite_dist[v] < bridge_wall)
+          across_bridge[{std::min(a, b), std::max(a, b)}] += vertex_area[v];
       }
       double best_share = options.thin_wall_share;
       const ReebEdge* best = nullptr;
@@ -777,6 +817,51 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         forced.emplace_back(best->lower, best->upper);
         ++out.merged_thin_walls;
         continue;
+      }
+      if (bridge_wall > 0) {
+        // No adjacent pair qualifies: two parts across one wall that μ's level sets keep apart by
+        // a band between them (a cup's rim band between its inside and outside) merge with that
+        // band (see PartOptions::thin_wall_bridge_thickness). Between the pair: the part sharing the
+        // longest boundary with the two together, among those adjacent to both.
+        std::map<std::pair<Index, Index>, double> boundary;  // (part, part) -> isoline length
+        std::vector<Index> node_of(static_cast<std::size_t>(P), -1);
+        for (Index nd = 0; nd < N; ++nd)
+          if (active(nd) && node_of[label[nd]] < 0) node_of[label[nd]] = nd;
+        for (const auto& e : graph.edges) {
+          const Index a = label[resolve(e.lower)], b = label[resolve(e.upper)];
+          if (a == b) continue;
+          boundary[{a, b}] += e.boundary_length;
+          boundary[{b, a}] += e.boundary_length;
+        }
+        double bridge_share = options.thin_wall_share;
+        Index ba = -1, bb = -1, bc = -1;
+        for (const auto& [pair, shared] : across_bridge) {
+          const auto [a, b] = pair;
+          if (boundary.count({a, b})) continue;
+          const double share = shared / (area[a] + area[b]);
+          if (share < bridge_share) continue;
+          Index c_best = -1;
+          double c_len = 0;
+          for (Index c = 0; c < P; ++c) {
+            const auto ia = boundary.find({a, c}), ib = boundary.find({b, c});
+            if (ia == boundary.end() || ib == boundary.end()) continue;
+            if (ia->second + ib->second > c_len) {
+              c_len = ia->second + ib->second;
+              c_best = c;
+            }
+          }
+          if (c_best < 0) continue;
+          bridge_share = share;
+          ba = a, bb = b, bc = c_best;
+        }
+        if (bc >= 0) {
+          out.merge_log.push_back(cat("thin wall via band: ", describe(ba), " + ", describe(bb),
+                                      " through ", describe(bc), " share ", bridge_share));
+          forced.emplace_back(node_of[ba], node_of[bc]);
+          forced.emplace_back(node_of[bb], node_of[bc]);
+          ++out.merged_thin_walls;
+          continue;
+        }
       }
     }
     if (victim < 0) {

@@ -89,6 +89,7 @@ class PartOptions:
     concavity_to_narrowest: bool
     flat_merge_keeps_tips_apart: bool
     merge_follows_continuations: bool
+    merge_one_level_parts: bool
     merge_starts_part: bool
     splits_count_absorbed: bool
     def __init__(self) -> None:
@@ -134,6 +135,12 @@ class PartOptions:
         ...
     @narrowing_ratio.setter
     def narrowing_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def thin_wall_bridge_thickness(self) -> float:
+        ...
+    @thin_wall_bridge_thickness.setter
+    def thin_wall_bridge_thickness(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def thin_wall_share(self) -> float:

@@ -148,6 +148,20 @@ struct PartOptions {
   /// chair back's knob, where the rings also shrink, stays in its part. 0 disables; the
   /// default 2 is `dominance_ratio`'s value, taken over untuned.
   double narrowing_ratio = 2.0;
+  /// A part that is one Reeb node between critical events (one lower neighbour in another part,
+  /// upper neighbours all in other parts) joins the part below: its two events lie within one
+  /// quantisation band, i.e. closer than the Reeb graph resolves, so they are one event split by
+  /// where a band boundary fell (Berretti, Del Bimbo, Pala 2009: parts are chains between critical
+  /// nodes, and a one-band chain has no interior). Example: SHREC'07 human 4, whose shoulder
+  /// saddle lies just below a band boundary with fast-marching μ and just above it with exact μ.
+  bool merge_one_level_parts = true;
+  /// When > 0 and no adjacent pair passes the thin-wall test: two parts that are not adjacent
+  /// but have `thin_wall_share` of their area across a wall thinner than this (a fraction of the
+  /// bounding-box diagonal) from each other merge together with the part adjacent to both that
+  /// shares the longest boundary with them: a cup's inside and outside, kept apart by the band
+  /// round a rounded rim, which is a part of its own. 0 disables. 0.1: the walls of SHREC'07
+  /// cups 22 and 24 are 6-10 % of their diagonal (partgrasp.segment).
+  double thin_wall_bridge_thickness = 0.1;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
