@@ -278,7 +278,7 @@ def segment(
     levels: int = 24,
     n_bases: int = 32,
     analysis_vertices: int = 30000,
-    geodesic: str = "heat",
+    geodesic: str = "fast_marching",
     heat_max_edge_ratio: float = 0.0,
     sampling: str = "farthest_point",
     min_part_area: float = 0.01,
@@ -317,14 +317,15 @@ def segment(
         Decimation costs accuracy and exact pose invariance of μ (measured: mean |Δμ| 3.5–5 %
         between two poses of a built-in object decimated to 3,000 vertices, against 0.15–0.3 %
         undecimated), so the default decimates only large meshes.
-    geodesic : {"heat", "fast_marching", "dijkstra"}
-        Geodesic distance method. Fast marching gives the more accurate μ (benchmarks/
-        bench_mu_accuracy.py: within 2% of the μ of exact polyhedral geodesics on 99 of the 100
-        SHREC'07 dev models as shipped, bearing 344 6.55%; heat misses 2% on 58) and costs less.
-        With this filter it passes as many built-in objects (56 of 60) and scores better on the
-        SHREC'07 development set (1−RI 0.190 against heat's 0.194), but fewer models of the
-        per-class check against the human segmentations (14 of 25 against 17: humans 4, 5 and
-        cups 22, 24 fail), so heat stays the default.
+    geodesic : {"fast_marching", "heat", "dijkstra"}
+        Geodesic distance method; fast marching by default (session 8). It gives the more
+        accurate μ (benchmarks/bench_mu_accuracy.py: within 2% of the μ of exact polyhedral
+        geodesics on 99 of the 100 SHREC'07 dev models as shipped, bearing 344 6.55%; heat
+        misses 2% on 58) and costs less. With this filter (session 8's one-band and rim-band
+        rules), fast marching / heat: built-in objects 56 / 56 of 60, SHREC'07 dev 1−RI 0.1726 /
+        0.1817, per-class check against the human segmentations 18 / 18 of 25 (both fail human
+        5, cup 25 and the five fourlegs). Before those rules fast marching lost the per-class
+        check 14 to 17 (humans 4, 5, cups 21, 22, 24), which kept heat the default.
     heat_max_edge_ratio : float
         With the heat method: split edges longer than this many mean edge lengths before the
         heat flow (:class:`partgrasp.geodesic.HeatGeodesicSolver`; 0, the default, does not).

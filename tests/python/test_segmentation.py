@@ -62,12 +62,14 @@ _EXPECTED = {
     "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
 }
 # Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
-# shows up): a chair's leg or a plier's jaw junction is judged creaseless; a fourleg's tail
-# (seeds 1, 8) is too short for the narrowing rule (fewer levels than a persistent tip) and stays
-# in the body.
+# shows up): a chair's leg junction is judged creaseless (chair 8); a cup's handle is merged into
+# the body as a creaseless junction (cups 4, 9: the lower half of the handle, crease/length
+# 0.25-0.26 against 0.4); a fourleg's tail (seed 1) is too short for the narrowing rule (fewer
+# levels than a persistent tip) and stays in the body. Measured with fast-marching μ, the
+# default since session 8 (heat failed chair 8, plier 2, fourlegs 1, 8 instead).
 _KNOWN_FAILURES = {
-    "table": set(), "cup": set(), "chair": {8}, "plier": {2},
-    "fourleg": {1, 8}, "human": set(),
+    "table": set(), "cup": {4, 9}, "chair": {8}, "plier": set(),
+    "fourleg": {1}, "human": set(),
 }
 
 
@@ -274,9 +276,11 @@ def test_a_split_survives_the_absorption_of_a_small_branch():
     obj = make_object("table", seed=1)
     mesh = obj.to_mesh()
     area = mesh.face_areas()
-    lost = segment(mesh, narrowing_ratio=0.0)
-    seg = segment(mesh, splits_count_absorbed=True, narrowing_ratio=0.0)
-    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh).n_parts == 5
+    # With heat μ (the default before session 8): fast-marching μ forms no such cap here.
+    lost = segment(mesh, geodesic="heat", narrowing_ratio=0.0)
+    seg = segment(mesh, geodesic="heat", splits_count_absorbed=True, narrowing_ratio=0.0)
+    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh, geodesic="heat").n_parts == 5
+    assert segment(mesh).n_parts == 5
     assert seg.params["splits_count_absorbed"] is True
     legs = [_majority(seg.face_labels, obj.face_parts == g, area) for g in _gt_parts(obj, "leg")]
     assert len({label for label, _ in legs}) == 4 and min(share for _, share in legs) > 0.8
