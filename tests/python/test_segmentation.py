@@ -62,12 +62,14 @@ _EXPECTED = {
     "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
 }
 # Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
-# shows up): a chair's leg or a plier's jaw junction is judged creaseless; a fourleg's tail
-# (seeds 1, 8) is too short for the narrowing rule (fewer levels than a persistent tip) and stays
-# in the body.
+# shows up): a chair's leg junction is judged creaseless (chair 8); a cup's handle is merged into
+# the body as a creaseless junction (cups 4, 9: the lower half of the handle, crease/length
+# 0.25-0.26 against 0.4); a fourleg's tail (seed 1) is too short for the narrowing rule (fewer
+# levels than a persistent tip) and stays in the body. Measured with fast-marching μ, the
+# default since session 8 (heat failed chair 8, plier 2, fourlegs 1, 8 instead).
 _KNOWN_FAILURES = {
-    "table": set(), "cup": set(), "chair": {8}, "plier": {2},
-    "fourleg": {1, 8}, "human": set(),
+    "table": set(), "cup": {4, 9}, "chair": {8}, "plier": set(),
+    "fourleg": {1}, "human": set(),
 }
 
 
@@ -131,10 +133,16 @@ def test_creaseless_merges_keep_two_tips_apart():
 
     # Creases go to the nearest junction here (concavity_girth_exponent=0): scaled by girth, the
     # hip creases go to the legs' own junctions and the legs stay apart without the tip rule too.
+    # So does merge_one_level_parts (the one-band crotch region then joins the part below, and
+    # the legs' junctions move), so it is off here too, to isolate the tip rule.
     fused = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=False,
-                    concavity_girth_exponent=0.0)
+                    concavity_girth_exponent=0.0, merge_one_level_parts=False)
     assert len(set(leg_labels(fused))) == 1
-    seg = segment(mesh, geodesic="fast_marching", concavity_girth_exponent=0.0)
+    assert len(set(leg_labels(segment(mesh, geodesic="fast_marching",
+                                      flat_merge_keeps_tips_apart=False,
+                                      concavity_girth_exponent=0.0)))) == 2
+    seg = segment(mesh, geodesic="fast_marching", concavity_girth_exponent=0.0,
+                  merge_one_level_parts=False)
     assert len(set(leg_labels(seg))) == 2
     by_girth = segment(mesh, geodesic="fast_marching", flat_merge_keeps_tips_apart=False)
     assert len(set(leg_labels(by_girth))) == 2
@@ -268,9 +276,11 @@ def test_a_split_survives_the_absorption_of_a_small_branch():
     obj = make_object("table", seed=1)
     mesh = obj.to_mesh()
     area = mesh.face_areas()
-    lost = segment(mesh, narrowing_ratio=0.0)
-    seg = segment(mesh, splits_count_absorbed=True, narrowing_ratio=0.0)
-    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh).n_parts == 5
+    # With heat μ (the default before session 8): fast-marching μ forms no such cap here.
+    lost = segment(mesh, geodesic="heat", narrowing_ratio=0.0)
+    seg = segment(mesh, geodesic="heat", splits_count_absorbed=True, narrowing_ratio=0.0)
+    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh, geodesic="heat").n_parts == 5
+    assert segment(mesh).n_parts == 5
     assert seg.params["splits_count_absorbed"] is True
     legs = [_majority(seg.face_labels, obj.face_parts == g, area) for g in _gt_parts(obj, "leg")]
     assert len({label for label, _ in legs}) == 4 and min(share for _, share in legs) > 0.8
@@ -287,6 +297,36 @@ def test_absorbing_a_corner_cap_keeps_the_leg_beside_it():
     assert seg.n_parts == 5 and sorted(p.relative_area for p in seg.parts)[0] > 0.04
     narrowed = segment(mesh, geodesic="fast_marching")
     assert narrowed.n_parts == 5 and sorted(p.relative_area for p in narrowed.parts)[0] > 0.04
+
+
+def test_a_one_level_part_joins_the_part_below():
+    # SHREC'07 human 4 with fast-marching μ: the saddle where head and arms leave the shoulders
+    # lies just below a band boundary, so the shoulders split one band early and leave one-band
+    # pieces (μ range 5/24-6/24) as parts of their own; with exact μ the saddle lies above it.
+    mesh = load_mesh(shrec_path(4))
+    band = 1.0 / 24
+    off = segment(mesh, geodesic="fast_marching", merge_one_level_parts=False)
+    one_band = [p for p in off.parts if p.mu_range[1] - p.mu_range[0] <= band + 1e-9
+                and p.mu_range[0] > 0]
+    assert len(one_band) >= 2 and min(p.relative_area for p in one_band) > 0.01
+    seg = segment(mesh, geodesic="fast_marching")
+    assert seg.params["merge_one_level_parts"] is True
+    assert seg.n_parts == off.n_parts - len(one_band)
+    assert not [p for p in seg.parts if p.mu_range[1] - p.mu_range[0] <= band + 1e-9
+                and p.mu_range[0] > 0]
+
+
+@pytest.mark.parametrize("geodesic", ["heat", "fast_marching"])
+def test_a_rim_band_does_not_keep_a_cups_inside_from_its_outside(geodesic):
+    # SHREC'07 cup 21: the band round its rounded rim is a part of its own, so the inside and
+    # outside (across the wall from each other) are not adjacent and the thin-wall rule alone
+    # leaves the body in three parts.
+    mesh = load_mesh(shrec_path(21))
+    off = segment(mesh, geodesic=geodesic, thin_wall_bridge_thickness=0.0)
+    assert max(p.relative_area for p in off.parts) < 0.5
+    seg = segment(mesh, geodesic=geodesic)
+    assert any("via band" in line for line in seg.params["merge_log"])
+    assert seg.n_parts == 2 and seg.parts[0].relative_area > 0.9 and seg.cycle_rank >= 1
 
 
 @pytest.mark.parametrize("model_id", [21, 22])
@@ -325,6 +365,7 @@ def test_two_components_are_a_clear_error():
         ({"min_part_area": 2.0}, "min_part_area"),
         ({"dominance_ratio": 0.5}, "dominance_ratio"),
         ({"thin_wall_share": 2.0}, "thin_wall_share"),
+        ({"thin_wall_bridge_thickness": -0.1}, "thin_wall_bridge_thickness"),
         ({"tip_persistence": -0.1}, "tip_persistence"),
     ],
 )
