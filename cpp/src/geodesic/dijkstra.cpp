@@ -115,6 +115,13 @@ struct VirtualWing {
 // meshes (the development is exact only for the strip itself). On the brick-pattern test slab
 // (171° angles) 12 steps leave 0.01% error against 0.4% for the fallback.
 constexpr int kMaxUnfoldSteps = 12;
+// Also measured and dropped (session 8): refusing a virtual triangle whose development is
+// stretched (planar |CD| over the chord |CD| above 1.05; 1.083 at SHREC'07 bearing 344's worst
+// corner, a 170.4° angle whose 5-step strip is a fan round one vertex). Bearing 344 went only
+// from 6.55% to 6.31%: the same fan's real triangles then carry the error, each update 1.6-5.5%
+// short even from exact distances (hub angle sum 332°, far-side ratios below 1). Refusing real
+// updates at near-straight corners (apex angle over 170° or 175°) is far worse (141 at 10K:
+// 8.2%, 8.3%): those slivers' updates are needed.
 
 // Distance at C through the triangle from final distances da at A and db at B (|AB| = ab), or
 // +inf when the unfolded straight ray from the virtual source does not enter C through AB.
@@ -151,6 +158,18 @@ double unfold_update(const Wing& w, double ab, double da, double db) {
 // and about 2 at the table's fictitious sources, so 10% separates the two with margin on both
 // sides. A virtual triangle (obtuse corner) is tested when its base is a real edge (then it has
 // a far-side triangle); otherwise its base crosses the surface and there is none.
+//
+// Only D inside S A B is tested. A generalisation was measured and dropped (session 8): when D is
+// outside, the ray from S to A or B may still cross triangle ABD, leaving it through edge B–D or
+// A–D at X, and a real S gives d(X) <= |SX| while d(X) >= d(D) − |XD| (1-Lipschitz), so
+// d(D) − |XD| > 1.1·|SX| also marks S fictitious. With exact (MMP) inputs on table 141 at 10K
+// (3 of its bases) it flags half of the updates over 5% short and under 0.05% of those within
+// 0.3%, but in the solver the refused updates leave longer paths: 141 at 10K mean 0.307% ->
+// 0.337%, max unchanged; cup 24 max 0.69% -> 0.97%, human 22 0.48% -> 0.56% (1.5 in place of
+// 1.1: 141's mean 0.316%, 22 and 24 unchanged). 141's max, 1.998%, is set by one update through
+// a 177.8° sliver: its far apex is consistent with S (d(D)/|SD| = 0.98), but C's exact distance,
+// 1.246, exceeds both base vertices' (1.164, 0.809), so C lies on the cut locus, where the
+// point-source update is short by 19% even from exact inputs and no far-side test sees it.
 constexpr double kFarSideTolerance = 0.1;
 
 bool fictitious_source(const Wing& far, double ab, double da, double db, double dd) {
