@@ -121,7 +121,8 @@ constexpr int kMaxUnfoldSteps = 12;
 // from 6.55% to 6.31%: the same fan's real triangles then carry the error, each update 1.6-5.5%
 // short even from exact distances (hub angle sum 332°, far-side ratios below 1). Refusing real
 // updates at near-straight corners (apex angle over 170° or 175°) is far worse (141 at 10K:
-// 8.2%, 8.3%): those slivers' updates are needed.
+// 8.2%, 8.3%): those slivers' updates are needed. So is refusing the non-causal ones alone
+// (obtuse C, |SC| < max(d(A), d(B))): 141 at 10K 9.2%, 101 at 10K 7.8%.
 
 // Distance at C through the triangle from final distances da at A and db at B (|AB| = ab), or
 // +inf when the unfolded straight ray from the virtual source does not enter C through AB.
