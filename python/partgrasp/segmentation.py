@@ -299,6 +299,7 @@ def segment(
     narrowing_ratio: float = 2.0,
     merge_one_level_parts: bool = True,
     thin_wall_bridge_thickness: float = 0.1,
+    resolve_loop_crossings: bool = True,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -446,6 +447,18 @@ def segment(
         0.02 at 0.06, 0.91 / 0.89 at 0.1, the same at 0.15). Chosen on those cups, so not held
         out. With 0.1 for the adjacent rule too, a fourleg's thin tail (SHREC'07 385) had its
         two pieces merged and recognition then tagged five legs.
+    resolve_loop_crossings : bool
+        A Reeb node that closes a loop (a lower neighbour in another part over an edge on a
+        cycle of the Reeb graph) and starts a branch (an upper neighbour in another part),
+        exactly one of each, while its own part passes through it, holds two critical events in
+        one band: the split where a handle's second arm leaves the body and the merge where the
+        arms meet. At finer quantisation they separate into the split and then the loop's
+        closure at the handle's top, where the arms join into one part. So the two branches
+        form one part and their two edges count as one junction, in the part graph (the cycle
+        rank stays the genus) and in the concavity criterion (crease and length summed). Issue
+        3: loops survive. Fires only on a Reeb cycle, so genus-0 shapes are unaffected. Built-in
+        cups 4 and 9, whose handle was otherwise merged into the body (the handle's lower arm
+        ends at a creaseless ring inside the handle), keep it with 24 levels as at 28.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -525,6 +538,7 @@ def segment(
     opts.narrowing_ratio = float(narrowing_ratio)
     opts.merge_one_level_parts = bool(merge_one_level_parts)
     opts.thin_wall_bridge_thickness = float(thin_wall_bridge_thickness)
+    opts.resolve_loop_crossings = bool(resolve_loop_crossings)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 
@@ -588,6 +602,7 @@ def segment(
         "narrowing_ratio": float(narrowing_ratio),
         "merge_one_level_parts": bool(merge_one_level_parts),
         "thin_wall_bridge_thickness": float(thin_wall_bridge_thickness),
+        "resolve_loop_crossings": bool(resolve_loop_crossings),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
         "merge_log": [str(line) for line in seg.merge_log],

@@ -260,12 +260,7 @@ def test_builtin_objects_are_recognised_and_tagged(name: str, seed: int, tag: st
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [
-    pytest.param(s, marks=pytest.mark.xfail(
-        strict=True, reason="known segmentation defect (fast-marching μ; test_segmentation's "
-        "cup seeds 4, 9): the handle's lower half is merged into the body as a creaseless "
-        "junction, leaving no handle part (seed 4) or a 1.7 % upper piece not tagged (seed 9)"))
-    if s in (4, 9) else s for s in range(10)])
+@pytest.mark.parametrize("seed", range(10))
 def test_builtin_cups_tag_their_handle_when_the_class_is_given(seed) -> None:
     # How ``partgrasp run`` perceives a config's cup (class given). Seeds 6 and 9 are recognised
     # as pliers on their own; forced to "cup", their handle was tagged on a body piece.

@@ -62,13 +62,12 @@ _EXPECTED = {
     "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
 }
 # Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
-# shows up): a chair's leg junction is judged creaseless (chair 8); a cup's handle is merged into
-# the body as a creaseless junction (cups 4, 9: the lower half of the handle, crease/length
-# 0.25-0.26 against 0.4); a fourleg's tail (seed 1) is too short for the narrowing rule (fewer
-# levels than a persistent tip) and stays in the body. Measured with fast-marching μ, the
-# default since session 8 (heat failed chair 8, plier 2, fourlegs 1, 8 instead).
+# shows up): a chair's leg junction is judged creaseless (chair 8); a fourleg's tail (seed 1) is
+# too short for the narrowing rule (fewer levels than a persistent tip) and stays in the body.
+# Measured with fast-marching μ, the default since session 8 (heat failed chair 8, plier 2,
+# fourlegs 1, 8 instead). Cups 4 and 9 failed until resolve_loop_crossings (session 8).
 _KNOWN_FAILURES = {
-    "table": set(), "cup": {4, 9}, "chair": {8}, "plier": set(),
+    "table": set(), "cup": set(), "chair": {8}, "plier": set(),
     "fourleg": {1}, "human": set(),
 }
 
@@ -117,6 +116,38 @@ def test_a_merge_follows_the_branch_it_continues():
     h, share = _majority(seg.face_labels, handle, area)
     b, _ = _majority(seg.face_labels, body, area)
     assert share > 0.8 and h != b and seg.cycle_rank == 1
+
+
+def test_a_loop_closing_in_a_splitting_band_keeps_the_handle():
+    # Built-in cup 4 at 24 levels: one Reeb node (level 9) is where the handle's lower arm rejoins
+    # the body band and where the handle's top branches off it. Read as two events, the arm and
+    # the top are one handle; otherwise the top (1.0 %) was absorbed as small and the arm merged
+    # across the creaseless ring where it ends inside the handle (crease/length 0.26).
+    obj = make_object("cup", seed=4)
+    mesh = obj.to_mesh()
+    area = mesh.face_areas()
+    handle = obj.face_parts == _gt_parts(obj, "handle")[0]
+    body = obj.face_parts == _gt_parts(obj, "body")[0]
+    off = segment(mesh, resolve_loop_crossings=False)
+    assert off.n_parts == 1 and off.cycle_rank == 0
+    seg = segment(mesh)
+    assert seg.params["resolve_loop_crossings"] is True
+    assert any(line.startswith("loop crossing at level 9") for line in seg.params["merge_log"])
+    h, share = _majority(seg.face_labels, handle, area)
+    b, _ = _majority(seg.face_labels, body, area)
+    # The node's own faces (the handle's inner side there, a quarter of it) stay with the body.
+    assert share > 0.6 and h != b
+    assert seg.n_parts == 2 and seg.cycle_rank == 1  # the two edges at the node are one junction
+
+
+@pytest.mark.parametrize("seed", [2, 3])
+def test_loop_crossings_leave_genus_zero_shapes_alone(seed):
+    # Built-in tables 2 and 3 have a Reeb node with two lower and two upper neighbours, but a
+    # table has no loop, so no edge lies on a Reeb cycle and the rule must not fire.
+    mesh = make_object("table", seed=seed).to_mesh()
+    on, off = segment(mesh), segment(mesh, resolve_loop_crossings=False)
+    assert np.array_equal(on.face_labels, off.face_labels)
+    assert not any(line.startswith("loop crossing") for line in on.params["merge_log"])
 
 
 def test_creaseless_merges_keep_two_tips_apart():

@@ -474,6 +474,38 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   std::vector<Index> label(N);
   PartSegmentation out;
   std::vector<std::pair<Index, Index>> forced;  // Reeb edges merged across flat junctions
+  // Loop crossings (see PartOptions::resolve_loop_crossings): the two Reeb edge indices (into the
+  // node from below, out of it upwards) that count as one junction while their ends share a part.
+  std::vector<std::pair<std::size_t, std::size_t>> crossings;
+  auto edge_index = [&](Index lower, Index upper) {
+    for (std::size_t i = 0; i < graph.edges.size(); ++i)
+      if (graph.edges[i].lower == lower && graph.edges[i].upper == upper) return i;
+    return graph.edges.size();
+  };
+  // Whether Reeb edge `skip` lies on a cycle: its ends stay connected without it.
+  auto on_cycle = [&](std::size_t skip) {
+    std::vector<std::vector<Index>> adj(static_cast<std::size_t>(N));
+    for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+      if (i == skip) continue;
+      adj[graph.edges[i].lower].push_back(graph.edges[i].upper);
+      adj[graph.edges[i].upper].push_back(graph.edges[i].lower);
+    }
+    const Index from = graph.edges[skip].lower, to = graph.edges[skip].upper;
+    std::vector<char> seen(static_cast<std::size_t>(N), 0);
+    std::vector<Index> stack{from};
+    seen[from] = 1;
+    while (!stack.empty()) {
+      const Index x = stack.back();
+      stack.pop_back();
+      if (x == to) return true;
+      for (Index y : adj[x])
+        if (!seen[y]) {
+          seen[y] = 1;
+          stack.push_back(y);
+        }
+    }
+    return false;
+  };
 
   // Concave crease measure per node: Σ |dihedral| · length over concave mesh edges, each edge
   // shared by the nodes of its two faces. A 90° crease all around a junction of girth g adds π/2·g.
@@ -749,6 +781,35 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       }
       for (const auto& [a, b] : joins) uf.unite(a, b);
     }
+    crossings.clear();
+    if (options.resolve_loop_crossings) {
+      // A node whose part passes through it (a lower and an upper neighbour in its own part) with
+      // exactly one lower neighbour elsewhere, whose edge closes a loop, and exactly one upper
+      // neighbour elsewhere: the split and the loop's closure fell into one band, so the two
+      // branches are one part (see PartOptions::resolve_loop_crossings). Decided on the sweep's
+      // parts before any union here, so the order of the nodes does not matter.
+      std::vector<std::pair<Index, Index>> joins;
+      for (Index nd = 0; nd < N; ++nd) {
+        if (!active(nd)) continue;
+        const auto root = uf.find(static_cast<std::size_t>(nd));
+        Index in = -1, out_up = -1;
+        int n_in = 0, n_out = 0, own_down = 0, own_up = 0;
+        for (const auto& d : down[nd]) {
+          if (!active(d.node)) continue;
+          if (uf.find(static_cast<std::size_t>(d.node)) == root) ++own_down; else ++n_in, in = d.node;
+        }
+        for (const auto& u : up[nd]) {
+          if (!active(u.node)) continue;
+          if (uf.find(static_cast<std::size_t>(u.node)) == root) ++own_up; else ++n_out, out_up = u.node;
+        }
+        if (n_in != 1 || n_out != 1 || own_down == 0 || own_up == 0) continue;
+        const auto e_in = edge_index(in, nd), e_out = edge_index(nd, out_up);
+        if (e_in == graph.edges.size() || e_out == graph.edges.size() || !on_cycle(e_in)) continue;
+        joins.emplace_back(in, out_up);
+        crossings.emplace_back(e_in, e_out);
+      }
+      for (const auto& [a, b] : joins) uf.unite(a, b);
+    }
     for (const auto& [a, b] : forced) uf.unite(resolve(a), resolve(b));
     std::map<std::size_t, Index> part_of_root;
     for (Index nd = 0; nd < N; ++nd) {
@@ -885,13 +946,34 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       if (options.flat_merge_keeps_tips_apart)
         for (Index nd = 0; nd < N; ++nd)
           if (active(nd) && is_tip(nd)) ++tips[label[nd]];
+      auto crease_of = [&](std::size_t ei) {
+        const auto& e = graph.edges[ei];
+        const Index a = resolve(e.lower), b = resolve(e.upper);
+        return nearest ? per_edge[ei]
+                       : window_concavity(a, label, -1) + window_concavity(b, label, +1);
+      };
+      // A loop crossing's two edges are one junction: judged together (see
+      // PartOptions::resolve_loop_crossings).
+      std::map<std::size_t, std::size_t> partner;
+      for (const auto& [ea, eb] : crossings) {
+        const auto& a = graph.edges[ea];
+        const auto& b = graph.edges[eb];
+        if (label[resolve(a.lower)] == label[resolve(b.upper)] &&
+            label[resolve(a.lower)] != label[resolve(a.upper)]) {
+          partner[ea] = eb;
+          partner[eb] = ea;
+        }
+      }
       for (std::size_t ei = 0; ei < graph.edges.size(); ++ei) {
         const auto& e = graph.edges[ei];
         const Index a = resolve(e.lower), b = resolve(e.upper);
         if (label[a] == label[b] || e.boundary_length <= 0) continue;
-        const double crease = nearest ? per_edge[ei]
-                                      : window_concavity(a, label, -1) + window_concavity(b, label, +1);
-        const double score = crease / e.boundary_length;
+        double crease = crease_of(ei), length = e.boundary_length;
+        if (const auto it = partner.find(ei); it != partner.end()) {
+          crease += crease_of(it->second);
+          length += graph.edges[it->second].boundary_length;
+        }
+        const double score = crease / length;
         if (tips[label[a]] > 0 && tips[label[b]] > 0) {
           if (score < blocked_score) {
             blocked_score = score;
@@ -1056,6 +1138,15 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     pe.b = std::max(a, b);
     pe.junctions += 1;
     pe.boundary_length += e.boundary_length;
+  }
+  // A loop crossing's two edges are one junction (see PartOptions::resolve_loop_crossings).
+  for (const auto& [ea, eb] : crossings) {
+    const Index a = out.node_part(graph.edges[ea].lower), b = out.node_part(graph.edges[ea].upper);
+    if (a == b || out.node_part(graph.edges[eb].upper) != a) continue;
+    between[{std::min(a, b), std::max(a, b)}].junctions -= 1;
+    out.merge_log.push_back(cat("loop crossing at level ", graph.nodes[graph.edges[ea].upper].level,
+                                ": parts ", std::min(a, b), " and ", std::max(a, b),
+                                " meet there once"));
   }
   for (const auto& [key, pe] : between) out.edges.push_back(pe);
   return out;

@@ -162,6 +162,17 @@ struct PartOptions {
   /// round a rounded rim, which is a part of its own. 0 disables. 0.1: the walls of SHREC'07
   /// cups 22 and 24 are 6-10 % of their diagonal (partgrasp.segment).
   double thin_wall_bridge_thickness = 0.1;
+  /// A Reeb node that both closes a loop (a lower neighbour in another part whose edge lies on a
+  /// cycle of the Reeb graph) and starts a branch (an upper neighbour in another part), with one
+  /// of each and its own part passing through, holds two critical events within one band: the
+  /// split where a handle's second arm leaves the body and the merge where the two arms meet.
+  /// At finer quantisation they separate (built-in cups 4 and 9 at 28 levels) into the split,
+  /// then the loop's closure at the handle's top, where the existing merge rule joins the arms
+  /// into one part (issue 3: loops survive). So the two branches form one part, and their two
+  /// edges to the node count as one junction: in the part graph (cycle rank stays the genus) and
+  /// in the concavity criterion (crease and length summed over both). Fires only on a Reeb cycle,
+  /// so genus-0 shapes are unaffected.
+  bool resolve_loop_crossings = true;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
