@@ -45,6 +45,7 @@ __all__ = [
     "DELETION_AREA",
     "ClassScore",
     "DESCRIPTOR_VERTICES",
+    "EQUIVALENT_AREA_RATIO",
     "ExemplarSet",
     "GRAPH_CHANNEL",
     "KERNEL_GAMMAS",
@@ -326,8 +327,17 @@ def match_part_graphs(obj: PartGraph, other: PartGraph | PrototypeGraph,
 
 LOOP_PENALTY = 1e3
 """Node cost added, in the tagging match, to giving a ``loop = true`` prototype part to an object
-part on no loop: far above any attribute (≤ 3) or deletion (≤ 20) cost, so it acts as a
-constraint wherever the object has a loop part to give instead."""
+part on no loop, or a member of an equivalence class to a part unlike its other members (see
+:data:`EQUIVALENT_AREA_RATIO`): far above any attribute (≤ 3) or deletion (≤ 20) cost, so it acts
+as a constraint wherever the object has another part to give instead."""
+
+EQUIVALENT_AREA_RATIO = 4.0
+"""Parts of one equivalence class (a table's four legs, a human's arms) are alike: in the tagging
+match an object part more than this factor larger or smaller (by area share) than the median of
+the parts given that class is not one of them. A factor of four is far outside what the legs of
+one table or animal differ by, and far inside what separates a leg from a top or a torso."""
+
+_EQUIVALENCE_ROUNDS = 3  # re-matches for equivalence outliers (each forbids what it found)
 
 
 def _match(obj: PartGraph, other: PartGraph | PrototypeGraph, alpha: float,
@@ -738,8 +748,9 @@ class PartAnnotation:
         Its equivalence class (the tag when the ontology lists none).
     inherited : bool
         True when the part had no counterpart in the prototype (the object has more parts than
-        the prototype: a body cut in two) and took the tag of the neighbour it shares most
-        junctions with.
+        the prototype) and took its tag from another part: one more member of a repeated class
+        it is attached and sized like (a table's fifth leg), else the neighbour it shares most
+        junctions with (a body cut in two).
     """
 
     part: int
@@ -833,6 +844,45 @@ def _annotate(proto: PrototypeGraph, perm: Sequence[str | None],
     area = graph.attributes[:, 0]
     cyclic = on_loop(graph.adjacency)
     loop_tag = [pid is not None and pid in proto.loop_parts for pid in perm]
+    # More repeated parts than the prototype has (a table with eight legs, the prototype four):
+    # an unmatched part attached where members of a repeated equivalence class are attached, and
+    # of their size (within EQUIVALENT_AREA_RATIO of their median area), is one more of them,
+    # rather than a piece of the neighbour it hangs from. "Where they are attached" is the
+    # members' neighbours and the unmatched parts, too large to be members, that continue them
+    # (the second half of a table top cut in two, holding the other four legs).
+    adj = graph.adjacency > 0
+    x = _normalised(graph.attributes)
+    for eq in sorted({a.equivalence for a in out if a.equivalence is not None}):
+        members = [a.part for a in out if a.equivalence == eq and a.prototype_part is not None]
+        if len(members) < 2 or len(proto.equivalence.get(eq, ())) < 2:
+            continue
+        med = float(np.median(area[members]))
+        unmatched = np.array([a.tag is None for a in out])
+        parents = adj[members].any(axis=0)
+        parents[members] = False
+        while True:
+            more = (unmatched & ~parents & adj[:, parents].any(axis=1)
+                    & (area > EQUIVALENT_AREA_RATIO * med))
+            if not more.any():
+                break
+            parents |= more
+        # Shaped like them too: every attribute (area, elongation, mean μ, in the units of
+        # ATTRIBUTE_SCALES) within half a unit of the range the members span, and on a loop only
+        # if one of them is. The range, not the median: a table leg's mean μ varies with where
+        # it stands (1.9-3.9 units on SHREC'07 table 142). Half a unit, chosen on the SHREC'07
+        # dev tables, chairs and fourlegs: it takes table 142's fifth and sixth legs (0.2 units
+        # outside) and leaves chair 102's bump on the seat rim (0.6-0.8 units less elongated
+        # and lower in μ than its legs) and fourleg 385's head beside its front legs (1.3 units
+        # less elongated) to their neighbours.
+        lo, hi = x[members].min(axis=0), x[members].max(axis=0)
+        loops_ok = bool(cyclic[members].any())
+        tag = out[members[0]].tag
+        for i, a in enumerate(out):
+            if (a.tag is None and (adj[i] & parents).any()
+                    and med / EQUIVALENT_AREA_RATIO <= area[i] <= med * EQUIVALENT_AREA_RATIO
+                    and bool(np.all(np.abs(x[i] - np.clip(x[i], lo, hi)) <= 0.5))
+                    and (loops_ok or not cyclic[i])):
+                out[i] = PartAnnotation(i, None, tag, eq, inherited=True)
     changed = True
     while changed:
         changed = False
@@ -850,29 +900,68 @@ def _annotate(proto: PrototypeGraph, perm: Sequence[str | None],
     return out
 
 
-def _loop_checked(graph: PartGraph, proto: PrototypeGraph, perm: list[str | None],
-                  alpha: float) -> list[str | None]:
-    """The tagging permutation with the prototype's declared loop parts on loop parts only.
+def _equivalence_outliers(graph: PartGraph, proto: PrototypeGraph,
+                          perm: Sequence[str | None]) -> list[tuple[int, str]]:
+    """Object parts given a member of a repeated equivalence class (three or more object parts
+    share it: a table's legs) whose area share is more than :data:`EQUIVALENT_AREA_RATIO` times
+    larger or smaller than the median of that class's parts."""
+    area = graph.attributes[:, 0]
+    groups: dict[str, list[int]] = {}
+    for i, pid in enumerate(perm):
+        if pid is not None:
+            groups.setdefault(proto.equivalence_class(pid), []).append(i)
+    out = []
+    for eq, members in groups.items():
+        if len(members) < 3:
+            continue
+        med = float(np.median(area[members]))
+        out += [(i, eq) for i in members
+                if area[i] > EQUIVALENT_AREA_RATIO * med or area[i] * EQUIVALENT_AREA_RATIO < med]
+    return out
 
-    A part declared ``loop = true`` (a cup's handle) closes a loop of the part graph, so its
-    counterpart must lie on a loop of the object's part graph (:func:`on_loop`). PATH's match
+
+def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | None],
+                   alpha: float) -> list[str | None]:
+    """The tagging permutation, made again under two constraints the class match does not need.
+
+    Loops: a part declared ``loop = true`` (a cup's handle) closes a loop of the part graph, so
+    its counterpart must lie on a loop of the object's part graph (:func:`on_loop`). PATH's match
     sees junction counts and attributes but no loops, and on SHREC'07's cups gave the handle to
     a body piece (the inside, the lower half) while the real handle, on the loop, inherited
-    "body". For a prototype that declares loop parts, the tagging match is therefore always
-    made again, with :data:`LOOP_PENALTY` on every forbidden pair and without the deletion costs
-    (the ``perm`` given is replaced); a loop part that still has no counterpart on a loop (the
-    object has no loop: a tumbler) is left unmatched rather than invented. Only this tagging
-    match changes: class scores come from the unconstrained match.
+    "body". :data:`LOOP_PENALTY` goes on every forbidden pair, and a loop part that still has no
+    counterpart on a loop (the object has no loop: a tumbler) is left unmatched rather than
+    invented.
+
+    Equivalent parts are alike: an object part given one member of a repeated equivalence class
+    (a leg) while its area is more than :data:`EQUIVALENT_AREA_RATIO` from the median of the
+    parts given that class is forbidden the whole class (the same penalty) and the match made
+    again, up to :data:`_EQUIVALENCE_ROUNDS` times. On SHREC'07 table 142 (an oval top cut in two
+    halves over eight legs) the second half, 36 % of the surface, was a "leg" beside legs of 1 %,
+    and on fourleg 383 the front of the body and head (36 %) a leg beside legs of 3-4 %: their
+    grasp maps then searched a table top and a torso for leg grasps.
+
+    When a constraint applies the match is made without the deletion costs (the ``perm`` given is
+    replaced). Only this tagging match changes: class scores come from the unconstrained match.
     """
-    if not proto.loop_parts:
-        return perm
     cyclic = on_loop(graph.adjacency)
     loop_nodes = np.array([pid in proto.loop_parts for pid in proto.part_ids])
-    extra = LOOP_PENALTY * (~cyclic[:, None] & loop_nodes[None, :])
-    mt = _match(graph, proto, alpha, extra.astype(np.float64), fold_deletion=False)
-    perm = [proto.part_ids[j] if j >= 0 else None for j in mt.permutation]
-    return [None if pid is not None and pid in proto.loop_parts and not cyclic[i] else pid
-            for i, pid in enumerate(perm)]
+    forbid = np.zeros((graph.n_parts, proto.n_parts), dtype=bool)
+    if proto.loop_parts:
+        forbid |= ~cyclic[:, None] & loop_nodes[None, :]
+    else:
+        perm = list(perm)
+    for round_ in range(_EQUIVALENCE_ROUNDS + 1):
+        if forbid.any():
+            mt = _match(graph, proto, alpha, LOOP_PENALTY * forbid.astype(np.float64),
+                        fold_deletion=False)
+            perm = [proto.part_ids[j] if j >= 0 and not forbid[i, j] else None
+                    for i, j in enumerate(mt.permutation)]
+        bad = _equivalence_outliers(graph, proto, perm)
+        if not bad or round_ == _EQUIVALENCE_ROUNDS:
+            break
+        for i, eq in bad:
+            forbid[i] |= np.array([proto.equivalence_class(pid) == eq for pid in proto.part_ids])
+    return perm
 
 
 def _apply_override(proto: PrototypeGraph, perm: list[str | None],
@@ -1187,7 +1276,7 @@ def recognize(
             raise InvalidInputError(f"override: no class {forced!r} in the ontology ({', '.join(onto)})")
         chosen = match[0]
     proto = onto[chosen.name]
-    perm = _loop_checked(graph, proto, list(chosen.permutation), alpha)
+    perm = _tagging_match(graph, proto, list(chosen.permutation), alpha)
     if "parts" in override:
         if not isinstance(override["parts"], Mapping):
             raise InvalidInputError("override: parts must map prototype part ids to object parts")

@@ -18,6 +18,7 @@ from partgrasp.ontology import (
     on_loop,
 )
 from partgrasp.recognition import (
+    EQUIVALENT_AREA_RATIO,
     ExemplarSet,
     PartGraph,
     builtin_exemplars,
@@ -186,6 +187,52 @@ def test_a_handle_is_tagged_on_the_loop_not_on_a_large_body_piece() -> None:
     # The unconstrained match (what the class is scored by) is unchanged by the tagging fix.
     cup = next(c for c in rec.ranking if c.name == "cup")
     assert cup.score == match_part_graphs(PartGraph(a, attrs, 1), default_ontology()["cup"]).score
+
+
+def _two_half_table() -> PartGraph:
+    # SHREC'07 table 142's part graph: an oval top cut in two halves (0: 57 %, 1: 36 %), three
+    # legs under each that the segmentation kept, attributes as segmented.
+    a = np.zeros((8, 8))
+    for i, j in [(0, 1), (0, 2), (0, 3), (0, 4), (0, 7), (1, 5), (1, 6)]:
+        a[i, j] = a[j, i] = 1
+    attrs = np.array([[0.575, 1.269, 0.213], [0.359, 1.13, 0.336], [0.013, 2.697, 0.38],
+                      [0.011, 2.32, 0.411], [0.011, 2.699, 0.779], [0.011, 2.546, 0.818],
+                      [0.01, 2.438, 0.818], [0.01, 2.413, 0.774]])
+    return PartGraph(a, attrs, 0, "table142")
+
+
+def test_no_part_far_larger_than_its_equivalents_is_tagged_as_one_of_them() -> None:
+    graph = _two_half_table()
+    rec = recognize(graph, default_ontology(), exemplars=None, override={"class": "table"})
+    legs = rec.parts_tagged("leg")
+    area = graph.attributes[:, 0]
+    med = float(np.median(area[legs]))
+    assert all(med / EQUIVALENT_AREA_RATIO <= area[i] <= med * EQUIVALENT_AREA_RATIO
+               for i in legs)
+    # The second half of the top is top (inherited), not a leg: before the constraint PATH gave
+    # it a leg (it hangs from the top with legs of its own, as a leg hangs from the top).
+    assert rec.tag(1) == "top" and rec.tag(0) == "top"
+    # Every leg-shaped leaf is a leg, the prototype's four and the two more (one more member of
+    # a repeated class rather than a piece of the top they hang from).
+    assert legs == [2, 3, 4, 5, 6, 7]
+    extra = [p for p in rec.parts if p.tag == "leg" and p.prototype_part is None]
+    assert len(extra) == 2 and all(p.inherited and p.equivalence == "leg" for p in extra)
+    # Class scores come from the unconstrained match.
+    table = next(c for c in rec.ranking if c.name == "table")
+    assert table.score == match_part_graphs(graph, default_ontology()["table"]).score
+
+
+def test_an_extra_part_unlike_the_repeated_ones_keeps_its_neighbours_tag() -> None:
+    # The same table with a squat bump on the second half of the top (a leg's area, but round,
+    # elongation 1.0 against the legs' 2.3-2.7, and low in μ): not a leg, a piece of the top.
+    g = _two_half_table()
+    a = np.pad(g.adjacency, ((0, 1), (0, 1)))
+    a[1, 8] = a[8, 1] = 1
+    attrs = np.vstack([g.attributes, [[0.011, 1.0, 0.1]]])
+    rec = recognize(PartGraph(a, attrs, 0, "bump"), default_ontology(), exemplars=None,
+                    override={"class": "table"})
+    assert rec.tag(8) == "top"
+    assert rec.parts_tagged("leg") == [2, 3, 4, 5, 6, 7]
 
 
 def test_a_cup_without_a_loop_gets_no_handle() -> None:
