@@ -34,9 +34,9 @@ CLASS_IDS = {"human": range(1, 6), "cup": range(21, 26), "table": range(141, 146
 FAILS = {
     5: "9/13 .seg files fail: a segment of up to 65% of the area (the torso) has only 30-48% in "
        "one of our parts",
-    25: "11/12 fail: the whole cup is one of our parts: the handle never leaves the outside's "
-        "part (no split of the level set where it attaches), and the inside, outside and rim "
-        "band are one wall",
+    25: "11/12 fail: a tumbler without a handle (genus 0); the humans cut off its base band "
+        "(5-30% of the area), which is one of our parts with the wall: μ has no critical point "
+        "there and the base edge is a convex rim, not a concave crease",
     381: "9/13 fail: the body (55-69%) is cut across (40-48%) and legs share parts",
     382: "13/15 fail: too few distinct parts (legs or leg pieces share our parts), body split",
     383: "12/12 fail: body cut across (34-46%), legs pairwise in one of our parts",
