@@ -43,6 +43,8 @@ from scipy.spatial import cKDTree
 
 from partgrasp import _core
 from partgrasp._validation import frozen
+from partgrasp.boundaries import refine_boundaries as _refine
+from partgrasp.boundaries import vertex_labels_from_faces
 from partgrasp.errors import InvalidInputError
 from partgrasp.geodesic import integral_geodesic
 from partgrasp.mesh import Mesh, simplify, validate
@@ -272,6 +274,77 @@ def _transfer(source: np.ndarray, values: np.ndarray, target: np.ndarray) -> np.
     return (w * values[idx]).sum(axis=1) / w.sum(axis=1)
 
 
+def _relabelled(mesh: Mesh, mu: np.ndarray, face_labels: np.ndarray, vertex_labels: np.ndarray,
+                node_part: np.ndarray, parts: tuple[PartInfo, ...],
+                edges: tuple[PartEdgeInfo, ...]) -> tuple[Any, ...]:
+    """Parts and part edges of refined labels, ids again by decreasing area.
+
+    The refinement keeps every part and the part graph, so junction counts carry over; the
+    attributes are recomputed from whole faces (the C++ filter uses the isoline-split pieces,
+    which no longer match the refined boundary), and boundary lengths from the mesh edges now
+    separating the parts.
+    """
+    v, f = mesh.vertices, mesh.faces
+    n_parts = int(max(face_labels.max(), vertex_labels.max(), node_part.max())) + 1
+    face_area = mesh.face_areas()
+    area = np.bincount(face_labels, weights=face_area, minlength=n_parts)
+    order = np.lexsort((np.arange(n_parts), -area))  # decreasing area, ties by old id
+    rank = np.empty(n_parts, dtype=np.int64)
+    rank[order] = np.arange(n_parts)
+    face_labels, vertex_labels, node_part = rank[face_labels], rank[vertex_labels], rank[node_part]
+    area = area[order]
+    total = float(area.sum())
+    centre = v[f].mean(axis=1)
+    mu_face_min, mu_face_max = mu[f].min(axis=1), mu[f].max(axis=1)
+    old_parts = parts
+    parts = []
+    for i in range(n_parts):
+        mine = face_labels == i
+        if not mine.any():  # a sliver part that holds no face's majority keeps its attributes
+            old = old_parts[int(order[i])]
+            parts.append(PartInfo(**{**old.__dict__, "id": i,
+                                     "n_vertices": int((vertex_labels == i).sum())}))
+            continue
+        w = face_area[mine]
+        c = centre[mine]
+        centroid = (w[:, None] * c).sum(axis=0) / max(float(w.sum()), 1e-300)
+        d = c - centroid
+        cov = (w[:, None, None] * d[:, :, None] * d[:, None, :]).sum(axis=0)
+        _, vecs = np.linalg.eigh(cov)
+        axes = vecs[:, ::-1]
+        samples = np.vstack([c, v[vertex_labels == i]])
+        proj = samples @ axes
+        extents = proj.max(axis=0) - proj.min(axis=0) if len(samples) else np.zeros(3)
+        parts.append(PartInfo(
+            id=i, area=float(area[i]), relative_area=float(area[i] / total) if total else 0.0,
+            mu_range=(float(mu_face_min[mine].min()), float(mu_face_max[mine].max())),
+            centroid=tuple(float(x) for x in centroid),
+            principal_axis=tuple(float(x) for x in axes[:, 0]),
+            extents=tuple(float(x) for x in extents),
+            elongation=float(extents[0] / max(extents[1], 1e-12)),
+            n_vertices=int((vertex_labels == i).sum()), n_faces=int(mine.sum())))
+    # Boundary length per pair, from the mesh edges between faces of different parts.
+    half = f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    key = np.sort(half, axis=1)
+    owner = np.repeat(face_labels, 3)
+    order_e = np.lexsort((key[:, 1], key[:, 0]))
+    key, owner = key[order_e], owner[order_e]
+    first = np.flatnonzero(np.all(key[:-1] == key[1:], axis=1))
+    la, lb = owner[first], owner[first + 1]
+    cut = la != lb
+    length = np.linalg.norm(v[key[first, 0]] - v[key[first, 1]], axis=1)
+    lo, hi = np.minimum(la, lb)[cut], np.maximum(la, lb)[cut]
+    between: dict[tuple[int, int], float] = {}
+    for a, b, ln in zip(lo.tolist(), hi.tolist(), length[cut].tolist()):
+        between[(a, b)] = between.get((a, b), 0.0) + ln
+    new_edges = []
+    for e in edges:
+        a, b = sorted((int(rank[e.a]), int(rank[e.b])))
+        new_edges.append(PartEdgeInfo(a, b, e.junctions, between.get((a, b), 0.0)))
+    new_edges.sort(key=lambda e: (e.a, e.b))
+    return face_labels, vertex_labels, node_part, tuple(parts), tuple(new_edges)
+
+
 def segment(
     mesh: Mesh,
     *,
@@ -300,6 +373,9 @@ def segment(
     merge_one_level_parts: bool = True,
     thin_wall_bridge_thickness: float = 0.1,
     resolve_loop_crossings: bool = True,
+    refine_boundaries: bool = False,
+    refine_band_width: float = 1.0,
+    refine_convex_eta: float = 0.1,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -459,6 +535,20 @@ def segment(
         3: loops survive. Fires only on a Reeb cycle, so genus-0 shapes are unaffected. Built-in
         cups 4 and 9, whose handle was otherwise merged into the body (the handle's lower arm
         ends at a creaseless ring inside the handle), keep it with 24 levels as at 28.
+    refine_boundaries : bool
+        After the merge filter, move each boundary between two adjacent parts onto a minimum
+        cut through a band around it (Katz & Tal 2003, §4; :func:`partgrasp.boundaries.
+        refine_boundaries`): μ's iso-contours cross a limb where its level set leaves the body's,
+        while the cut follows a concave crease where the band holds one. Labels move only inside
+        the band and a pair keeps its old boundary when the cut would disconnect a part or
+        change the part graph, so parts, their number and the part graph stay. Off by default
+        (see README, segmentation, for what it measured).
+    refine_band_width : float
+        Half-width of the band on each side of a boundary, in boundary radii (the boundary's
+        length / 2π per loop), at most half of each part's depth from the boundary.
+    refine_convex_eta : float
+        Katz & Tal's η for convex edges (concave: 1); a small η makes convex folds nearly free of
+        cost to keep, so the cut seeks concave creases.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -544,6 +634,7 @@ def segment(
 
     face_labels = np.asarray(seg.face_part, dtype=np.int64)
     vertex_labels = np.asarray(seg.vertex_part, dtype=np.int64)
+    node_part = np.asarray(seg.node_part, dtype=np.int64)
     n_faces = np.bincount(face_labels, minlength=len(seg.parts))
     n_verts = np.bincount(vertex_labels, minlength=len(seg.parts))
     parts = tuple(
@@ -565,6 +656,21 @@ def segment(
         PartEdgeInfo(int(e.a), int(e.b), int(e.junctions), float(e.boundary_length))
         for e in seg.edges
     )
+    refine_log: list[str] = []
+    moved_faces = 0
+    if refine_boundaries and len(parts) > 1:
+        say("boundary refinement (minimum cut)")
+        refined = _refine(mesh.vertices, mesh.faces, face_labels,
+                          band_width=float(refine_band_width), convex_eta=float(refine_convex_eta))
+        refine_log, moved_faces = refined.log, refined.moved_faces
+        if moved_faces:
+            changed = refined.face_labels != face_labels
+            vertex_labels = vertex_labels_from_faces(mesh.faces, refined.face_labels,
+                                                     vertex_labels, changed)
+            face_labels = refined.face_labels
+            face_labels, vertex_labels, node_part, parts, edges = _relabelled(
+                mesh, mu, face_labels, vertex_labels, node_part, parts, edges)
+    clock.lap("refine")
     nodes = graph.nodes
     reeb = ReebGraphInfo(
         levels=int(graph.levels),
@@ -576,7 +682,7 @@ def segment(
         edge_length=frozen([e.boundary_length for e in graph.edges], np.float64),
         vertex_node=frozen(graph.vertex_node, np.int64),
         face_node=frozen(graph.face_node, np.int64),
-        node_part=frozen(seg.node_part, np.int64),
+        node_part=frozen(node_part, np.int64),
     )
     clock.lap("output")
     clock.total()
@@ -603,6 +709,10 @@ def segment(
         "merge_one_level_parts": bool(merge_one_level_parts),
         "thin_wall_bridge_thickness": float(thin_wall_bridge_thickness),
         "resolve_loop_crossings": bool(resolve_loop_crossings),
+        "refine_boundaries": bool(refine_boundaries),
+        "refine_band_width": float(refine_band_width),
+        "refine_convex_eta": float(refine_convex_eta),
+        "refined_faces": int(moved_faces), "refine_log": list(refine_log),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
         "merge_log": [str(line) for line in seg.merge_log],

@@ -1,0 +1,303 @@
+"""Part boundaries refined by a minimum cut in a fuzzy band (Katz & Tal 2003, §4).
+
+The merge filter's parts are unions of Reeb nodes, so every boundary is a μ iso-contour: where a
+thick limb's level set separates from the body's, which for a thigh lies well down the leg, not
+at the concave crease a person cuts along. Katz & Tal ("Hierarchical mesh decomposition using
+fuzzy clustering and cuts", SIGGRAPH 2003, §4) find the exact boundary between two parts by a
+minimum cut through a fuzzy region between them. :func:`refine_boundaries` does that for each
+pair (A, B) of adjacent parts:
+
+1. the band: faces of A and of B within a geodesic width of their current boundary (distances
+   between face centroids across the dual graph), the width a multiple of the boundary's radius
+   (its length / 2π per junction: the girth of the protrusion it rings) and at most half of each
+   part's own depth from the boundary, so both parts keep faces outside the band;
+2. a minimum s-t cut on the band's dual graph (faces = nodes, mesh edges = arcs), with every
+   face of A outside the band contracted into the source and every face of B outside it into
+   the sink. The capacity of an arc is Katz & Tal's, times the edge's length:
+   ``length / (1 + ang_dist / mean ang_dist)``, ``ang_dist = η (1 − cos α)`` with α the
+   dihedral angle between the face normals, η = 1 on concave edges and ``convex_eta`` on convex
+   ones (mean over the whole mesh). The cut follows a concave crease where the band holds one
+   and is short otherwise;
+3. faces on the sink side are B's, the rest of the band A's. The new labels are kept only if
+   neither part becomes disconnected and the boundaries of A and B with every part keep their
+   number of loops (so the part graph, junctions included, is unchanged); otherwise the pair
+   keeps its old boundary.
+
+Labels move only inside a band and only between its two parts, so the number of parts and their
+identities never change.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra, maximum_flow
+
+__all__ = ["BoundaryRefinement", "dual_graph", "refine_boundaries", "vertex_labels_from_faces"]
+
+#: Largest integer capacity of one arc: ``maximum_flow`` takes int32 capacities, and a cut
+#: crosses at most a few thousand arcs, so the flow stays far below 2³¹ with 4 decimal digits
+#: of resolution on a capacity.
+_CAP_SCALE = 10_000
+
+
+@dataclass(frozen=True)
+class DualGraph:
+    """Interior edges of a closed mesh as arcs between their two faces.
+
+    Attributes
+    ----------
+    face_a, face_b : (e,) int64
+        The two faces of each edge.
+    edge_v : (e, 2) int64
+        The edge's vertices.
+    length : (e,) float64
+        Edge length.
+    centroid_dist : (e,) float64
+        Distance between the two face centroids (the dual arc's length).
+    ang_dist : (e,) float64
+        Katz & Tal's angular distance η (1 − cos α).
+    """
+
+    face_a: np.ndarray
+    face_b: np.ndarray
+    edge_v: np.ndarray
+    length: np.ndarray
+    centroid_dist: np.ndarray
+    ang_dist: np.ndarray
+
+
+@dataclass(frozen=True)
+class BoundaryRefinement:
+    """What :func:`refine_boundaries` did.
+
+    Attributes
+    ----------
+    face_labels : (m,) int64
+        The refined per-face labels.
+    moved_faces : int
+        Faces whose label changed.
+    log : list of str
+        One line per adjacent pair: refined (faces moved, cut cost before → after) or kept (why).
+    """
+
+    face_labels: np.ndarray
+    moved_faces: int
+    log: list[str] = field(default_factory=list)
+
+
+def dual_graph(vertices: np.ndarray, faces: np.ndarray, *, convex_eta: float = 0.1) -> DualGraph:
+    """The dual graph of a closed, oriented mesh with Katz & Tal's angular distances.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        Consistently oriented (outward normals), every edge shared by exactly two faces.
+    convex_eta : float
+        η of convex edges (concave ones have η = 1): a convex fold is not a part boundary
+        (Katz & Tal 2003 take η small, 0.1-0.2).
+
+    Returns
+    -------
+    DualGraph
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int64)
+    m = len(f)
+    half = f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    key = np.sort(half, axis=1)
+    owner = np.repeat(np.arange(m), 3)
+    order = np.lexsort((key[:, 1], key[:, 0]))
+    key, owner = key[order], owner[order]
+    # A closed 2-manifold lists every edge twice, consecutively once sorted.
+    same = np.all(key[:-1] == key[1:], axis=1)
+    first = np.flatnonzero(same)
+    fa, fb, ev = owner[first], owner[first + 1], key[first]
+    p0, p1, p2 = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+    normal = np.cross(p1 - p0, p2 - p0)
+    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
+    centroid = (p0 + p1 + p2) / 3.0
+    cos_a = np.clip(np.einsum("ij,ij->i", normal[fa], normal[fb]), -1.0, 1.0)
+    # Concave where the second face's centroid lies on the outer side of the first one's plane.
+    concave = np.einsum("ij,ij->i", centroid[fb] - centroid[fa], normal[fa]) > 0
+    eta = np.where(concave, 1.0, float(convex_eta))
+    return DualGraph(
+        face_a=fa, face_b=fb, edge_v=ev,
+        length=np.linalg.norm(v[ev[:, 0]] - v[ev[:, 1]], axis=1),
+        centroid_dist=np.linalg.norm(centroid[fa] - centroid[fb], axis=1),
+        ang_dist=eta * (1.0 - cos_a),
+    )
+
+
+def vertex_labels_from_faces(faces: np.ndarray, face_labels: np.ndarray, old_vertex_labels:
+                             np.ndarray, changed_faces: np.ndarray) -> np.ndarray:
+    """Vertex labels consistent with refined face labels.
+
+    A vertex of a face whose label changed keeps its label if one of its faces still has it;
+    otherwise it takes the label most of its faces have. Other vertices are not touched, so
+    where nothing moved the labels are the Reeb graph's exact ones.
+    """
+    f = np.asarray(faces, dtype=np.int64)
+    labels = np.array(old_vertex_labels, dtype=np.int64, copy=True)
+    touched = np.unique(f[np.asarray(changed_faces, dtype=bool)])
+    if touched.size == 0:
+        return labels
+    n_labels = int(max(labels.max(), face_labels.max())) + 1
+    rows = f.reshape(-1)
+    cols = np.repeat(np.asarray(face_labels, dtype=np.int64), 3)
+    count = sp.csr_matrix((np.ones(len(rows)), (rows, cols)),
+                          shape=(len(labels), n_labels))[touched].toarray()
+    keep = count[np.arange(len(touched)), labels[touched]] > 0
+    labels[touched[~keep]] = np.argmax(count[~keep], axis=1)
+    return labels
+
+
+def _pair_loops(graph: DualGraph, labels: np.ndarray, n_vertices: int, parts: set[int]
+                ) -> dict[tuple[int, int], int]:
+    """Boundary loops (connected sets of boundary edges) of every pair touching ``parts``."""
+    la, lb = labels[graph.face_a], labels[graph.face_b]
+    cross = (la != lb) & (np.isin(la, list(parts)) | np.isin(lb, list(parts)))
+    lo, hi = np.minimum(la[cross], lb[cross]), np.maximum(la[cross], lb[cross])
+    ev = graph.edge_v[cross]
+    out: dict[tuple[int, int], int] = {}
+    for a, b in set(zip(lo.tolist(), hi.tolist())):
+        e = ev[(lo == a) & (hi == b)]
+        used, inv = np.unique(e.reshape(-1), return_inverse=True)
+        inv = inv.reshape(-1, 2)
+        g = sp.coo_matrix((np.ones(len(e)), (inv[:, 0], inv[:, 1])), shape=(len(used),) * 2)
+        out[(a, b)] = connected_components(g, directed=False)[0]
+    return out
+
+
+def _n_components(graph: DualGraph, labels: np.ndarray, part: int, m: int) -> int:
+    """Connected components of one part's faces across the dual graph."""
+    inside = labels == part
+    keep = inside[graph.face_a] & inside[graph.face_b]
+    idx = np.flatnonzero(inside)
+    local = np.full(m, -1)
+    local[idx] = np.arange(len(idx))
+    g = sp.coo_matrix((np.ones(int(keep.sum())), (local[graph.face_a[keep]],
+                                                   local[graph.face_b[keep]])),
+                      shape=(len(idx),) * 2)
+    return connected_components(g, directed=False)[0]
+
+
+def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarray, *,
+                      band_width: float = 1.0, convex_eta: float = 0.1,
+                      max_band_share: float = 0.5) -> BoundaryRefinement:
+    """Move each boundary between two adjacent parts onto a minimum cut in a band around it.
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        A closed, oriented mesh.
+    face_labels : (m,) int
+        Part per face (0 .. P−1).
+    band_width : float
+        Geodesic half-width of the band on each side of the boundary, in units of the
+        boundary's radius (length / 2π per loop). 0 returns the labels unchanged.
+    convex_eta : float
+        η of convex edges in the angular distance (see :func:`dual_graph`).
+    max_band_share : float
+        The band reaches at most this share of a part's depth (largest distance from the
+        boundary), so that each side keeps faces outside the band, i.e. a terminal.
+
+    Returns
+    -------
+    BoundaryRefinement
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int64)
+    labels = np.array(face_labels, dtype=np.int64, copy=True)
+    m = len(f)
+    log: list[str] = []
+    if band_width <= 0 or m == 0 or labels.max() == labels.min():
+        return BoundaryRefinement(labels, 0, log)
+    g = dual_graph(v, f, convex_eta=convex_eta)
+    mean_ang = float(g.ang_dist.mean())
+    cap = g.length / (1.0 + g.ang_dist / max(mean_ang, 1e-300))
+    cap_scale = _CAP_SCALE / max(float(cap.max()), 1e-300)
+    start = labels.copy()
+    la, lb = start[g.face_a], start[g.face_b]
+    pairs = sorted(set(zip(np.minimum(la, lb)[la != lb].tolist(),
+                           np.maximum(la, lb)[la != lb].tolist())))
+    for a, b in pairs:
+        cur_a, cur_b = labels[g.face_a], labels[g.face_b]
+        in_pair = np.isin(cur_a, (a, b)) & np.isin(cur_b, (a, b))
+        boundary = in_pair & (cur_a != cur_b)
+        if not boundary.any():
+            log.append(f"parts {a}-{b}: kept (no longer adjacent)")
+            continue
+        before_loops = _pair_loops(g, labels, len(v), {a, b})
+        n_loops = before_loops.get((a, b), 1)
+        radius = float(g.length[boundary].sum()) / (2.0 * np.pi * n_loops)
+        width = band_width * radius
+        # Geodesic distance from the boundary within A ∪ B, along the dual graph.
+        faces_ab = np.flatnonzero(np.isin(labels, (a, b)))
+        local = np.full(m, -1)
+        local[faces_ab] = np.arange(len(faces_ab))
+        ia, ib = local[g.face_a[in_pair]], local[g.face_b[in_pair]]
+        w = g.centroid_dist[in_pair]
+        n_ab = len(faces_ab)
+        dual = sp.csr_matrix((np.r_[w, w], (np.r_[ia, ib], np.r_[ib, ia])), shape=(n_ab, n_ab))
+        seeds = np.unique(np.r_[local[g.face_a[boundary]], local[g.face_b[boundary]]])
+        dist = dijkstra(dual, directed=False, indices=seeds, min_only=True,
+                        limit=width / max_band_share)
+        lab_ab = labels[faces_ab]
+        band = np.zeros(n_ab, dtype=bool)
+        for part in (a, b):
+            mine = lab_ab == part
+            d = dist[mine]
+            depth = np.inf if np.isinf(d).any() else float(d.max())
+            band[mine] = d <= min(width, max_band_share * depth)
+        # Nodes: band faces 0..k-1, source k, sink k+1. Arcs: dual edges with both ends in the
+        # band, and those from a band face to a face of A (B) outside it, onto the source (sink).
+        k = int(band.sum())
+        node = np.full(n_ab, -1)
+        node[band] = np.arange(k)
+        src, snk = k, k + 1
+        na = np.where(band[ia], node[ia], np.where(lab_ab[ia] == a, src, snk))
+        nb = np.where(band[ib], node[ib], np.where(lab_ab[ib] == a, src, snk))
+        c = np.maximum(np.rint(cap[in_pair] * cap_scale), 1).astype(np.int32)
+        use = band[ia] | band[ib]
+        na, nb, c = na[use], nb[use], c[use]
+        direct = (na >= k) & (nb >= k)  # an A face outside the band beside a B one outside it
+        if direct.any():
+            log.append(f"parts {a}-{b}: kept (band does not cover the boundary)")
+            continue
+        if not ((na == snk) | (nb == snk)).any() or not ((na == src) | (nb == src)).any():
+            log.append(f"parts {a}-{b}: kept (a side has no terminal)")
+            continue
+        cap_m = sp.csr_matrix((np.r_[c, c], (np.r_[na, nb], np.r_[nb, na])), shape=(k + 2,) * 2)
+        cap_m.sum_duplicates()
+        cap_m.data = cap_m.data.astype(np.int32)
+        flow = maximum_flow(cap_m, src, snk)
+        residual = cap_m - flow.flow
+        residual.data[residual.data < 0] = 0
+        residual.eliminate_zeros()
+        reach = breadth_first_order(residual, src, directed=True, return_predecessors=False)
+        source_side = np.zeros(k + 2, dtype=bool)
+        source_side[reach] = True
+        new_lab = lab_ab.copy()
+        new_lab[band] = np.where(source_side[:k], a, b)
+        trial = labels.copy()
+        trial[faces_ab] = new_lab
+        moved = int((trial != labels).sum())
+        old_cut = int(c[(lab_ab[ia[use]] != lab_ab[ib[use]])].sum())
+        if moved == 0:
+            log.append(f"parts {a}-{b}: unchanged (cut {old_cut})")
+            continue
+        if (_n_components(g, trial, a, m) > _n_components(g, labels, a, m)
+                or _n_components(g, trial, b, m) > _n_components(g, labels, b, m)):
+            log.append(f"parts {a}-{b}: kept (the cut would disconnect a part)")
+            continue
+        if _pair_loops(g, trial, len(v), {a, b}) != before_loops:
+            log.append(f"parts {a}-{b}: kept (the cut would change the part graph)")
+            continue
+        labels = trial
+        log.append(f"parts {a}-{b}: {moved} faces moved, cut {old_cut} -> {int(flow.flow_value)}")
+    return BoundaryRefinement(labels, int((labels != start).sum()), log)
