@@ -31,10 +31,13 @@ Known blind spot of 3: it counts parts, so a join the issue forbids (an arm into
 be offset by a split the issue allows (the head on its own) when the person drew few segments.
 
     python benchmarks/bench_seg_parts.py [--data DIR] [--classes human,table,cup,plier,fourleg]
-        [--models 1,141] [--geodesic {default,heat,fast_marching,dijkstra}] [--json-only]
+        [--models 1,141] [--geodesic {default,heat,fast_marching,dijkstra}]
+        [--refine-boundaries {default,on,off}] [--band-width W] [--json-only]
 
 ``--geodesic`` passes that method to ``segment``; ``default`` (the default) passes nothing, so
-the check measures ``segment``'s own default.
+the check measures ``segment``'s own default. ``--refine-boundaries`` likewise turns the
+minimum-cut boundary refinement on or off (``default``: segment's own default), and
+``--band-width`` sets its ``refine_band_width``.
 
 Prints one JSON document on stdout (per model: pass/fail, our part count, per .seg file the
 offending segments) followed by a markdown table per class (unless --json-only); progress on
@@ -217,6 +220,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--geodesic", default="default",
                    choices=("default", "heat", "fast_marching", "dijkstra"),
                    help="geodesic method of segment (default: segment's own default)")
+    p.add_argument("--refine-boundaries", default="default", choices=("default", "on", "off"),
+                   help="minimum-cut boundary refinement of segment (default: its own default)")
+    p.add_argument("--band-width", type=float, default=None,
+                   help="refine_band_width of segment (default: its own default)")
     p.add_argument("--json-only", action="store_true", help="omit the markdown tables")
     args = p.parse_args(argv)
     classes = [c.strip() for c in args.classes.split(",") if c.strip()]
@@ -228,7 +235,11 @@ def main(argv: Sequence[str] | None = None) -> int:
               if class_of(i) in classes and (wanted is None or i in wanted)]
     if not models:
         p.error(f"--data {args.data}: no model of classes {classes} with .seg files")
-    options = {} if args.geodesic == "default" else {"geodesic": args.geodesic}
+    options: dict[str, Any] = {} if args.geodesic == "default" else {"geodesic": args.geodesic}
+    if args.refine_boundaries != "default":
+        options["refine_boundaries"] = args.refine_boundaries == "on"
+    if args.band_width is not None:
+        options["refine_band_width"] = args.band_width
     results: dict[str, dict[str, Any]] = {}
     for k, (model_id, off, segs) in enumerate(models, 1):
         r = check_model(off, segs, class_of(model_id), segment_options=options)
@@ -240,6 +251,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                    "models": sum(1 for r in results.values() if r["class"] == c)}
                for c in classes if any(r["class"] == c for r in results.values())}
     print(json.dumps({"min_share": MIN_SHARE, "expected": EXPECTED, "geodesic": args.geodesic,
+                      "segment_options": options,
                       "summary": summary,
                       "models": results}, indent=1))
     if not args.json_only:

@@ -155,11 +155,11 @@ def vertex_labels_from_faces(faces: np.ndarray, face_labels: np.ndarray, old_ver
     return labels
 
 
-def _pair_loops(graph: DualGraph, labels: np.ndarray, n_vertices: int, parts: set[int]
+def _pair_loops(graph: DualGraph, labels: np.ndarray, a: int, b: int
                 ) -> dict[tuple[int, int], int]:
-    """Boundary loops (connected sets of boundary edges) of every pair touching ``parts``."""
+    """Boundary loops (connected sets of boundary edges) of every pair touching part a or b."""
     la, lb = labels[graph.face_a], labels[graph.face_b]
-    cross = (la != lb) & (np.isin(la, list(parts)) | np.isin(lb, list(parts)))
+    cross = (la != lb) & ((la == a) | (la == b) | (lb == a) | (lb == b))
     lo, hi = np.minimum(la[cross], lb[cross]), np.maximum(la[cross], lb[cross])
     ev = graph.edge_v[cross]
     out: dict[tuple[int, int], int] = {}
@@ -186,7 +186,7 @@ def _n_components(graph: DualGraph, labels: np.ndarray, part: int, m: int) -> in
 
 
 def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarray, *,
-                      band_width: float = 1.0, convex_eta: float = 0.1,
+                      band_width: float = 1.5, convex_eta: float = 0.1,
                       max_band_share: float = 0.5) -> BoundaryRefinement:
     """Move each boundary between two adjacent parts onto a minimum cut in a band around it.
 
@@ -227,17 +227,17 @@ def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.n
                            np.maximum(la, lb)[la != lb].tolist())))
     for a, b in pairs:
         cur_a, cur_b = labels[g.face_a], labels[g.face_b]
-        in_pair = np.isin(cur_a, (a, b)) & np.isin(cur_b, (a, b))
+        in_pair = ((cur_a == a) | (cur_a == b)) & ((cur_b == a) | (cur_b == b))
         boundary = in_pair & (cur_a != cur_b)
         if not boundary.any():
             log.append(f"parts {a}-{b}: kept (no longer adjacent)")
             continue
-        before_loops = _pair_loops(g, labels, len(v), {a, b})
+        before_loops = _pair_loops(g, labels, a, b)
         n_loops = before_loops.get((a, b), 1)
         radius = float(g.length[boundary].sum()) / (2.0 * np.pi * n_loops)
         width = band_width * radius
         # Geodesic distance from the boundary within A ∪ B, along the dual graph.
-        faces_ab = np.flatnonzero(np.isin(labels, (a, b)))
+        faces_ab = np.flatnonzero((labels == a) | (labels == b))
         local = np.full(m, -1)
         local[faces_ab] = np.arange(len(faces_ab))
         ia, ib = local[g.face_a[in_pair]], local[g.face_b[in_pair]]
@@ -295,7 +295,7 @@ def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.n
                 or _n_components(g, trial, b, m) > _n_components(g, labels, b, m)):
             log.append(f"parts {a}-{b}: kept (the cut would disconnect a part)")
             continue
-        if _pair_loops(g, trial, len(v), {a, b}) != before_loops:
+        if _pair_loops(g, trial, a, b) != before_loops:
             log.append(f"parts {a}-{b}: kept (the cut would change the part graph)")
             continue
         labels = trial

@@ -20,7 +20,11 @@ The pipeline of :func:`segment`:
    one thin wall (a cup's inside and outside, which μ's level sets split at the rim) become one
    part (also when the band round a cup's rim lies between them), a part of a single band
    between two critical events joins the part below, and junctions without a concave crease
-   (minima rule) are erased.
+   (minima rule) are erased;
+7. each boundary between two adjacent parts, so far a μ iso-contour, moves onto a minimum cut
+   through a band around it (Katz & Tal 2003, §4; :mod:`partgrasp.boundaries`): onto the
+   concave crease where a limb meets the body, instead of where the limb's level set leaves
+   the body's. Parts and the part graph stay.
 
 Examples
 --------
@@ -163,7 +167,8 @@ class Segmentation:
     part_edges : tuple of PartEdgeInfo
     reeb : ReebGraphInfo
     timings : dict of str to float
-        Wall-clock seconds per stage: validate, decimate, mu, transfer, reeb, merge, total.
+        Wall-clock seconds per stage: validate, decimate, mu, transfer, reeb, merge, refine,
+        output, total.
     cpu_timings : dict of str to float
         The same stages in CPU seconds of the calling process (``time.process_time``): the
         one-core cost, which a busy machine does not inflate the way it inflates wall time.
@@ -373,8 +378,8 @@ def segment(
     merge_one_level_parts: bool = True,
     thin_wall_bridge_thickness: float = 0.1,
     resolve_loop_crossings: bool = True,
-    refine_boundaries: bool = False,
-    refine_band_width: float = 1.0,
+    refine_boundaries: bool = True,
+    refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.1,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
@@ -541,11 +546,16 @@ def segment(
         refine_boundaries`): μ's iso-contours cross a limb where its level set leaves the body's,
         while the cut follows a concave crease where the band holds one. Labels move only inside
         the band and a pair keeps its old boundary when the cut would disconnect a part or
-        change the part graph, so parts, their number and the part graph stay. Off by default
-        (see README, segmentation, for what it measured).
+        change the part graph, so parts, their number and the part graph stay. On by default
+        (session 9): on the SHREC'07 development set (95 models) 1−RI / GCE / LCE / CD
+        0.1726 / 0.160 / 0.112 / 0.250 -> 0.1424 / 0.109 / 0.071 / 0.218, per-class check
+        18 -> 20 of 25 (humans 5/5, fourleg 385 passes); band widths 1 / 2 / 3 gave 1−RI
+        0.1456 / 0.1442 / -, per-class 19 / 19 / 18 (chosen on that same set: tuned, not
+        held out).
     refine_band_width : float
-        Half-width of the band on each side of a boundary, in boundary radii (the boundary's
-        length / 2π per loop), at most half of each part's depth from the boundary.
+        Half-width of the band on each side of a boundary, in boundary radii (the length of the
+        mesh edges along it / 2π per loop; a zigzag along mesh edges is longer than the
+        isoline), at most half of each part's depth from the boundary.
     refine_convex_eta : float
         Katz & Tal's η for convex edges (concave: 1); a small η makes convex folds nearly free of
         cost to keep, so the cut seeks concave creases.
