@@ -29,13 +29,13 @@ def test_table_is_a_top_and_four_legs():
     seg = segment(obj.to_mesh())
     area = obj.to_mesh().face_areas()
     top, share = _majority(seg.face_labels, obj.face_parts == _gt_parts(obj, "top")[0], area)
-    # Boundaries follow μ's isolines, not the crease (no boundary refinement yet): each leg's
-    # part takes a corner of the top, about 4% of the top's area per leg.
     assert share > 0.75
     legs = []
     for leg in _gt_parts(obj, "leg"):
         label, share = _majority(seg.face_labels, obj.face_parts == leg, area)
-        assert share > 0.8, f"leg {leg}: only {share:.0%} of its faces in one part"
+        # The minimum-cut refinement moves each leg's boundary from μ's isoline, which left
+        # about 10% of the leg (and a corner of the top) in the top's part, onto the crease.
+        assert share > 0.99, f"leg {leg}: only {share:.0%} of its faces in one part"
         legs.append(label)
     assert len(set(legs)) == 4 and top not in legs
     assert seg.n_parts == 5
@@ -334,13 +334,16 @@ def test_a_one_level_part_joins_the_part_below():
     # SHREC'07 human 4 with fast-marching μ: the saddle where head and arms leave the shoulders
     # lies just below a band boundary, so the shoulders split one band early and leave one-band
     # pieces (μ range 5/24-6/24) as parts of their own; with exact μ the saddle lies above it.
+    # The merge filter's own parts (μ ranges of whole Reeb nodes), before the boundary
+    # refinement moves faces across band boundaries.
     mesh = load_mesh(shrec_path(4))
     band = 1.0 / 24
-    off = segment(mesh, geodesic="fast_marching", merge_one_level_parts=False)
+    off = segment(mesh, geodesic="fast_marching", merge_one_level_parts=False,
+                  refine_boundaries=False)
     one_band = [p for p in off.parts if p.mu_range[1] - p.mu_range[0] <= band + 1e-9
                 and p.mu_range[0] > 0]
     assert len(one_band) >= 2 and min(p.relative_area for p in one_band) > 0.01
-    seg = segment(mesh, geodesic="fast_marching")
+    seg = segment(mesh, geodesic="fast_marching", refine_boundaries=False)
     assert seg.params["merge_one_level_parts"] is True
     assert seg.n_parts == off.n_parts - len(one_band)
     assert not [p for p in seg.parts if p.mu_range[1] - p.mu_range[0] <= band + 1e-9
@@ -352,8 +355,10 @@ def test_a_rim_band_does_not_keep_a_cups_inside_from_its_outside(geodesic):
     # SHREC'07 cup 21: the band round its rounded rim is a part of its own, so the inside and
     # outside (across the wall from each other) are not adjacent and the thin-wall rule alone
     # leaves the body in three parts.
+    # (The filter's parts: the boundary refinement moves the rim band's boundaries.)
     mesh = load_mesh(shrec_path(21))
-    off = segment(mesh, geodesic=geodesic, thin_wall_bridge_thickness=0.0)
+    off = segment(mesh, geodesic=geodesic, thin_wall_bridge_thickness=0.0,
+                  refine_boundaries=False)
     assert max(p.relative_area for p in off.parts) < 0.5
     seg = segment(mesh, geodesic=geodesic)
     assert any("via band" in line for line in seg.params["merge_log"])
