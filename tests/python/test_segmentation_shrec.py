@@ -28,20 +28,20 @@ _spec.loader.exec_module(bench)
 CLASS_IDS = {"human": range(1, 6), "cup": range(21, 26), "table": range(141, 146),
              "plier": range(201, 206), "fourleg": range(381, 386)}
 
-# Measured with `python benchmarks/bench_seg_parts.py` (session 8, segment's defaults): the
-# failing .seg files of each model, and why. "Split" = the largest human segment has under half
-# of its area in any one of our parts.
+# Measured with `python benchmarks/bench_seg_parts.py` (session 9, segment's defaults, with the
+# minimum-cut boundary refinement, which made humans 5 and fourleg 385 pass): the failing .seg
+# files of each model, and why. "Split" = a human segment has under half of its area in any
+# one of our parts.
 FAILS = {
-    5: "9/13 .seg files fail: a segment of up to 65% of the area (the torso) has only 30-48% in "
-       "one of our parts",
     25: "11/12 fail: the whole cup is one of our parts: the handle never leaves the outside's "
         "part (no split of the level set where it attaches), and the inside, outside and rim "
         "band are one wall",
-    381: "9/13 fail: the body (55-69%) is cut across (40-48%) and legs share parts",
-    382: "13/15 fail: too few distinct parts (legs or leg pieces share our parts), body split",
-    383: "12/12 fail: body cut across (34-46%), legs pairwise in one of our parts",
-    384: "12/13 fail: body cut across (31-47%), a pair of legs in one of our parts",
-    385: "11/14 fail: two legs share one of our parts, body cut across in some",
+    381: "13/13 fail: the body (57-78%) is cut across (41-49% in one part), too few distinct "
+         "parts",
+    382: "12/15 fail: too few distinct parts (legs or leg pieces share our parts), body split "
+         "in 9",
+    383: "12/12 fail: body cut across (28-50% in one part), too few distinct parts",
+    384: "13/13 fail: body cut across (32-46% in one part), too few distinct parts",
 }
 
 #: One segmentation per model per session (each model is checked once, but keep it cheap if a
