@@ -109,13 +109,12 @@ def dual_graph(vertices: np.ndarray, faces: np.ndarray, *, convex_eta: float = 0
     m = len(f)
     half = f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     key = np.sort(half, axis=1)
-    owner = np.repeat(np.arange(m), 3)
-    order = np.lexsort((key[:, 1], key[:, 0]))
-    key, owner = key[order], owner[order]
+    code = key[:, 0] * (int(key.max()) + 1) + key[:, 1]
+    order = np.argsort(code)
+    code = code[order]
     # A closed 2-manifold lists every edge twice, consecutively once sorted.
-    same = np.all(key[:-1] == key[1:], axis=1)
-    first = np.flatnonzero(same)
-    fa, fb, ev = owner[first], owner[first + 1], key[first]
+    first = np.flatnonzero(code[:-1] == code[1:])
+    fa, fb, ev = order[first] // 3, order[first + 1] // 3, key[order[first]]
     p0, p1, p2 = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
     normal = np.cross(p1 - p0, p2 - p0)
     normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
@@ -155,34 +154,33 @@ def vertex_labels_from_faces(faces: np.ndarray, face_labels: np.ndarray, old_ver
     return labels
 
 
-def _pair_loops(graph: DualGraph, labels: np.ndarray, a: int, b: int
+def _pair_loops(la: np.ndarray, lb: np.ndarray, edge_v: np.ndarray, a: int, b: int
                 ) -> dict[tuple[int, int], int]:
-    """Boundary loops (connected sets of boundary edges) of every pair touching part a or b."""
-    la, lb = labels[graph.face_a], labels[graph.face_b]
+    """Boundary loops (connected sets of boundary edges) of every pair touching part a or b.
+
+    ``la``, ``lb`` are the labels of the two faces of each edge in ``edge_v``, which must hold
+    every edge with a face in a or b.
+    """
     cross = (la != lb) & ((la == a) | (la == b) | (lb == a) | (lb == b))
     lo, hi = np.minimum(la[cross], lb[cross]), np.maximum(la[cross], lb[cross])
-    ev = graph.edge_v[cross]
+    ev = edge_v[cross]
     out: dict[tuple[int, int], int] = {}
-    for a, b in set(zip(lo.tolist(), hi.tolist())):
-        e = ev[(lo == a) & (hi == b)]
+    for p, q in set(zip(lo.tolist(), hi.tolist())):
+        e = ev[(lo == p) & (hi == q)]
         used, inv = np.unique(e.reshape(-1), return_inverse=True)
         inv = inv.reshape(-1, 2)
         g = sp.coo_matrix((np.ones(len(e)), (inv[:, 0], inv[:, 1])), shape=(len(used),) * 2)
-        out[(a, b)] = connected_components(g, directed=False)[0]
+        out[(p, q)] = connected_components(g, directed=False)[0]
     return out
 
 
-def _n_components(graph: DualGraph, labels: np.ndarray, part: int, m: int) -> int:
-    """Connected components of one part's faces across the dual graph."""
-    inside = labels == part
-    keep = inside[graph.face_a] & inside[graph.face_b]
-    idx = np.flatnonzero(inside)
-    local = np.full(m, -1)
-    local[idx] = np.arange(len(idx))
-    g = sp.coo_matrix((np.ones(int(keep.sum())), (local[graph.face_a[keep]],
-                                                   local[graph.face_b[keep]])),
-                      shape=(len(idx),) * 2)
-    return connected_components(g, directed=False)[0]
+def _components(ia: np.ndarray, ib: np.ndarray, lab: np.ndarray, a: int, b: int
+                ) -> tuple[int, int]:
+    """Connected components of parts a and b over local dual arcs (ia, ib), labels ``lab``."""
+    keep = lab[ia] == lab[ib]
+    g = sp.coo_matrix((np.ones(int(keep.sum())), (ia[keep], ib[keep])), shape=(len(lab),) * 2)
+    comp = connected_components(g, directed=False)[1]
+    return len(np.unique(comp[lab == a])), len(np.unique(comp[lab == b]))
 
 
 def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarray, *,
@@ -226,25 +224,30 @@ def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.n
     pairs = sorted(set(zip(np.minimum(la, lb)[la != lb].tolist(),
                            np.maximum(la, lb)[la != lb].tolist())))
     for a, b in pairs:
-        cur_a, cur_b = labels[g.face_a], labels[g.face_b]
-        in_pair = ((cur_a == a) | (cur_a == b)) & ((cur_b == a) | (cur_b == b))
-        boundary = in_pair & (cur_a != cur_b)
+        # Everything below reads only the edges with a face in A or B.
+        ab_face = (labels == a) | (labels == b)
+        touch = np.flatnonzero(ab_face[g.face_a] | ab_face[g.face_b])
+        fa, fb = g.face_a[touch], g.face_b[touch]
+        la, lb = labels[fa], labels[fb]
+        inner = ab_face[fa] & ab_face[fb]
+        boundary = inner & (la != lb)
         if not boundary.any():
             log.append(f"parts {a}-{b}: kept (no longer adjacent)")
             continue
-        before_loops = _pair_loops(g, labels, a, b)
+        edge_v = g.edge_v[touch]
+        before_loops = _pair_loops(la, lb, edge_v, a, b)
         n_loops = before_loops.get((a, b), 1)
-        radius = float(g.length[boundary].sum()) / (2.0 * np.pi * n_loops)
+        radius = float(g.length[touch][boundary].sum()) / (2.0 * np.pi * n_loops)
         width = band_width * radius
         # Geodesic distance from the boundary within A ∪ B, along the dual graph.
-        faces_ab = np.flatnonzero((labels == a) | (labels == b))
+        faces_ab = np.flatnonzero(ab_face)
         local = np.full(m, -1)
         local[faces_ab] = np.arange(len(faces_ab))
-        ia, ib = local[g.face_a[in_pair]], local[g.face_b[in_pair]]
-        w = g.centroid_dist[in_pair]
+        ia, ib = local[fa[inner]], local[fb[inner]]
+        w = g.centroid_dist[touch][inner]
         n_ab = len(faces_ab)
         dual = sp.csr_matrix((np.r_[w, w], (np.r_[ia, ib], np.r_[ib, ia])), shape=(n_ab, n_ab))
-        seeds = np.unique(np.r_[local[g.face_a[boundary]], local[g.face_b[boundary]]])
+        seeds = np.unique(np.r_[local[fa[boundary]], local[fb[boundary]]])
         dist = dijkstra(dual, directed=False, indices=seeds, min_only=True,
                         limit=width / max_band_share)
         lab_ab = labels[faces_ab]
@@ -262,13 +265,9 @@ def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.n
         src, snk = k, k + 1
         na = np.where(band[ia], node[ia], np.where(lab_ab[ia] == a, src, snk))
         nb = np.where(band[ib], node[ib], np.where(lab_ab[ib] == a, src, snk))
-        c = np.maximum(np.rint(cap[in_pair] * cap_scale), 1).astype(np.int32)
+        c = np.maximum(np.rint(cap[touch][inner] * cap_scale), 1).astype(np.int32)
         use = band[ia] | band[ib]
         na, nb, c = na[use], nb[use], c[use]
-        direct = (na >= k) & (nb >= k)  # an A face outside the band beside a B one outside it
-        if direct.any():
-            log.append(f"parts {a}-{b}: kept (band does not cover the boundary)")
-            continue
         if not ((na == snk) | (nb == snk)).any() or not ((na == src) | (nb == src)).any():
             log.append(f"parts {a}-{b}: kept (a side has no terminal)")
             continue
@@ -284,18 +283,19 @@ def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.n
         source_side[reach] = True
         new_lab = lab_ab.copy()
         new_lab[band] = np.where(source_side[:k], a, b)
-        trial = labels.copy()
-        trial[faces_ab] = new_lab
-        moved = int((trial != labels).sum())
+        moved = int((new_lab != lab_ab).sum())
         old_cut = int(c[(lab_ab[ia[use]] != lab_ab[ib[use]])].sum())
         if moved == 0:
             log.append(f"parts {a}-{b}: unchanged (cut {old_cut})")
             continue
-        if (_n_components(g, trial, a, m) > _n_components(g, labels, a, m)
-                or _n_components(g, trial, b, m) > _n_components(g, labels, b, m)):
+        before = _components(ia, ib, lab_ab, a, b)
+        after = _components(ia, ib, new_lab, a, b)
+        if after[0] > before[0] or after[1] > before[1]:
             log.append(f"parts {a}-{b}: kept (the cut would disconnect a part)")
             continue
-        if _pair_loops(g, trial, a, b) != before_loops:
+        trial = labels.copy()
+        trial[faces_ab] = new_lab
+        if _pair_loops(trial[fa], trial[fb], edge_v, a, b) != before_loops:
             log.append(f"parts {a}-{b}: kept (the cut would change the part graph)")
             continue
         labels = trial
