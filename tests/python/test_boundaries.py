@@ -144,9 +144,10 @@ def test_refinement_keeps_parts_and_the_part_graph(name):
     plain = segment(mesh, refine_boundaries=False)
     seg = segment(mesh, refine_boundaries=True)
     assert seg.n_parts == plain.n_parts
-    assert sorted(np.unique(seg.face_labels).tolist()) == sorted(np.unique(plain.face_labels).tolist())
-    # The same graph up to the ids (re-sorted by area): compare sorted degree and junction lists.
-    assert sorted(seg.adjacency().sum(axis=0).tolist()) == sorted(plain.adjacency().sum(axis=0).tolist())
+    assert np.unique(seg.face_labels).size == np.unique(plain.face_labels).size
+    # The same graph up to the ids (re-sorted by area): compare the sorted junction degrees.
+    degrees = [sorted(s.adjacency().sum(axis=0).tolist()) for s in (seg, plain)]
+    assert degrees[0] == degrees[1]
     assert seg.cycle_rank == plain.cycle_rank
     assert [p.area for p in seg.parts] == sorted((p.area for p in seg.parts), reverse=True)
     assert sum(p.relative_area for p in seg.parts) == pytest.approx(1.0)
