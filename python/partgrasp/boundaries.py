@@ -24,7 +24,9 @@ pair (A, B) of adjacent parts:
    keeps its old boundary.
 
 Labels move only inside a band and only between its two parts, so the number of parts and their
-identities never change.
+identities never change. Pairs are refined one after the other (in order of their part ids), each
+on the labels the previous ones left. The default band, 1.5 boundary radii, was chosen on the
+SHREC'07 development set among 1, 1.5, 2 and 3 (README, ``partgrasp.boundaries``).
 """
 
 from __future__ import annotations
@@ -35,7 +37,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra, maximum_flow
 
-__all__ = ["BoundaryRefinement", "dual_graph", "refine_boundaries", "vertex_labels_from_faces"]
+__all__ = ["BoundaryRefinement", "DualGraph", "dual_graph", "refine_boundaries",
+           "vertex_labels_from_faces"]
 
 #: Largest integer capacity of one arc: ``maximum_flow`` takes int32 capacities, and a cut
 #: crosses at most a few thousand arcs, so the flow stays far below 2³¹ with 4 decimal digits
@@ -88,7 +91,7 @@ class BoundaryRefinement:
     log: list[str] = field(default_factory=list)
 
 
-def dual_graph(vertices: np.ndarray, faces: np.ndarray, *, convex_eta: float = 0.1) -> DualGraph:
+def dual_graph(vertices: np.ndarray, faces: np.ndarray, *, convex_eta: float = 0.03) -> DualGraph:
     """The dual graph of a closed, oriented mesh with Katz & Tal's angular distances.
 
     Parameters
@@ -184,7 +187,7 @@ def _components(ia: np.ndarray, ib: np.ndarray, lab: np.ndarray, a: int, b: int
 
 
 def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarray, *,
-                      band_width: float = 1.5, convex_eta: float = 0.1,
+                      band_width: float = 1.5, convex_eta: float = 0.03,
                       max_band_share: float = 0.5) -> BoundaryRefinement:
     """Move each boundary between two adjacent parts onto a minimum cut in a band around it.
 

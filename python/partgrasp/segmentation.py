@@ -380,7 +380,7 @@ def segment(
     resolve_loop_crossings: bool = True,
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
-    refine_convex_eta: float = 0.1,
+    refine_convex_eta: float = 0.03,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:

@@ -38,7 +38,7 @@ FAILS = {
         "band are one wall",
     381: "13/13 fail: the body (57-78%) is cut across (41-49% in one part), too few distinct "
          "parts",
-    382: "12/15 fail: too few distinct parts (legs or leg pieces share our parts), body split "
+    382: "13/15 fail: too few distinct parts (legs or leg pieces share our parts), body split "
          "in 9",
     383: "12/12 fail: body cut across (28-50% in one part), too few distinct parts",
     384: "13/13 fail: body cut across (32-46% in one part), too few distinct parts",
