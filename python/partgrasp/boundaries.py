@@ -15,8 +15,8 @@ pair (A, B) of adjacent parts:
    face of A outside the band contracted into the source and every face of B outside it into
    the sink. The capacity of an arc is Katz & Tal's, times the edge's length:
    ``length / (1 + ang_dist / mean ang_dist)``, ``ang_dist = η (1 − cos α)`` with α the
-   dihedral angle between the face normals, η = 1 on concave edges and ``convex_eta`` on convex
-   ones (mean over the whole mesh). The cut follows a concave crease where the band holds one
+   dihedral angle between the face normals, η = 1 on concave edges and ``convex_eta`` (0.03)
+   on convex ones (mean over the whole mesh). The cut follows a concave crease where the band holds one
    and is short otherwise;
 3. faces on the sink side are B's, the rest of the band A's. The new labels are kept only if
    neither part becomes disconnected and the boundaries of A and B with every part keep their
@@ -26,7 +26,8 @@ pair (A, B) of adjacent parts:
 Labels move only inside a band and only between its two parts, so the number of parts and their
 identities never change. Pairs are refined one after the other (in order of their part ids), each
 on the labels the previous ones left. The default band, 1.5 boundary radii, was chosen on the
-SHREC'07 development set among 1, 1.5, 2 and 3 (README, ``partgrasp.boundaries``).
+SHREC'07 development set among 1, 1.5, 2 and 3, and η 0.03 among 0.1, 0.03 and 0 (README,
+``partgrasp.boundaries``).
 """
 
 from __future__ import annotations
@@ -101,7 +102,9 @@ def dual_graph(vertices: np.ndarray, faces: np.ndarray, *, convex_eta: float = 0
         Consistently oriented (outward normals), every edge shared by exactly two faces.
     convex_eta : float
         η of convex edges (concave ones have η = 1): a convex fold is not a part boundary
-        (Katz & Tal 2003 take η small, 0.1-0.2).
+        (the minima rule; Katz & Tal 2003 take η small, 0.1-0.2). 0.03, because at 0.1 the
+        sharp convex edges of a box, where the mean angular distance is tiny, were still cheap
+        enough to carry the cut (SHREC'07 mech 322, 323).
 
     Returns
     -------

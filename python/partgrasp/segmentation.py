@@ -548,17 +548,21 @@ def segment(
         the band and a pair keeps its old boundary when the cut would disconnect a part or
         change the part graph, so parts, their number and the part graph stay. On by default
         (session 9): on the SHREC'07 development set (95 models) 1−RI / GCE / LCE / CD
-        0.1726 / 0.160 / 0.112 / 0.250 -> 0.1424 / 0.109 / 0.071 / 0.218, per-class check
-        18 -> 20 of 25 (humans 5/5, fourleg 385 passes); band widths 1 / 2 / 3 gave 1−RI
-        0.1456 / 0.1442 / -, per-class 19 / 19 / 18 (chosen on that same set: tuned, not
-        held out).
+        0.1726 / 0.160 / 0.112 / 0.250 -> 0.1403 / 0.107 / 0.070 / 0.213, per-class check
+        18 -> 20 of 25 (humans 5/5, fourleg 385 passes), built-in objects 58 -> 58 of 60.
+        Band widths 1 / 1.5 / 2 / 3 with η 0.1 gave 1−RI 0.1456 / 0.1424 / 0.1442 / -,
+        per-class 19 / 20 / 19 / 18 (chosen on that same set: tuned, not held out).
     refine_band_width : float
         Half-width of the band on each side of a boundary, in boundary radii (the length of the
         mesh edges along it / 2π per loop; a zigzag along mesh edges is longer than the
         isoline), at most half of each part's depth from the boundary.
     refine_convex_eta : float
-        Katz & Tal's η for convex edges (concave: 1); a small η makes convex folds nearly free of
-        cost to keep, so the cut seeks concave creases.
+        Katz & Tal's η for convex edges (concave: 1). A small η leaves a convex fold nearly its
+        full capacity, so the cut seeks concave creases (the minima rule, Hoffman & Richards
+        1984). With band 1.5, η 0.1 / 0.03 / 0: dev 1−RI 0.1424 / 0.1403 / 0.1404, per-class
+        20 / 20 / 19; at 0.1 the cut ran along a box's sharp convex edges around a rounded
+        recess (SHREC'07 mech 322, 323: 1−RI +0.12; their mean angular distance is tiny, so a
+        convex right angle at η 0.1 was still 20 times it).
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
