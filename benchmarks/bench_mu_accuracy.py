@@ -39,7 +39,8 @@ References μ*:
 ``pipeline_bases`` reference only, for each of --methods: ``fast_marching``, ``heat``,
 ``dijkstra``, ``heat_split`` (the heat method with ``heat_max_edge_ratio=2``) and
 ``fast_marching_fallback`` (``unfold_obtuse=False``: the edge update at obtuse angles, as before
-session 6). ``--cache DIR`` keeps every MMP distance field on disk (keyed by a hash of the mesh
+session 6) and ``fast_marching_idt`` (fast marching on the intrinsic Delaunay triangulation).
+``--cache DIR`` keeps every MMP distance field on disk (keyed by a hash of the mesh
 and the base vertex), so a rerun or another method with the same bases costs no MMP solve.
 ``--summary`` adds per-class and overall worst ``rel_max`` per method, the models over 2%, and,
 when both fast-marching variants ran, the max |Δμ| of the normalised μ between them.
@@ -66,7 +67,7 @@ from partgrasp.mesh import Mesh, load_mesh, simplify
 
 DEFAULT_DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "shrec07-dev"
 METHODS = ("fast_marching", "heat", "dijkstra")
-MODEL_METHODS = METHODS + ("heat_split", "fast_marching_fallback")
+MODEL_METHODS = METHODS + ("heat_split", "fast_marching_fallback", "fast_marching_idt")
 #: The issue's accuracy target for μ (max pointwise relative error).
 TARGET_REL_MAX = 0.02
 #: SHREC'07 watertight classes, 20 consecutive ids each (the data set's README).

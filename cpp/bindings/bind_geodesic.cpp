@@ -13,7 +13,8 @@ void bind_geodesic(py::module_ m) {
   py::enum_<GeodesicMethod>(m, "GeodesicMethod", "Geodesic distance algorithm.")
       .value("heat", GeodesicMethod::Heat)
       .value("dijkstra", GeodesicMethod::Dijkstra)
-      .value("fast_marching", GeodesicMethod::FastMarching);
+      .value("fast_marching", GeodesicMethod::FastMarching)
+      .value("fast_marching_idt", GeodesicMethod::FastMarchingIntrinsic);
 
   py::enum_<BaseSampling>(m, "BaseSampling", "How the base vertices of μ are chosen.")
       .value("farthest_point", BaseSampling::FarthestPoint)
@@ -43,11 +44,15 @@ void bind_geodesic(py::module_ m) {
 
   py::class_<DijkstraGeodesicSolver, GeodesicSolver>(m, "DijkstraGeodesicSolver",
                                                      "Dijkstra / fast-marching geodesics.")
-      .def(py::init<const VertexRef&, const FaceRef&, bool, bool>(), py::arg("vertices"),
+      .def(py::init<const VertexRef&, const FaceRef&, bool, bool, bool>(), py::arg("vertices"),
            py::arg("faces"), py::arg("triangle_updates") = false,
-           py::arg("unfold_obtuse") = true, py::call_guard<py::gil_scoped_release>())
+           py::arg("unfold_obtuse") = true, py::arg("intrinsic_delaunay") = false,
+           py::call_guard<py::gil_scoped_release>())
       .def("triangle_updates", &DijkstraGeodesicSolver::triangle_updates)
-      .def("unfold_obtuse", &DijkstraGeodesicSolver::unfold_obtuse);
+      .def("unfold_obtuse", &DijkstraGeodesicSolver::unfold_obtuse)
+      .def("intrinsic_delaunay", &DijkstraGeodesicSolver::intrinsic_delaunay)
+      .def("intrinsic_flips", &DijkstraGeodesicSolver::intrinsic_flips)
+      .def("refused_flips", &DijkstraGeodesicSolver::refused_flips);
 
   // arg_v gives the defaults a Python spelling, so the generated stubs show a valid expression.
   m.def("geodesic_distance", &geodesic_distance, py::arg("vertices"), py::arg("faces"),

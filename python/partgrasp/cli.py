@@ -363,7 +363,8 @@ def _parser() -> argparse.ArgumentParser:
     seg.add_argument("--bases", type=int, default=32, help="base vertices of μ")
     seg.add_argument("--analysis-vertices", type=int, default=30000,
                      help="decimate larger meshes to this size for μ (0: never)")
-    seg.add_argument("--geodesic", choices=("fast_marching", "heat", "dijkstra"),
+    seg.add_argument("--geodesic", choices=("fast_marching", "fast_marching_idt", "heat",
+                                            "dijkstra"),
                      default="fast_marching")
     seg.add_argument("--min-part-area", type=float, default=0.01)
     seg.add_argument("--seed", type=int, default=0)

@@ -20,6 +20,12 @@ Three solvers compute g, all in the C++ core, all built once per mesh and then q
     Dijkstra's order with triangle-unfolding updates (Kimmel & Sethian 1998; Novotni & Klein
     2002): 0.2% mean error on an icosphere, about 1% on a SHREC'07 model, exact on developable
     surfaces; no factorisation. The default for :func:`integral_geodesic`.
+``"fast_marching_idt"``
+    The same fast marching on the intrinsic Delaunay triangulation of the same vertices
+    (Bobenko & Springborn 2007; Sharp, Soliman & Crane 2019): edges are flipped once per solver,
+    by their lengths alone, until the two angles opposite every edge sum to at most π, which
+    removes the slivers fast marching is least accurate on. The surface does not change, so the
+    distances at the input vertices are read off directly.
 
 Every mesh must be a closed, oriented, single-component 2-manifold
 (:class:`~partgrasp.errors.GeometryError` otherwise); the GIL is released while the core works.
@@ -67,11 +73,11 @@ __all__ = [
 _cg = _core.geodesic
 
 #: Names accepted for ``method``.
-GeodesicMethod = Literal["heat", "dijkstra", "fast_marching"]
+GeodesicMethod = Literal["heat", "dijkstra", "fast_marching", "fast_marching_idt"]
 #: Names accepted for ``sampling``.
 Sampling = Literal["farthest_point", "area_uniform"]
 
-METHODS: tuple[str, ...] = ("heat", "dijkstra", "fast_marching")
+METHODS: tuple[str, ...] = ("heat", "dijkstra", "fast_marching", "fast_marching_idt")
 SAMPLINGS: tuple[str, ...] = ("farthest_point", "area_uniform")
 
 
@@ -148,7 +154,8 @@ class _Solver:
 
     @property
     def method(self) -> str:
-        """The algorithm: ``"heat"``, ``"dijkstra"`` or ``"fast_marching"``."""
+        """The algorithm: ``"heat"``, ``"dijkstra"``, ``"fast_marching"`` or
+        ``"fast_marching_idt"``."""
         return str(self._solver.method().name)
 
     @property
@@ -237,6 +244,13 @@ class DijkstraGeodesicSolver(_Solver):
         unfolding its neighbours into its plane (Kimmel & Sethian 1998), so the update there is
         a true, causal triangle update (``True``, default); ``False`` keeps the edge update at
         obtuse angles (the behaviour before session 6, for comparisons). Ignored otherwise.
+    intrinsic_delaunay : bool
+        Work on the intrinsic Delaunay triangulation of the same vertices (``False``, default:
+        the input triangulation). Edges whose two opposite angles sum to more than π are
+        flipped once, at construction, with the new edge's length from the law of cosines; the
+        edge graph, the triangle updates and the obtuse-corner unfolding then use intrinsic edge
+        lengths. A flip that would make two edges join the same two vertices is refused
+        (:attr:`refused_flips`).
 
     Raises
     ------
@@ -246,11 +260,13 @@ class DijkstraGeodesicSolver(_Solver):
 
     __slots__ = ()
 
-    def __init__(self, mesh: Mesh, *, triangle_updates: bool = False, unfold_obtuse: bool = True):
+    def __init__(self, mesh: Mesh, *, triangle_updates: bool = False, unfold_obtuse: bool = True,
+                 intrinsic_delaunay: bool = False):
         self._mesh = _check_mesh(mesh, "DijkstraGeodesicSolver")
         try:
             self._solver = _cg.DijkstraGeodesicSolver(
-                mesh.vertices, mesh.faces, bool(triangle_updates), bool(unfold_obtuse)
+                mesh.vertices, mesh.faces, bool(triangle_updates), bool(unfold_obtuse),
+                bool(intrinsic_delaunay),
             )
         except GeometryError as exc:
             raise _with_source(exc, mesh) from None
@@ -265,16 +281,33 @@ class DijkstraGeodesicSolver(_Solver):
         """Whether obtuse angles are split by unfolding (only with triangle updates)."""
         return bool(self._solver.unfold_obtuse())
 
+    @property
+    def intrinsic_delaunay(self) -> bool:
+        """Whether the solver works on the intrinsic Delaunay triangulation."""
+        return bool(self._solver.intrinsic_delaunay())
+
+    @property
+    def intrinsic_flips(self) -> int:
+        """Edges flipped to reach the intrinsic Delaunay triangulation (0 without it)."""
+        return int(self._solver.intrinsic_flips())
+
+    @property
+    def refused_flips(self) -> int:
+        """Non-Delaunay edges kept because flipping them would create a multi-edge."""
+        return int(self._solver.refused_flips())
+
 
 def geodesic_solver(
     mesh: Mesh, method: GeodesicMethod = "heat"
 ) -> HeatGeodesicSolver | DijkstraGeodesicSolver:
-    """The solver for a method name: ``"heat"`` (intrinsic Delaunay), ``"dijkstra"`` or
-    ``"fast_marching"`` (Dijkstra with triangle updates)."""
+    """The solver for a method name: ``"heat"`` (intrinsic Delaunay), ``"dijkstra"``,
+    ``"fast_marching"`` (Dijkstra with triangle updates) or ``"fast_marching_idt"`` (the same on
+    the intrinsic Delaunay triangulation)."""
     _method(method, "geodesic_solver")
     if method == "heat":
         return HeatGeodesicSolver(mesh)
-    return DijkstraGeodesicSolver(mesh, triangle_updates=method == "fast_marching")
+    return DijkstraGeodesicSolver(mesh, triangle_updates=method != "dijkstra",
+                                  intrinsic_delaunay=method == "fast_marching_idt")
 
 
 def geodesic_distance(
@@ -291,7 +324,7 @@ def geodesic_distance(
         A closed, oriented, single-component 2-manifold.
     sources : int or (k,) array_like of int
         Source vertex or vertices.
-    method : {"heat", "dijkstra", "fast_marching"}
+    method : {"heat", "dijkstra", "fast_marching", "fast_marching_idt"}
         The algorithm (see the module docstring).
 
     Returns
@@ -389,7 +422,7 @@ def integral_geodesic(
         ``"farthest_point"``: geodesic farthest-point sampling from the vertex farthest from the
         area-weighted centroid (deterministic, evenly spread). ``"area_uniform"``: vertices drawn
         with probability proportional to their area, reproducibly from `seed`.
-    method : {"fast_marching", "heat", "dijkstra"}
+    method : {"fast_marching", "fast_marching_idt", "heat", "dijkstra"}
         Geodesic solver (see the module docstring). Fast marching, the default, gave the μ
         closest to the exact one (max / mean error 0.023 / 0.003, against 0.062 / 0.008 for
         Dijkstra and 0.068 / 0.018 for heat) and needs no factorisation.
@@ -398,7 +431,8 @@ def integral_geodesic(
     heat_max_edge_ratio : float
         With ``method="heat"``: :class:`HeatGeodesicSolver`'s ``max_edge_ratio`` (0: off).
     unfold_obtuse : bool
-        With ``method="fast_marching"``: :class:`DijkstraGeodesicSolver`'s ``unfold_obtuse``
+        With ``method="fast_marching"`` or ``"fast_marching_idt"``:
+        :class:`DijkstraGeodesicSolver`'s ``unfold_obtuse``
         (``False`` only to compare with the edge fallback at obtuse angles).
 
     Returns

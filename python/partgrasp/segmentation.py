@@ -318,8 +318,9 @@ def segment(
         Decimation costs accuracy and exact pose invariance of μ (measured: mean |Δμ| 3.5–5 %
         between two poses of a built-in object decimated to 3,000 vertices, against 0.15–0.3 %
         undecimated), so the default decimates only large meshes.
-    geodesic : {"fast_marching", "heat", "dijkstra"}
-        Geodesic distance method; fast marching by default (session 8). It gives the more
+    geodesic : {"fast_marching", "fast_marching_idt", "heat", "dijkstra"}
+        Geodesic distance method; fast marching by default (session 8). ``"fast_marching_idt"``
+        runs it on the intrinsic Delaunay triangulation (see :mod:`partgrasp.geodesic`). It gives the more
         accurate μ (benchmarks/bench_mu_accuracy.py: within 2% of the μ of exact polyhedral
         geodesics on 99 of the 100 SHREC'07 dev models as shipped, bearing 344 6.55%; heat
         misses 2% on 58) and costs less. With this filter (session 8's one-band and rim-band

@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <unordered_set>
 #include <utility>
 
 #include "partgrasp/common/errors.hpp"
@@ -86,15 +87,19 @@ Wing make_wing(std::int32_t c, double ab, double cx, double cy) {
   return {static_cast<std::uint32_t>(c) | (acute ? Wing::kAcuteBit : 0u), fx, fy};
 }
 
-Wing unfold(const Eigen::Vector3d& A, const Eigen::Vector3d& B, const Eigen::Vector3d& C,
-            std::int32_t c) {
-  const double ab = (B - A).norm();
-  const double ac2 = (C - A).squaredNorm();
-  const double bc2 = (C - B).squaredNorm();
+// The wing of C over A→B from |AB| and the squared lengths |AC|², |BC|² alone, so the same code
+// serves the input triangulation (lengths from 3-D positions) and the intrinsic one (lengths
+// only; its edges are geodesics on the surface, not chords).
+Wing unfold(double ab, double ac2, double bc2, std::int32_t c) {
   const double cx = (ac2 - bc2 + ab * ab) / (2 * ab);
   // Validation rejects zero-area faces, so cy > 0 up to round-off; clamp the round-off.
   const double cy = std::sqrt(std::max(0.0, ac2 - cx * cx));
   return make_wing(c, ab, cx, cy);
+}
+
+Wing unfold(const Eigen::Vector3d& A, const Eigen::Vector3d& B, const Eigen::Vector3d& C,
+            std::int32_t c) {
+  return unfold((B - A).norm(), (C - A).squaredNorm(), (C - B).squaredNorm(), c);
 }
 
 // A virtual triangle (C; P, Q) of an obtuse corner C, stored under base vertex P: the other base
@@ -188,6 +193,164 @@ bool fictitious_source(const Wing& far, double ab, double da, double db, double 
   const bool inside = (s1 < 0 && s2 < 0 && s3 < 0) || (s1 > 0 && s2 > 0 && s3 > 0);
   return inside && dd > (1 + kFarSideTolerance) * std::hypot(px - sx, py - sy);
 }
+
+// Intrinsic Delaunay triangulation of the mesh's own vertex set by edge flips (Bobenko &
+// Springborn 2007, "A discrete Laplace-Beltrami operator for simplicial surfaces", Discrete
+// Comput. Geom. 38; the flip algorithm of Fisher, Springborn, Schröder & Bobenko 2007, and the
+// data layout of Sharp, Soliman & Crane 2019, "Navigating intrinsic triangulations", ACM TOG
+// 38(4)). Fast marching's error comes from obtuse and sliver triangles: an update through a
+// sliver unfolds a strip that is nearly degenerate, and a fan of slivers round a cone vertex
+// (SHREC'07 bearing 344, hub vertex 55) makes every update there short even from exact inputs.
+// Flipping an edge of the polyhedral surface intrinsically replaces it by the other diagonal of
+// the quad its two triangles form when unfolded into the plane: a straight segment in that
+// development, so a geodesic on the same surface; the vertices do not move, the surface and its
+// exact geodesics do not change, and distances at the original vertices are read off directly.
+//
+// Everything is edge lengths: slot h = 3f + k is the half-edge faces[f][k] → faces[f][k+1], its
+// length len[h], its opposite twin[h]. An edge is Delaunay when the two angles opposite it sum to
+// at most π, i.e. cot α + cot β >= 0 (the cotan weight is non-negative). Every non-Delaunay edge
+// is flippable (its quad is convex, Bobenko & Springborn Prop. 10), and each flip lowers the
+// harmonic (Dirichlet) energy, so the loop terminates (Rippa 1990; Bobenko & Springborn §3).
+//
+// An intrinsic triangulation may have multi-edges (two edges between the same vertices, e.g.
+// round a degree-3 vertex after a flip) and self-adjacent faces. The solver's graph is keyed by
+// vertex pairs (one edge per pair, two wings per edge), so a flip that would create either is
+// refused and the edge stays; the result is then Delaunay except at those edges (counted).
+struct IntrinsicTriangulation {
+  Faces faces;              // (m, 3), the same orientation as the input
+  std::vector<double> len;  // len[3f + k]: length of faces(f, k) → faces(f, (k + 1) % 3)
+  Index flips = 0;          // edges flipped
+  Index refused = 0;        // non-Delaunay edges kept because a flip would create a multi-edge
+};
+
+// Below this (dimensionless) cotan sum an edge counts as non-Delaunay. Four cocircular vertices
+// give 0 up to round-off; without a margin such a quad could be flipped back and forth.
+constexpr double kDelaunayTolerance = 1e-10;
+
+IntrinsicTriangulation intrinsic_delaunay(const std::vector<Eigen::Vector3d>& points,
+                                          const FaceRef& faces) {
+  const Index m = faces.rows();
+  const auto n = static_cast<std::uint64_t>(points.size());
+  IntrinsicTriangulation t;
+  t.faces = faces;
+  t.len.resize(static_cast<std::size_t>(3 * m));
+  std::vector<Index> twin(static_cast<std::size_t>(3 * m), -1);
+  auto vert = [&](Index h) { return t.faces(h / 3, h % 3); };
+  auto next = [](Index h) { return 3 * (h / 3) + (h % 3 + 1) % 3; };
+  auto key = [n](Index a, Index b) {
+    return static_cast<std::uint64_t>(std::min(a, b)) * n + static_cast<std::uint64_t>(std::max(a, b));
+  };
+  {
+    // Twins by sorting (a, b, h) against (b, a, h'): a closed oriented manifold has each directed
+    // half-edge exactly once.
+    std::vector<std::pair<std::uint64_t, Index>> dir(static_cast<std::size_t>(3 * m));
+    for (Index h = 0; h < 3 * m; ++h) {
+      const Index a = vert(h), b = vert(next(h));
+      dir[h] = {static_cast<std::uint64_t>(a) * n + static_cast<std::uint64_t>(b), h};
+      t.len[h] = (points[a] - points[b]).norm();
+    }
+    std::sort(dir.begin(), dir.end());
+    for (Index h = 0; h < 3 * m; ++h) {
+      const Index a = vert(h), b = vert(next(h));
+      const std::uint64_t rev = static_cast<std::uint64_t>(b) * n + static_cast<std::uint64_t>(a);
+      const auto it = std::lower_bound(dir.begin(), dir.end(), std::make_pair(rev, Index{-1}));
+      twin[h] = it->second;  // exists: validated closed manifold
+    }
+  }
+  std::unordered_set<std::uint64_t> edges;
+  edges.reserve(static_cast<std::size_t>(3 * m));
+  for (Index h = 0; h < 3 * m; ++h) edges.insert(key(vert(h), vert(next(h))));
+
+  // C in the plane with A = (0, 0), B = (ab, 0), C above: x and y from |AC| = ac, |BC| = bc.
+  auto place = [](double ab, double ac, double bc) {
+    const double x = (ac * ac - bc * bc + ab * ab) / (2 * ab);
+    return Eigen::Vector2d(x, std::sqrt(std::max(0.0, ac * ac - x * x)));
+  };
+  // cot of the angle at C opposite AB in that placement: CA·CB / |CA × CB|.
+  auto cot_at = [](double ab, const Eigen::Vector2d& c) {
+    return (-c.x() * (ab - c.x()) + c.y() * c.y()) / (ab * c.y());
+  };
+
+  std::vector<Index> queue(static_cast<std::size_t>(3 * m));
+  for (Index h = 0; h < 3 * m; ++h) queue[h] = h;
+  std::vector<char> queued(static_cast<std::size_t>(3 * m), 1);
+  while (!queue.empty()) {
+    const Index h = queue.back();
+    queue.pop_back();
+    queued[h] = 0;
+    const Index tw = twin[h];
+    queued[tw] = 0;  // the same edge
+    const Index h_bc = next(h), h_ca = next(h_bc), h_ad = next(tw), h_db = next(h_ad);
+    const Index a = vert(h), b = vert(h_bc), c = vert(h_ca), d = vert(h_db);
+    const double lab = t.len[h], lbc = t.len[h_bc], lca = t.len[h_ca];
+    const double lad = t.len[h_ad], ldb = t.len[h_db];
+    const Eigen::Vector2d pc = place(lab, lca, lbc);
+    // D from the twin's side (B→A→D counter-clockwise), mirrored below AB.
+    const Eigen::Vector2d pd_up = place(lab, lad, ldb);
+    const Eigen::Vector2d pd(pd_up.x(), -pd_up.y());
+    if (!(cot_at(lab, pc) + cot_at(lab, pd_up) < -kDelaunayTolerance)) continue;
+    if (c == d || edges.count(key(c, d))) {
+      ++t.refused;
+      continue;
+    }
+    const double lcd = (pc - pd).norm();
+    // Old twins of the four outer half-edges, before the two faces are rewritten.
+    const Index t_bc = twin[h_bc], t_ca = twin[h_ca], t_ad = twin[h_ad], t_db = twin[h_db];
+    const Index f0 = h / 3, f1 = tw / 3;
+    // Quad a→d→b→c (counter-clockwise); the new faces (c, a, d) and (d, b, c).
+    t.faces.row(f0) << c, a, d;
+    t.faces.row(f1) << d, b, c;
+    const Index n0 = 3 * f0, n1 = 3 * f1;
+    const Index outer[4] = {n0, n0 + 1, n1, n1 + 1};
+    const Index outer_twin[4] = {t_ca, t_ad, t_db, t_bc};
+    const double outer_len[4] = {lca, lad, ldb, lbc};
+    for (int i = 0; i < 4; ++i) {
+      t.len[outer[i]] = outer_len[i];
+      twin[outer[i]] = outer_twin[i];
+      twin[outer_twin[i]] = outer[i];
+    }
+    t.len[n0 + 2] = t.len[n1 + 2] = lcd;
+    twin[n0 + 2] = n1 + 2;
+    twin[n1 + 2] = n0 + 2;
+    edges.erase(key(a, b));
+    edges.insert(key(c, d));
+    ++t.flips;
+    // Only the four edges of the quad can have stopped being Delaunay.
+    for (const Index o : outer)
+      if (!queued[o] && !queued[twin[o]]) {
+        queued[o] = 1;
+        queue.push_back(o);
+      }
+  }
+  return t;
+}
+
+// Edge lengths and corner products for the solver's precomputation: from the 3-D positions on
+// the input triangulation (bit-identical to the solver before the intrinsic option), from the
+// intrinsic lengths on the intrinsic Delaunay triangulation (where an edge is not a chord).
+struct Metric {
+  const std::vector<Eigen::Vector3d>* points = nullptr;  // extrinsic when set
+  std::function<double(Index, Index)> length;            // intrinsic otherwise
+  double len(Index a, Index b) const {
+    return points ? ((*points)[a] - (*points)[b]).norm() : length(a, b);
+  }
+  double len2(Index a, Index b) const {
+    if (points) return ((*points)[a] - (*points)[b]).squaredNorm();
+    const double l = length(a, b);
+    return l * l;
+  }
+  // (A − C)·(B − C); on an intrinsic triangle (C, A, B) by the law of cosines.
+  double dot(Index c, Index a, Index b) const {
+    if (points) return ((*points)[a] - (*points)[c]).dot((*points)[b] - (*points)[c]);
+    return 0.5 * (len2(c, a) + len2(c, b) - len2(a, b));
+  }
+  Wing unfold(Index a, Index b, Index c) const {
+    return points ? partgrasp::geodesic::unfold((*points)[a], (*points)[b], (*points)[c],
+                                                static_cast<std::int32_t>(c))
+                  : partgrasp::geodesic::unfold(len(a, b), len2(a, c), len2(b, c),
+                                                static_cast<std::int32_t>(c));
+  }
+};
 
 // The query's priority queue: an indexed 4-ary min-heap on (distance, vertex) with decrease-key,
 // so every vertex has at most one entry. It replaces a lazy-deletion std::priority_queue whose
@@ -301,10 +464,12 @@ struct DijkstraGeodesicSolver::Graph {
 };
 
 DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const FaceRef& faces,
-                                               bool triangle_updates, bool unfold_obtuse)
+                                               bool triangle_updates, bool unfold_obtuse,
+                                               bool intrinsic_delaunay)
     : GeodesicSolver(vertices.rows()),
       triangle_updates_(triangle_updates),
-      unfold_obtuse_(triangle_updates && unfold_obtuse) {
+      unfold_obtuse_(triangle_updates && unfold_obtuse),
+      intrinsic_delaunay_(intrinsic_delaunay) {
   // One component: otherwise distances across components are infinite and μ undefined. The
   // rest of the check keeps both solvers' preconditions identical, so results are comparable.
   mesh::check_closed_manifold(vertices, faces, "DijkstraGeodesicSolver");
@@ -312,11 +477,21 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
   if (n > std::numeric_limits<std::int32_t>::max())
     throw InvalidInputError(partgrasp::detail::cat("DijkstraGeodesicSolver: ", n,
                                                    " vertices exceed the 2^31 - 1 supported"));
-  const Index m = faces.rows();
   graph_ = std::make_unique<Graph>();
   Graph& g = *graph_;
   std::vector<Eigen::Vector3d> points(static_cast<std::size_t>(n));
   for (Index i = 0; i < n; ++i) points[i] = vertices.row(i).transpose();
+
+  // On the intrinsic Delaunay triangulation the solver sees other faces over the same vertices
+  // and knows their edges by length only (see intrinsic_delaunay above).
+  IntrinsicTriangulation idt;
+  if (intrinsic_delaunay_) {
+    idt = partgrasp::geodesic::intrinsic_delaunay(points, faces);
+    intrinsic_flips_ = idt.flips;
+    intrinsic_refused_ = idt.refused;
+  }
+  const FaceRef tri = intrinsic_delaunay_ ? FaceRef(idt.faces) : faces;
+  const Index m = tri.rows();
 
   // Each undirected edge appears in two faces of a closed manifold; collect directed half-edges
   // once per face corner, then deduplicate per vertex.
@@ -324,7 +499,7 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
   half.reserve(static_cast<std::size_t>(6 * m));
   for (Index f = 0; f < m; ++f)
     for (int c = 0; c < 3; ++c) {
-      const Index a = faces(f, c), b = faces(f, (c + 1) % 3);
+      const Index a = tri(f, c), b = tri(f, (c + 1) % 3);
       half.emplace_back(a, b);
       half.emplace_back(b, a);
     }
@@ -336,9 +511,21 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
   for (std::size_t i = 0; i < half.size(); ++i) {
     ++g.offset[half[i].first + 1];
     g.nbr[i] = static_cast<std::int32_t>(half[i].second);
-    g.length[i] = (points[half[i].first] - points[half[i].second]).norm();
+    if (!intrinsic_delaunay_) g.length[i] = (points[half[i].first] - points[half[i].second]).norm();
   }
   for (Index v = 0; v < n; ++v) g.offset[v + 1] += g.offset[v];
+  if (intrinsic_delaunay_)
+    // No multi-edges (refused flips), so each vertex pair has one length, in both directions.
+    for (Index h = 0; h < 3 * m; ++h) {
+      const Index a = tri(h / 3, h % 3), b = tri(h / 3, (h % 3 + 1) % 3);
+      g.length[g.half_edge(a, b)] = idt.len[static_cast<std::size_t>(h)];
+    }
+
+  Metric metric;
+  if (intrinsic_delaunay_)
+    metric.length = [&g](Index a, Index b) { return g.length[g.half_edge(a, b)]; };
+  else
+    metric.points = &points;
 
   if (triangle_updates_) {
     // Each half-edge gets one wing from each of its two faces (closed manifold: exactly two).
@@ -346,22 +533,27 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
     std::vector<char> filled(half.size(), 0);
     for (Index f = 0; f < m; ++f)
       for (int k = 0; k < 3; ++k) {
-        const Index a = faces(f, k), b = faces(f, (k + 1) % 3), c = faces(f, (k + 2) % 3);
+        const Index a = tri(f, k), b = tri(f, (k + 1) % 3), c = tri(f, (k + 2) % 3);
         for (const auto& [x, y] : {std::pair<Index, Index>{a, b}, std::pair<Index, Index>{b, a}}) {
           const std::size_t e = g.half_edge(x, y);
-          g.wings[2 * e + filled[e]++] =
-              unfold(points[x], points[y], points[c], static_cast<std::int32_t>(c));
+          g.wings[2 * e + filled[e]++] = metric.unfold(x, y, c);
         }
       }
   }
-  if (unfold_obtuse_) build_virtual_wings(points, faces);
+  if (unfold_obtuse_) build_virtual_wings(intrinsic_delaunay_ ? nullptr : &points, tri);
 }
 
-void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector3d>& points,
+void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector3d>* points,
                                                  const FaceRef& faces) {
   Graph& g = *graph_;
   const Index n = n_vertices();
   const Index m = faces.rows();
+  // Lengths from the 3-D positions when given, else the (intrinsic) edge lengths of the graph.
+  Metric metric;
+  if (points)
+    metric.points = points;
+  else
+    metric.length = [&g](Index a, Index b) { return g.length[g.half_edge(a, b)]; };
   // The third vertex of the face that holds directed half-edge x→y in its orientation (closed
   // and consistently oriented: each directed half-edge is in exactly one face).
   std::vector<std::int32_t> apex(g.nbr.size(), -1);
@@ -384,11 +576,11 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
       // Face (a, b, c) is counter-clockwise, so is C→A→B: with C at the origin and A on +x, B has
       // y > 0 and every triangle unfolded from here stays counter-clockwise.
       const Index a = faces(f, k), b = faces(f, (k + 1) % 3), c = faces(f, (k + 2) % 3);
-      const Eigen::Vector3d ca = points[a] - points[c], cb = points[b] - points[c];
-      if (ca.dot(cb) >= 0) continue;  // not obtuse at C
-      const double la = ca.norm();
-      const double bx = ca.dot(cb) / la;
-      const V2 a2(la, 0.0), b2(bx, std::sqrt(std::max(0.0, cb.squaredNorm() - bx * bx)));
+      const double cacb = metric.dot(c, a, b);
+      if (cacb >= 0) continue;  // not obtuse at C
+      const double la = metric.len(c, a);
+      const double bx = cacb / la;
+      const V2 a2(la, 0.0), b2(bx, std::sqrt(std::max(0.0, metric.len2(c, b) - bx * bx)));
       // The acute section {u : u·CA > 0, u·CB > 0} is symmetric about the bisector of ACB.
       const V2 ray = a2 / a2.norm() + b2 / b2.norm();
       Index p = a, q = b;
@@ -400,8 +592,8 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
         if (d == c) break;  // the strip wrapped round to C (tiny closed meshes)
         const double lpq = (p2 - q2).norm();
         const V2 e = (p2 - q2) / lpq, nrm(-e.y(), e.x());
-        const double lqd2 = (points[d] - points[q]).squaredNorm();
-        const double lpd2 = (points[d] - points[p]).squaredNorm();
+        const double lqd2 = metric.len2(d, q);
+        const double lpd2 = metric.len2(d, p);
         const double x = (lqd2 - lpd2 + lpq * lpq) / (2 * lpq);
         const V2 d2 = q2 + x * e + std::sqrt(std::max(0.0, lqd2 - x * x)) * nrm;
         if (d2.dot(a2) > 0 && d2.dot(b2) > 0) {
@@ -442,12 +634,10 @@ void DijkstraGeodesicSolver::build_virtual_wings(const std::vector<Eigen::Vector
   for (const Found& t : found) {
     const float lpq = static_cast<float>((t.p2 - t.q2).norm());
     // unfold() works in the frame origin → axis_end; C is the planar origin here.
-    // The far triangle is unfolded from the true edge lengths in space (P–Q is a real edge).
+    // The far triangle is unfolded from its own edge lengths (P–Q is a real edge).
     const Wing none{0, 0.0f, 0.0f};
-    const Wing far_p = t.far < 0 ? none : unfold(points[t.p], points[t.q], points[t.far],
-                                                 static_cast<std::int32_t>(t.far));
-    const Wing far_q = t.far < 0 ? none : unfold(points[t.q], points[t.p], points[t.far],
-                                                 static_cast<std::int32_t>(t.far));
+    const Wing far_p = t.far < 0 ? none : metric.unfold(t.p, t.q, t.far);
+    const Wing far_q = t.far < 0 ? none : metric.unfold(t.q, t.p, t.far);
     g.vwings[fill[t.p]++] = {static_cast<std::int32_t>(t.q), lpq, planar(t.p2, t.q2, origin, t.c),
                              far_p};
     g.vwings[fill[t.q]++] = {static_cast<std::int32_t>(t.p), lpq, planar(t.q2, t.p2, origin, t.c),

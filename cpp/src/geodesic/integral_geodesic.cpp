@@ -73,6 +73,7 @@ const char* geodesic_method_name(GeodesicMethod method) {
     case GeodesicMethod::Heat: return "heat";
     case GeodesicMethod::Dijkstra: return "dijkstra";
     case GeodesicMethod::FastMarching: return "fast_marching";
+    case GeodesicMethod::FastMarchingIntrinsic: return "fast_marching_idt";
   }
   return "unknown";
 }
@@ -125,6 +126,8 @@ std::unique_ptr<GeodesicSolver> make_geodesic_solver(const VertexRef& vertices,
       return std::make_unique<DijkstraGeodesicSolver>(vertices, faces, false);
     case GeodesicMethod::FastMarching:
       return std::make_unique<DijkstraGeodesicSolver>(vertices, faces, true);
+    case GeodesicMethod::FastMarchingIntrinsic:
+      return std::make_unique<DijkstraGeodesicSolver>(vertices, faces, true, true, true);
   }
   throw InvalidInputError(cat("make_geodesic_solver: unknown method ", static_cast<int>(method)));
 }
@@ -154,9 +157,11 @@ IntegralGeodesicResult integral_geodesic(const VertexRef& vertices, const FaceRe
   if (options.method == GeodesicMethod::Heat && options.heat_max_edge_ratio != 0)
     solver = std::make_unique<HeatGeodesicSolver>(vertices, faces, true,
                                                   options.heat_max_edge_ratio);
-  else if (options.method == GeodesicMethod::FastMarching)
-    solver = std::make_unique<DijkstraGeodesicSolver>(vertices, faces, true,
-                                                      options.unfold_obtuse);
+  else if (options.method == GeodesicMethod::FastMarching ||
+           options.method == GeodesicMethod::FastMarchingIntrinsic)
+    solver = std::make_unique<DijkstraGeodesicSolver>(
+        vertices, faces, true, options.unfold_obtuse,
+        options.method == GeodesicMethod::FastMarchingIntrinsic);
   else
     solver = make_geodesic_solver(vertices, faces, options.method);
   IntegralGeodesicResult out;

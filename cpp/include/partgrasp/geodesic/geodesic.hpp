@@ -44,9 +44,13 @@ enum class GeodesicMethod {
   Heat,          ///< heat method (CGAL, intrinsic Delaunay): smooth, one factorisation per mesh
   Dijkstra,      ///< shortest paths along edges: fastest, but overestimates (metrication error)
   FastMarching,  ///< Dijkstra order with triangle-unfolding updates: most accurate, no factoring
+  /// Fast marching on the intrinsic Delaunay triangulation of the same vertices (edge flips,
+  /// no slivers); see DijkstraGeodesicSolver's `intrinsic_delaunay`.
+  FastMarchingIntrinsic,
 };
 
-/// @brief Stable lower-case name of a method ("heat", "dijkstra", "fast_marching").
+/// @brief Stable lower-case name of a method ("heat", "dijkstra", "fast_marching",
+/// "fast_marching_idt").
 const char* geodesic_method_name(GeodesicMethod method);
 
 /// @brief Per-vertex area: one third of the area of every incident face (barycentric cells).
@@ -160,19 +164,40 @@ class HeatGeodesicSolver final : public GeodesicSolver {
 /// (SHREC'07 table 141 at 10K vertices: μ 4.1% -> 2.0% off). `unfold_obtuse` is ignored without
 /// `triangle_updates`.
 ///
+/// With `intrinsic_delaunay = true` the solver first turns the mesh into the intrinsic Delaunay
+/// triangulation of the same vertex set (Bobenko & Springborn 2007; Sharp, Soliman & Crane 2019,
+/// "Navigating intrinsic triangulations"): edges whose two opposite angles sum to more than π
+/// are flipped, the new edge's length from the law of cosines in the unfolded quad, until every
+/// edge is Delaunay. The surface and its exact geodesics are unchanged and no vertex moves, so
+/// distances at the input vertices come out directly, but the slivers fast marching is least
+/// accurate on are gone. Everything after (edge graph, wings, obtuse-corner unfolding) then
+/// works from intrinsic edge lengths. A flip that would create a multi-edge or a self-adjacent
+/// face is refused (the graph has one edge per vertex pair); refused_flips() counts them. The
+/// flips are done once, at construction.
+///
 /// Precondition: a closed, oriented, single-component 2-manifold (checked; GeometryError).
 class DijkstraGeodesicSolver final : public GeodesicSolver {
  public:
   DijkstraGeodesicSolver(const VertexRef& vertices, const FaceRef& faces,
-                         bool triangle_updates = false, bool unfold_obtuse = true);
+                         bool triangle_updates = false, bool unfold_obtuse = true,
+                         bool intrinsic_delaunay = false);
   ~DijkstraGeodesicSolver() override;
+
+  /// @brief True when the solver works on the intrinsic Delaunay triangulation.
+  bool intrinsic_delaunay() const { return intrinsic_delaunay_; }
+  /// @brief Edges flipped to reach the intrinsic Delaunay triangulation (0 without it).
+  Index intrinsic_flips() const { return intrinsic_flips_; }
+  /// @brief Non-Delaunay edges left because their flip would create a multi-edge.
+  Index refused_flips() const { return intrinsic_refused_; }
 
   /// @brief True when triangle (fast-marching) updates are on.
   bool triangle_updates() const { return triangle_updates_; }
   /// @brief True when obtuse angles are split by unfolding (only with triangle updates).
   bool unfold_obtuse() const { return unfold_obtuse_; }
   GeodesicMethod method() const override {
-    return triangle_updates_ ? GeodesicMethod::FastMarching : GeodesicMethod::Dijkstra;
+    if (!triangle_updates_) return GeodesicMethod::Dijkstra;
+    return intrinsic_delaunay_ ? GeodesicMethod::FastMarchingIntrinsic
+                               : GeodesicMethod::FastMarching;
   }
 
  protected:
@@ -180,14 +205,18 @@ class DijkstraGeodesicSolver final : public GeodesicSolver {
 
  private:
   struct Graph;
-  void build_virtual_wings(const std::vector<Eigen::Vector3d>& points, const FaceRef& faces);
+  /// `points` null: the intrinsic edge lengths already in the graph.
+  void build_virtual_wings(const std::vector<Eigen::Vector3d>* points, const FaceRef& faces);
   std::unique_ptr<Graph> graph_;
   bool triangle_updates_;
   bool unfold_obtuse_;
+  bool intrinsic_delaunay_;
+  Index intrinsic_flips_ = 0;
+  Index intrinsic_refused_ = 0;
 };
 
 /// @brief Builds the solver for `method` (Heat: intrinsic Delaunay; FastMarching: Dijkstra with
-/// triangle updates).
+/// triangle updates; FastMarchingIntrinsic: the same on the intrinsic Delaunay triangulation).
 std::unique_ptr<GeodesicSolver> make_geodesic_solver(const VertexRef& vertices,
                                                      const FaceRef& faces, GeodesicMethod method);
 
@@ -226,7 +255,7 @@ struct IntegralGeodesicOptions {
   std::uint64_t seed = 0;
   /// Heat only: HeatGeodesicSolver's max_edge_ratio (0: the mesh as given).
   double heat_max_edge_ratio = 0.0;
-  /// FastMarching only: DijkstraGeodesicSolver's unfold_obtuse (false: the edge fallback at
+  /// FastMarching and FastMarchingIntrinsic: DijkstraGeodesicSolver's unfold_obtuse (false: the edge fallback at
   /// obtuse angles, as before session 6; kept for comparisons).
   bool unfold_obtuse = true;
 };
