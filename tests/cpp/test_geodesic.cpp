@@ -22,7 +22,8 @@ using partgrasp::test::TestMesh;
 namespace {
 
 constexpr GeodesicMethod kAllMethods[] = {GeodesicMethod::Heat, GeodesicMethod::Dijkstra,
-                                          GeodesicMethod::FastMarching};
+                                          GeodesicMethod::FastMarching,
+                                          GeodesicMethod::FastMarchingIntrinsic};
 
 double mean_edge_length(const TestMesh& m) {
   double sum = 0;
@@ -68,6 +69,45 @@ Cylinder cylinder(int n_theta = 48, int n_z = 61, double radius = 1.0, double le
     c.mesh.f.row(k++) << top, c.vertex(i, n_z), c.vertex(i + 1, n_z);
   }
   return c;
+}
+
+// The same prism with K extra vertices up every vertical edge, each lateral face (a planar
+// rectangle) triangulated as two fans: from the bottom of its right side to every vertex of its
+// left side, then from the top of its left side to every vertex of its right side. Nearly every
+// lateral triangle is then a sliver (angles up to 179°), on a surface that is still developable:
+// the exact geodesic between lateral vertices is the straight line of the unrolled strip.
+struct SliverPrism {
+  TestMesh mesh;
+  int n_theta, k;
+  double length, chord;
+  std::vector<double> z;  // heights along a vertical edge, bottom (0) to top (k + 1)
+  Index vertex(int i, int j) const { return static_cast<Index>(i % n_theta) * (k + 2) + j; }
+};
+
+SliverPrism sliver_prism(int n_theta = 48, int k = 8, double radius = 1.0, double length = 8.0) {
+  SliverPrism p{{}, n_theta, k, length, 2 * radius * std::sin(M_PI / n_theta), {}};
+  for (int j = 0; j <= k + 1; ++j) p.z.push_back(-length / 2 + length * j / (k + 1));
+  const Index n_side = static_cast<Index>(n_theta) * (k + 2);
+  p.mesh.v.resize(n_side + 2, 3);
+  for (int i = 0; i < n_theta; ++i)
+    for (int j = 0; j <= k + 1; ++j) {
+      const double t = 2 * M_PI * i / n_theta;
+      p.mesh.v.row(p.vertex(i, j)) << radius * std::cos(t), radius * std::sin(t), p.z[j];
+    }
+  const Index bottom = n_side, top = n_side + 1;
+  p.mesh.v.row(bottom) << 0, 0, -length / 2;
+  p.mesh.v.row(top) << 0, 0, length / 2;
+  p.mesh.f.resize(static_cast<Index>(n_theta) * (2 * (k + 1) + 2), 3);
+  Index f = 0;
+  for (int i = 0; i < n_theta; ++i) {
+    for (int j = 0; j <= k; ++j)
+      p.mesh.f.row(f++) << p.vertex(i, j), p.vertex(i + 1, 0), p.vertex(i, j + 1);
+    for (int j = 0; j <= k; ++j)
+      p.mesh.f.row(f++) << p.vertex(i + 1, j), p.vertex(i + 1, j + 1), p.vertex(i, k + 1);
+    p.mesh.f.row(f++) << bottom, p.vertex(i + 1, 0), p.vertex(i, 0);
+    p.mesh.f.row(f++) << top, p.vertex(i, k + 1), p.vertex(i + 1, k + 1);
+  }
+  return p;
 }
 
 struct ErrorStats {
@@ -226,6 +266,50 @@ TEST(Geodesic, UnrolledDistancesOnCylinder) {
   }
 }
 
+TEST(IntrinsicDelaunay, AtLeastAsAccurateOnIcosphere) {
+  // The icosphere is already (intrinsically) Delaunay: no flip, and the same answer up to the
+  // round-off of reading edge lengths instead of positions.
+  const ErrorStats fmm = sphere_error(GeodesicMethod::FastMarching, 4);
+  const ErrorStats idt = sphere_error(GeodesicMethod::FastMarchingIntrinsic, 4);
+  EXPECT_LE(idt.mean, fmm.mean * (1 + 1e-6));
+  EXPECT_LE(idt.max, fmm.max * (1 + 1e-6));
+  const TestMesh m = test::icosphere(3);
+  EXPECT_EQ(DijkstraGeodesicSolver(m.v, m.f, true, true, true).intrinsic_flips(), 0);
+}
+
+TEST(IntrinsicDelaunay, SliverStripsOnPrismAreExactAndNeverShort) {
+  // The lateral strips are flat, so fast marching on a Delaunay triangulation of them is exact
+  // for a point source: the iDT variant must be exact up to the single-precision wings (about
+  // 1e-7 relative) and never below the exact distance by more than that, while the slivers cost
+  // the input triangulation measurable error (measured: max 9e-5, min -2.6e-6 relative).
+  const SliverPrism p = sliver_prism();
+  const int j0 = (p.k + 1) / 2;
+  const Index source = p.vertex(0, j0);
+  VectorXd exact = VectorXd::Constant(p.mesh.v.rows(), -1);
+  for (int i = 0; i < p.n_theta; ++i)
+    for (int j = 0; j <= p.k + 1; ++j)
+      if (std::abs(p.z[j]) <= p.length / 2 - 1.5)  // far from the caps
+        exact[p.vertex(i, j)] = std::hypot(std::min(i, p.n_theta - i) * p.chord, p.z[j] - p.z[j0]);
+  DijkstraGeodesicSolver fmm(p.mesh.v, p.mesh.f, true), idt(p.mesh.v, p.mesh.f, true, true, true);
+  EXPECT_GT(idt.intrinsic_flips(), 0);
+  EXPECT_EQ(idt.refused_flips(), 0);
+  const VectorXd d_fmm = fmm.distance(source), d_idt = idt.distance(source);
+  const ErrorStats e_fmm = relative_error(d_fmm, exact, 0.3);
+  const ErrorStats e_idt = relative_error(d_idt, exact, 0.3);
+  std::printf("[   info   ] sliver prism: fast marching mean %.2e max %.2e; on the iDT (%lld flips) "
+              "mean %.2e max %.2e\n", e_fmm.mean, e_fmm.max,
+              static_cast<long long>(idt.intrinsic_flips()), e_idt.mean, e_idt.max);
+  EXPECT_GT(e_fmm.count, 200);
+  EXPECT_LT(e_idt.max, 1e-6);
+  EXPECT_LT(e_idt.mean, e_fmm.mean);
+  EXPECT_LE(e_idt.max, e_fmm.max);
+  for (Index v = 0; v < d_idt.size(); ++v)
+    if (exact[v] > 0) EXPECT_GE(d_idt[v], exact[v] * (1 - 1e-6)) << v;
+  // The lateral surface and its distances do not depend on the triangulation: both variants
+  // agree with each other everywhere, caps included, to the input variant's error.
+  EXPECT_LT((d_fmm - d_idt).cwiseAbs().maxCoeff(), 1e-3);
+}
+
 TEST(Geodesic, HeatOnLongEdgesAnswersForTheInputVertices) {
   // Three rings over a length of 8: the sides are 2.7-long slivers beside 0.13-long ring edges,
   // so with max_edge_ratio the heat solver works on a copy with the long edges split (heat.cpp).
@@ -288,7 +372,9 @@ TEST(Geodesic, SeveralSourcesGiveTheNearest) {
     // Heat takes the minimum of single-source solves and Dijkstra is exact on its graph; fast
     // marching near the boundary between two fronts may settle a vertex through a different
     // triangle than any single-source run would, a difference of the order of its error.
-    EXPECT_LT(max_dev, method == GeodesicMethod::FastMarching ? 0.01 : 1e-12);
+    const bool fmm = method == GeodesicMethod::FastMarching ||
+                     method == GeodesicMethod::FastMarchingIntrinsic;
+    EXPECT_LT(max_dev, fmm ? 0.01 : 1e-12);
     for (Index s : sources) EXPECT_NEAR(multi[s], 0.0, 1e-12);
     // Duplicates change nothing.
     EXPECT_LT((solver->distance({0, 100, 500, 100}) - multi).cwiseAbs().maxCoeff(), 1e-12);
@@ -304,6 +390,12 @@ TEST(Geodesic, SolverReportsItself) {
   EXPECT_EQ(dijkstra.method(), GeodesicMethod::Dijkstra);
   EXPECT_EQ(fmm.method(), GeodesicMethod::FastMarching);
   EXPECT_STREQ(geodesic_method_name(GeodesicMethod::FastMarching), "fast_marching");
+  DijkstraGeodesicSolver idt(m.v, m.f, true, true, true);
+  EXPECT_EQ(idt.method(), GeodesicMethod::FastMarchingIntrinsic);
+  EXPECT_TRUE(idt.intrinsic_delaunay());
+  EXPECT_FALSE(fmm.intrinsic_delaunay());
+  EXPECT_EQ(fmm.intrinsic_flips(), 0);
+  EXPECT_STREQ(geodesic_method_name(GeodesicMethod::FastMarchingIntrinsic), "fast_marching_idt");
   EXPECT_STREQ(base_sampling_name(BaseSampling::AreaUniform), "area_uniform");
   // The factorisation is reused: repeated queries agree exactly.
   EXPECT_EQ(heat.distance(4), heat.distance(4));
