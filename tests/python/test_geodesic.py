@@ -236,6 +236,76 @@ def test_obtuse_angles_are_unfolded_on_a_brick_slab(h, fallback_min, unfolded_ma
     assert worst[True] < unfolded_max, worst
 
 
+@pytest.mark.parametrize("h", [0.04, 0.02])
+def test_intrinsic_delaunay_is_exact_on_a_brick_slab(h):
+    # The brick top is flat, so its intrinsic Delaunay triangulation is the planar Delaunay
+    # triangulation of the same points, and fast marching there is exact for a point source:
+    # measured max relative error 3e-8 (the single-precision wings), against 1.1e-4 and 8e-7 for
+    # the 171° and 176° slivers of the input triangulation, and never below the planar distance
+    # by more than that round-off.
+    mesh, top = _brick_slab(rows=int(round(9 / h)), h=h)
+    v = mesh.vertices
+    source = int(np.flatnonzero(top)[np.argmin(np.linalg.norm(v[top] - [7.0, 3.1, 0.0], axis=1))])
+    exact = np.linalg.norm(v[:, :2] - v[source, :2], axis=1)
+    keep = top & (exact > 2.0)
+    worst = {}
+    for idt in (False, True):
+        solver = DijkstraGeodesicSolver(mesh, triangle_updates=True, intrinsic_delaunay=idt)
+        assert solver.intrinsic_delaunay is idt
+        d = solver.distance(source)
+        worst[idt] = float((np.abs(d[keep] - exact[keep]) / exact[keep]).max())
+        if idt:
+            assert solver.intrinsic_flips > 0
+            assert (d[top] >= exact[top] * (1 - 1e-6) - 1e-9).all()
+    assert worst[True] < 1e-6, worst
+    assert worst[True] <= worst[False], worst
+
+
+def test_intrinsic_delaunay_on_obtuse_sphere_is_at_least_as_accurate():
+    # icosphere(4) with every face split 1-to-3 at its centroid: 120° angles everywhere, which
+    # the flips undo (the split edges are not Delaunay). Measured against great circles beyond
+    # 0.2 rad.
+    tm = trimesh.creation.icosphere(4)
+    v0, f0 = np.asarray(tm.vertices), np.asarray(tm.faces)
+    c = v0[f0].mean(axis=1)
+    c /= np.linalg.norm(c, axis=1, keepdims=True)
+    ci = len(v0) + np.arange(len(f0))
+    v = np.vstack([v0, c])
+    f = np.vstack([np.c_[f0[:, 0], f0[:, 1], ci], np.c_[f0[:, 1], f0[:, 2], ci],
+                   np.c_[f0[:, 2], f0[:, 0], ci]])
+    mesh = Mesh(v, f)
+    fmm = DijkstraGeodesicSolver(mesh, triangle_updates=True)
+    idt = DijkstraGeodesicSolver(mesh, triangle_updates=True, intrinsic_delaunay=True)
+    assert idt.intrinsic_flips > 0
+    for source in (0, 100, 1000):
+        exact = np.arccos(np.clip(v @ v[source], -1.0, 1.0))
+        far = exact > 0.2
+        errs = [np.abs(s.distance(source)[far] - exact[far]) / exact[far] for s in (fmm, idt)]
+        assert errs[1].mean() <= errs[0].mean() * 1.05, (source, errs[0].mean(), errs[1].mean())
+        assert errs[1].max() < 0.02, (source, errs[1].max())
+
+
+@pytest.mark.shrec
+def test_intrinsic_delaunay_removes_the_sliver_fan_error_of_bearing_344():
+    # SHREC'07 bearing 344: a fan of slivers round hub vertex 55 (a 332° cone point), where the
+    # input triangulation's updates are 1.6-5.5% short even from exact inputs (dijkstra.cpp).
+    # Against exact polyhedral geodesics (MMP, the optional pygeodesic of the bench extra),
+    # measured max relative error from vertex 1000: 8.1% on the input triangulation, 1.0% on
+    # the intrinsic Delaunay one.
+    pg = pytest.importorskip("pygeodesic.geodesic", reason="pygeodesic is a bench dependency")
+    mesh = load_mesh(shrec_path(344))
+    algo = pg.PyGeodesicAlgorithmExact(mesh.vertices, mesh.faces.astype(np.int32))
+    exact = np.asarray(algo.geodesicDistances(np.array([1000], dtype=np.int32), None)[0])
+    far = exact > 1e-9
+    err = {}
+    for idt in (False, True):
+        d = DijkstraGeodesicSolver(mesh, triangle_updates=True,
+                                   intrinsic_delaunay=idt).distance(1000)
+        err[idt] = float(np.max(np.abs(d[far] - exact[far]) / exact[far]))
+    assert err[False] > 0.05, err
+    assert err[True] < 0.015, err
+
+
 def _plate_with_a_long_edge(H: float, h: float, eps: float = 0.05):
     """A closed unit-square plate of thickness H whose top has the edge A–B across its whole
     width (A, B at eps from the left and right rims) with apexes C, D at ±h off its midpoint;
@@ -296,7 +366,8 @@ def test_distances_are_symmetric_and_zero_at_the_source(method, torus):
     assert (np.delete(da, a) > 0).all()
     # Exact for graph shortest paths; the approximations only up to their error (heat's is ~3%
     # on this coarse torus, whose tube is only a few heat-method time scales wide).
-    rel = {"dijkstra": 1e-12, "heat": 0.05, "fast_marching": 0.002}[method]
+    rel = {"dijkstra": 1e-12, "heat": 0.05, "fast_marching": 0.002,
+           "fast_marching_idt": 0.002}[method]
     assert da[b] == pytest.approx(db[a], rel=rel)
 
 
@@ -327,6 +398,12 @@ def test_solver_attributes(sphere):
     assert fmm.method == "fast_marching"
     assert fmm.triangle_updates
     assert "DijkstraGeodesicSolver(n_vertices=642" in repr(fmm)
+    assert not fmm.intrinsic_delaunay
+    assert fmm.intrinsic_flips == 0
+    idt = geodesic_solver(sphere, "fast_marching_idt")
+    assert idt.method == "fast_marching_idt"
+    assert idt.intrinsic_delaunay and idt.triangle_updates
+    assert idt.refused_flips == 0
     assert heat.distance(np.int64(3)).dtype == np.float64
 
 

@@ -18,10 +18,13 @@ class GeodesicMethod:
       dijkstra
     
       fast_marching
+    
+      fast_marching_idt
     """
     __members__: typing.ClassVar[dict[str, GeodesicMethod]]
     dijkstra: typing.ClassVar[GeodesicMethod]
     fast_marching: typing.ClassVar[GeodesicMethod]
+    fast_marching_idt: typing.ClassVar[GeodesicMethod]
     heat: typing.ClassVar[GeodesicMethod]
     @typing.overload
     def __eq__(self, other: GeodesicMethod) -> bool:
@@ -136,7 +139,13 @@ class DijkstraGeodesicSolver(GeodesicSolver):
     """
     Dijkstra / fast-marching geodesics.
     """
-    def __init__(self, vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], triangle_updates: bool = False, unfold_obtuse: bool = True) -> None:
+    def __init__(self, vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], triangle_updates: bool = False, unfold_obtuse: bool = True, intrinsic_delaunay: bool = False) -> None:
+        ...
+    def intrinsic_delaunay(self) -> bool:
+        ...
+    def intrinsic_flips(self) -> int:
+        ...
+    def refused_flips(self) -> int:
         ...
     def triangle_updates(self) -> bool:
         ...
