@@ -1,7 +1,8 @@
 """Geodesic solvers and the integral geodesic function: time and accuracy, as JSON on stdout.
 
 For every method (heat on the intrinsic Delaunay triangulation, heat on the input triangulation,
-plain Dijkstra, fast marching) and every mesh, the benchmark reports
+plain Dijkstra, fast marching, fast marching on the intrinsic Delaunay triangulation) and every
+mesh, the benchmark reports
 
 * ``build_s``: solver construction (validation + matrix assembly + factorisation for heat),
 * ``per_source_median_s`` / ``per_source_min_s`` over --sources single-source queries,
@@ -46,6 +47,8 @@ SOLVERS = {
     "heat_direct": lambda m: HeatGeodesicSolver(m, intrinsic_delaunay=False),
     "dijkstra": lambda m: DijkstraGeodesicSolver(m),
     "fast_marching": lambda m: DijkstraGeodesicSolver(m, triangle_updates=True),
+    "fast_marching_idt": lambda m: DijkstraGeodesicSolver(m, triangle_updates=True,
+                                                          intrinsic_delaunay=True),
 }
 
 

@@ -31,7 +31,7 @@ Known blind spot of 3: it counts parts, so a join the issue forbids (an arm into
 be offset by a split the issue allows (the head on its own) when the person drew few segments.
 
     python benchmarks/bench_seg_parts.py [--data DIR] [--classes human,table,cup,plier,fourleg]
-        [--models 1,141] [--geodesic {default,heat,fast_marching,dijkstra}] [--json-only]
+        [--models 1,141] [--geodesic {default,heat,fast_marching,fast_marching_idt,dijkstra}] [--json-only]
 
 ``--geodesic`` passes that method to ``segment``; ``default`` (the default) passes nothing, so
 the check measures ``segment``'s own default.
@@ -215,7 +215,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help=f"comma-separated subset of {','.join(CLASSES)}")
     p.add_argument("--models", default=None, help="comma-separated model ids (within --classes)")
     p.add_argument("--geodesic", default="default",
-                   choices=("default", "heat", "fast_marching", "dijkstra"),
+                   choices=("default", "heat", "fast_marching", "fast_marching_idt", "dijkstra"),
                    help="geodesic method of segment (default: segment's own default)")
     p.add_argument("--json-only", action="store_true", help="omit the markdown tables")
     args = p.parse_args(argv)

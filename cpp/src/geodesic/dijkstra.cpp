@@ -28,7 +28,6 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <unordered_set>
 #include <utility>
 
 #include "partgrasp/common/errors.hpp"
@@ -237,29 +236,35 @@ IntrinsicTriangulation intrinsic_delaunay(const std::vector<Eigen::Vector3d>& po
   std::vector<Index> twin(static_cast<std::size_t>(3 * m), -1);
   auto vert = [&](Index h) { return t.faces(h / 3, h % 3); };
   auto next = [](Index h) { return 3 * (h / 3) + (h % 3 + 1) % 3; };
-  auto key = [n](Index a, Index b) {
-    return static_cast<std::uint64_t>(std::min(a, b)) * n + static_cast<std::uint64_t>(std::max(a, b));
-  };
   {
-    // Twins by sorting (a, b, h) against (b, a, h'): a closed oriented manifold has each directed
-    // half-edge exactly once.
-    std::vector<std::pair<std::uint64_t, Index>> dir(static_cast<std::size_t>(3 * m));
+    // Twins by sorting the half-edges on their undirected edge: a closed manifold has each edge
+    // in exactly two faces (validated), so the two entries of an edge are adjacent after the
+    // sort (one pass, no search per half-edge).
+    std::vector<std::pair<std::uint64_t, Index>> und(static_cast<std::size_t>(3 * m));
     for (Index h = 0; h < 3 * m; ++h) {
       const Index a = vert(h), b = vert(next(h));
-      dir[h] = {static_cast<std::uint64_t>(a) * n + static_cast<std::uint64_t>(b), h};
+      und[h] = {static_cast<std::uint64_t>(std::min(a, b)) * n +
+                    static_cast<std::uint64_t>(std::max(a, b)),
+                h};
       t.len[h] = (points[a] - points[b]).norm();
     }
-    std::sort(dir.begin(), dir.end());
-    for (Index h = 0; h < 3 * m; ++h) {
-      const Index a = vert(h), b = vert(next(h));
-      const std::uint64_t rev = static_cast<std::uint64_t>(b) * n + static_cast<std::uint64_t>(a);
-      const auto it = std::lower_bound(dir.begin(), dir.end(), std::make_pair(rev, Index{-1}));
-      twin[h] = it->second;  // exists: validated closed manifold
+    std::sort(und.begin(), und.end());
+    for (std::size_t i = 0; i + 1 < und.size(); i += 2) {
+      twin[und[i].second] = und[i + 1].second;
+      twin[und[i + 1].second] = und[i].second;
     }
   }
-  std::unordered_set<std::uint64_t> edges;
-  edges.reserve(static_cast<std::size_t>(3 * m));
-  for (Index h = 0; h < 3 * m; ++h) edges.insert(key(vert(h), vert(next(h))));
+  // Whether edge u–w exists: walk the half-edges out of u (the twin of the one coming into u in
+  // the same face is the next one out). Vertex degrees are small, and the walk is cheaper than
+  // keeping a hash set of the edges up to date (measured at 10K vertices).
+  auto adjacent = [&](Index out_of_u, Index w) {
+    Index h = out_of_u;
+    do {
+      if (vert(next(h)) == w) return true;
+      h = twin[next(next(h))];
+    } while (h != out_of_u);
+    return false;
+  };
 
   // C in the plane with A = (0, 0), B = (ab, 0), C above: x and y from |AC| = ac, |BC| = bc.
   auto place = [](double ab, double ac, double bc) {
@@ -289,7 +294,7 @@ IntrinsicTriangulation intrinsic_delaunay(const std::vector<Eigen::Vector3d>& po
     const Eigen::Vector2d pd_up = place(lab, lad, ldb);
     const Eigen::Vector2d pd(pd_up.x(), -pd_up.y());
     if (!(cot_at(lab, pc) + cot_at(lab, pd_up) < -kDelaunayTolerance)) continue;
-    if (c == d || edges.count(key(c, d))) {
+    if (c == d || adjacent(h_ca, d)) {
       ++t.refused;
       continue;
     }
@@ -312,8 +317,6 @@ IntrinsicTriangulation intrinsic_delaunay(const std::vector<Eigen::Vector3d>& po
     t.len[n0 + 2] = t.len[n1 + 2] = lcd;
     twin[n0 + 2] = n1 + 2;
     twin[n1 + 2] = n0 + 2;
-    edges.erase(key(a, b));
-    edges.insert(key(c, d));
     ++t.flips;
     // Only the four edges of the quad can have stopped being Delaunay.
     for (const Index o : outer)
@@ -534,6 +537,16 @@ DijkstraGeodesicSolver::DijkstraGeodesicSolver(const VertexRef& vertices, const 
     for (Index f = 0; f < m; ++f)
       for (int k = 0; k < 3; ++k) {
         const Index a = tri(f, k), b = tri(f, (k + 1) % 3), c = tri(f, (k + 2) % 3);
+        if (intrinsic_delaunay_) {
+          // The face's own slot lengths: no edge look-up per wing.
+          const double ab = idt.len[3 * f + k], bc = idt.len[3 * f + (k + 1) % 3],
+                       ca = idt.len[3 * f + (k + 2) % 3];
+          const auto c32 = static_cast<std::int32_t>(c);
+          const std::size_t e_ab = g.half_edge(a, b), e_ba = g.half_edge(b, a);
+          g.wings[2 * e_ab + filled[e_ab]++] = unfold(ab, ca * ca, bc * bc, c32);
+          g.wings[2 * e_ba + filled[e_ba]++] = unfold(ab, bc * bc, ca * ca, c32);
+          continue;
+        }
         for (const auto& [x, y] : {std::pair<Index, Index>{a, b}, std::pair<Index, Index>{b, a}}) {
           const std::size_t e = g.half_edge(x, y);
           g.wings[2 * e + filled[e]++] = metric.unfold(x, y, c);
