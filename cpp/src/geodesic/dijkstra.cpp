@@ -23,6 +23,13 @@
 // triangles ACD and DCB: their angles at C are acute, so their updates are causal. The walk is
 // done once per obtuse corner at construction; a query treats each virtual triangle like a real
 // one (triggered when its second base vertex becomes final).
+//
+// Optionally (intrinsic_delaunay) all of this runs on the intrinsic Delaunay triangulation of the
+// same vertices instead of the input one (intrinsic_delaunay() below): the graph, the wings and
+// the unfolding walks then take intrinsic edge lengths, never 3-D positions, since an intrinsic
+// edge is a geodesic segment across the input faces, not a chord. This file keeps its own flip
+// pass rather than CGAL's (heat.cpp uses CGAL's Intrinsic_Delaunay_triangulation_3 behind the
+// heat method) so that the fast-marching core needs no CGAL.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -207,12 +214,15 @@ bool fictitious_source(const Wing& far, double ab, double da, double db, double 
 //
 // Everything is edge lengths: slot h = 3f + k is the half-edge faces[f][k] → faces[f][k+1], its
 // length len[h], its opposite twin[h]. An edge is Delaunay when the two angles opposite it sum to
-// at most π, i.e. cot α + cot β >= 0 (the cotan weight is non-negative). Every non-Delaunay edge
-// is flippable (its quad is convex, Bobenko & Springborn Prop. 10), and each flip lowers the
-// harmonic (Dirichlet) energy, so the loop terminates (Rippa 1990; Bobenko & Springborn §3).
+// at most π, i.e. cot α + cot β >= 0 (the cotan weight is non-negative). A non-Delaunay edge is
+// always flippable (its unfolded quad is convex), and each flip lowers the Dirichlet energy of
+// every piecewise-linear function, so the loop terminates (Rippa 1990, "Minimal roughness
+// property of the Delaunay triangulation", CAGD 7, for the plane; Bobenko & Springborn and
+// Fisher et al. 2007 for intrinsic triangulations).
 //
 // An intrinsic triangulation may have multi-edges (two edges between the same vertices, e.g.
-// round a degree-3 vertex after a flip) and self-adjacent faces. The solver's graph is keyed by
+// flipping an edge at a degree-3 vertex joins two vertices already joined) and self-adjacent
+// faces. The solver's graph is keyed by
 // vertex pairs (one edge per pair, two wings per edge), so a flip that would create either is
 // refused and the edge stays; the result is then Delaunay except at those edges (counted).
 struct IntrinsicTriangulation {
