@@ -25,7 +25,9 @@ Three solvers compute g, all in the C++ core, all built once per mesh and then q
     (Bobenko & Springborn 2007; Sharp, Soliman & Crane 2019): edges are flipped once per solver,
     by their lengths alone, until the two angles opposite every edge sum to at most π, which
     removes the slivers fast marching is least accurate on. The surface does not change, so the
-    distances at the input vertices are read off directly.
+    distances at the input vertices are read off directly. Against exact geodesics (μ's max
+    relative error): SHREC'07 bearing 344 6.55% -> 0.40%, table 141 at 10K vertices 2.00% ->
+    0.60%, all 100 dev meshes within 2%. The flips cost about 10 ms at 10K vertices, once.
 
 Every mesh must be a closed, oriented, single-component 2-manifold
 (:class:`~partgrasp.errors.GeometryError` otherwise); the GIL is released while the core works.

@@ -134,6 +134,8 @@ constexpr int kMaxUnfoldSteps = 12;
 // updates at near-straight corners (apex angle over 170° or 175°) is far worse (141 at 10K:
 // 8.2%, 8.3%): those slivers' updates are needed. So is refusing the non-causal ones alone
 // (obtuse C, |SC| < max(d(A), d(B))): 141 at 10K 9.2%, 101 at 10K 7.8%.
+// What does fix it (session 9) is removing the slivers instead: on the intrinsic Delaunay
+// triangulation (intrinsic_delaunay, below) bearing 344 is 0.40% and 141 at 10K 0.60%.
 
 // Distance at C through the triangle from final distances da at A and db at B (|AB| = ab), or
 // +inf when the unfolded straight ray from the virtual source does not enter C through AB.

@@ -173,7 +173,11 @@ class HeatGeodesicSolver final : public GeodesicSolver {
 /// accurate on are gone. Everything after (edge graph, wings, obtuse-corner unfolding) then
 /// works from intrinsic edge lengths. A flip that would create a multi-edge or a self-adjacent
 /// face is refused (the graph has one edge per vertex pair); refused_flips() counts them. The
-/// flips are done once, at construction.
+/// flips are done once, at construction (8-13 ms at 10K vertices). Measured against exact
+/// geodesics (MMP; μ's max relative error, benchmarks/bench_mu_accuracy.py): SHREC'07 bearing
+/// 344 6.55% -> 0.40% (its sliver fan round a 332° cone vertex), table 141 at 10K vertices
+/// 2.00% -> 0.60%, all 100 dev meshes within 2% (99 before); off by default until the
+/// segmentation is measured on it.
 ///
 /// Precondition: a closed, oriented, single-component 2-manifold (checked; GeometryError).
 class DijkstraGeodesicSolver final : public GeodesicSolver {
