@@ -295,7 +295,7 @@ class DijkstraGeodesicSolver(_Solver):
 
     @property
     def refused_flips(self) -> int:
-        """Non-Delaunay edges kept because flipping them would create a multi-edge."""
+        """Flips refused because they would create a multi-edge (counted per refusal)."""
         return int(self._solver.refused_flips())
 
 

@@ -231,7 +231,7 @@ struct IntrinsicTriangulation {
   Faces faces;              // (m, 3), the same orientation as the input
   std::vector<double> len;  // len[3f + k]: length of faces(f, k) → faces(f, (k + 1) % 3)
   Index flips = 0;          // edges flipped
-  Index refused = 0;        // non-Delaunay edges kept because a flip would create a multi-edge
+  Index refused = 0;        // flips refused (multi-edge); an edge re-queued may count again
 };
 
 // Below this (dimensionless) cotan sum an edge counts as non-Delaunay. Four cocircular vertices
@@ -267,8 +267,9 @@ IntrinsicTriangulation intrinsic_delaunay(const std::vector<Eigen::Vector3d>& po
     }
   }
   // Whether edge u–w exists: walk the half-edges out of u (the twin of the one coming into u in
-  // the same face is the next one out). Vertex degrees are small, and the walk is cheaper than
-  // keeping a hash set of the edges up to date (measured at 10K vertices).
+  // the same face is the next one out). Vertex degrees are small, so the walk is cheaper than
+  // keeping a hash set of the edges up to date (with the one-sort twins and the wings from slot
+  // lengths, the flip pass went from 12-17 to 8-10 ms at 10K vertices).
   auto adjacent = [&](Index out_of_u, Index w) {
     Index h = out_of_u;
     do {

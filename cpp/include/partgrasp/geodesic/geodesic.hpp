@@ -191,7 +191,8 @@ class DijkstraGeodesicSolver final : public GeodesicSolver {
   bool intrinsic_delaunay() const { return intrinsic_delaunay_; }
   /// @brief Edges flipped to reach the intrinsic Delaunay triangulation (0 without it).
   Index intrinsic_flips() const { return intrinsic_flips_; }
-  /// @brief Non-Delaunay edges left because their flip would create a multi-edge.
+  /// @brief Flips refused because they would create a multi-edge or a self-adjacent face
+  /// (counted per refusal: an edge checked again after a neighbouring flip may count twice).
   Index refused_flips() const { return intrinsic_refused_; }
 
   /// @brief True when triangle (fast-marching) updates are on.
