@@ -31,7 +31,7 @@ Known blind spot of 3: it counts parts, so a join the issue forbids (an arm into
 be offset by a split the issue allows (the head on its own) when the person drew few segments.
 
     python benchmarks/bench_seg_parts.py [--data DIR] [--classes human,table,cup,plier,fourleg]
-        [--models 1,141] [--geodesic {default,heat,fast_marching,dijkstra}]
+        [--models 1,141] [--geodesic {default,heat,fast_marching,fast_marching_idt,dijkstra}]
         [--refine-boundaries {default,on,off}] [--band-width W] [--json-only]
 
 ``--geodesic`` passes that method to ``segment``; ``default`` (the default) passes nothing, so
@@ -218,7 +218,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help=f"comma-separated subset of {','.join(CLASSES)}")
     p.add_argument("--models", default=None, help="comma-separated model ids (within --classes)")
     p.add_argument("--geodesic", default="default",
-                   choices=("default", "heat", "fast_marching", "dijkstra"),
+                   choices=("default", "heat", "fast_marching", "fast_marching_idt", "dijkstra"),
                    help="geodesic method of segment (default: segment's own default)")
     p.add_argument("--refine-boundaries", default="default", choices=("default", "on", "off"),
                    help="minimum-cut boundary refinement of segment (default: its own default)")
