@@ -28,6 +28,8 @@ void bind_grasp(py::module_ m) {
       .def_readonly("volume", &Quality::volume)
       .def_readonly("n_wrenches", &Quality::n_wrenches)
       .def_readonly("rank", &Quality::rank)
+      .def_readonly("stage", &Quality::stage)
+      .def_readonly("hull", &Quality::hull)
       .def("__bool__", [](const Quality& q) { return q.force_closure; })
       .def("__repr__", [](const Quality& q) {
         return "Quality(force_closure=" + std::string(q.force_closure ? "True" : "False") +
@@ -47,13 +49,15 @@ void bind_grasp(py::module_ m) {
       py::arg("torque_scale") = 1.0, "Primitive wrenches (k, 6) of friction-cone edges.");
   m.def(
       "wrench_hull_quality",
-      [](const Eigen::Ref<const Wrenches>& wrenches, int separation_iterations) {
-        return wrench_hull_quality(wrenches, separation_iterations);
+      [](const Eigen::Ref<const Wrenches>& wrenches, int separation_iterations, bool qhull) {
+        return wrench_hull_quality(wrenches, separation_iterations,
+                                   qhull ? HullMethod::Qhull : HullMethod::Fast);
       },
       py::arg("wrenches"), py::arg("separation_iterations") = SEPARATION_ITERATIONS,
-      py::call_guard<py::gil_scoped_release>(),
+      py::arg("qhull") = false, py::call_guard<py::gil_scoped_release>(),
       "Quality of the convex hull of (k, 6) wrenches (separation_iterations of the exact "
-      "rejection before qhull; 0: qhull alone, the same outcome).");
+      "rejection before the 6-D hull; 0: the hull alone, the same outcome; qhull: qhull's hull, "
+      "not partgrasp's verified one).");
   m.def(
       "evaluate_contacts",
       [](const VertexRef& points, const VertexRef& normals, double friction, int cone_edges,

@@ -18,7 +18,7 @@ if(NOT TARGET partgrasp::dep_qhull_r)
   endif()
 endif()
 
-add_library(partgrasp_grasp STATIC quality.cpp)
+add_library(partgrasp_grasp STATIC quality.cpp hull6.cpp)
 add_library(partgrasp::grasp ALIAS partgrasp_grasp)
 target_include_directories(partgrasp_grasp PUBLIC ${PROJECT_SOURCE_DIR}/cpp/include)
 target_link_libraries(partgrasp_grasp PUBLIC Eigen3::Eigen PRIVATE partgrasp::dep_qhull_r)

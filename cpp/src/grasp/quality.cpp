@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "hull6.hpp"
 #include "partgrasp/common/errors.hpp"
 
 extern "C" {
@@ -19,7 +20,7 @@ extern "C" {
 
 namespace partgrasp::grasp {
 
-using detail::cat;
+using partgrasp::detail::cat;
 
 namespace {
 
@@ -385,6 +386,11 @@ Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W) {
 }
 
 Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W, int separation_iterations) {
+  return wrench_hull_quality(W, separation_iterations, HullMethod::Fast);
+}
+
+Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W, int separation_iterations,
+                            HullMethod method) {
   if (separation_iterations < 0) {
     throw InvalidInputError(cat("separation_iterations must be >= 0, got ", separation_iterations));
   }
@@ -416,7 +422,23 @@ Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W, int separation_
     q.stage = 3;
     return q;
   }
-  const Hull hull = origin_distance(W.data(), 6, static_cast<int>(W.rows()), true);
+  // The beneath-beyond hull first (hull6.cpp: ~5x cheaper than qhull on these sets, session 9);
+  // it answers only when its own verification passes, otherwise qhull decides exactly as before.
+  Hull hull;
+  if (method == HullMethod::Fast) {
+    const detail::Hull6Result h6 =
+        detail::hull6_origin_distance(W.data(), static_cast<int>(W.rows()), scale, true);
+    if (h6.ok) {
+      hull.ok = true;
+      hull.distance = h6.distance;
+      hull.volume = h6.volume;
+      q.hull = 1;
+    }
+  }
+  if (!hull.ok) {
+    hull = origin_distance(W.data(), 6, static_cast<int>(W.rows()), true);
+    q.hull = method == HullMethod::Qhull ? 3 : 2;
+  }
   if (hull.ok && hull.distance > kRelTol * scale) {
     q.force_closure = true;
     q.epsilon = hull.distance;

@@ -4,7 +4,7 @@
 /// @file
 /// Grasp quality in the wrench space: Coulomb friction cones linearised by cone edges, force
 /// closure as "the origin lies strictly inside the convex hull of the primitive wrenches"
-/// (6-D hull by libqhull_r), the Ferrari–Canny ε (L1: the radius of the largest origin-centred
+/// (6-D hull by a verified beneath-beyond construction, libqhull_r as its fallback), the Ferrari–Canny ε (L1: the radius of the largest origin-centred
 /// ball inside that hull, each contact's normal force summing to at most 1) and the hull volume.
 ///
 /// @par Conventions
@@ -44,7 +44,20 @@ struct Quality {
   /// Where a non-closure set was decided: 0 not decided (closure, or no wrenches), 1 rank < 6,
   /// 2 a 3-D projection (forces or torques) does not contain the origin, 3 the 6-D hull.
   int stage = 0;
+  /// Which 6-D hull decided the set (and gave ε and the volume): 0 none (decided before it),
+  /// 1 partgrasp's beneath-beyond hull (verified), 2 qhull after that hull's verification failed,
+  /// 3 qhull because HullMethod::Qhull was asked for.
+  int hull = 0;
 };
+
+/// @brief The 6-D hull behind wrench_hull_quality()'s ε and volume. Fast: a beneath-beyond hull
+/// specialised to 6-D simplicial facets (deterministic joggle of 1e-11 scale, like qhull's QJ),
+/// verified on every set (every wrench beneath every facet within 1e-12 scale, every ridge shared
+/// by two facets), with qhull as the fallback when a check fails; Qhull: qhull alone (options
+/// Pp QJ), the reference the tests and benchmarks compare against. Both decide force closure the
+/// same way except within the joggle (~1e-11 scale) of the closure margin, and their ε and volume
+/// agree to the joggle's effect (~1e-11 scale on ε).
+enum class HullMethod { Fast, Qhull };
 
 /// @brief Primitive wrenches of a contact set, (n·m, 6) (n when μ = 0). Throws
 /// InvalidInputError on non-finite input, a zero normal, μ < 0, m < 3 or ρ ≤ 0.
@@ -97,6 +110,10 @@ Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& wrenches);
 /// call (0: qhull alone; the outcome is the same, only the cost differs). Throws
 /// InvalidInputError when negative.
 Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& wrenches, int separation_iterations);
+
+/// @brief wrench_hull_quality() with a given 6-D hull (HullMethod::Qhull: the reference).
+Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& wrenches, int separation_iterations,
+                            HullMethod hull);
 
 /// @brief primitive_wrenches() then wrench_hull_quality(): the quality of a contact set.
 Quality evaluate_contacts(const Eigen::Ref<const Vertices>& points,

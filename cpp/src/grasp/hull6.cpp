@@ -1,0 +1,638 @@
+// SPDX-License-Identifier: BSD-3-Clause
+//
+// A beneath-beyond convex hull for simplicial facets in 6-D: the wrench hull of every kept
+// force-closure grasp (Ferrari–Canny ε and volume), which qhull built at ~5 ms a set, 65-85 % of
+// a SHREC'07 table/fourleg grasp map's CPU time (session 9). The sets are small (40-48 points,
+// 2000-2800 facets) and always full-dimensional (the caller rejects rank < 6), so a hull with
+// none of qhull's generality (merging, any dimension, option parsing) and a cheap plane update
+// does the same work in a fraction of the time.
+//
+// References: the beneath-beyond method (P. McMullen, G. C. Shephard, "Convex Polytopes and the
+// Upper Bound Conjecture", 1971; H. Edelsbrunner, "Algorithms in Combinatorial Geometry", 1987,
+// §8.4) in quickhull's point order (C. B. Barber, D. P. Dobkin, H. Huhdanpaa, "The quickhull
+// algorithm for convex hulls", ACM TOMS 22(4), 1996: outside sets, the farthest point first),
+// and qhull's joggle (option QJ) for simplicial facets.
+//
+// Never a wrong answer: the result is verified (every input point beneath every facet, every
+// plane through its vertices, every ridge shared by two facets); a failed check returns ok =
+// false and the caller runs qhull as before.
+#include "hull6.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+#ifdef HULL6_DEBUG
+#include <cstdio>
+#include <map>
+#endif
+
+namespace partgrasp::grasp::detail {
+
+namespace {
+
+constexpr int kD = 6;
+constexpr double kMachEps = std::numeric_limits<double>::epsilon();
+
+// Joggle, relative to the scale: each coordinate moves by up to this. Like qhull's QJ
+// (30000 · machine ε ≈ 6.7e-12 relative) it breaks the cone edges' degeneracy (8 points on a
+// 2-flat per contact) so that every facet is a simplex, and it moves ε by ~1e-11 scale, two
+// orders below kRelTol (1e-9 scale), the closure margin.
+#ifndef HULL6_AMBIG
+#define HULL6_AMBIG 2
+#endif
+#ifndef HULL6_ERRMODE
+#define HULL6_ERRMODE 0
+#endif
+#ifndef HULL6_JOGGLE
+#define HULL6_JOGGLE 1e-11
+#endif
+constexpr double kJoggle = HULL6_JOGGLE;
+
+// Final check: every point at most this far above every facet, every facet plane at most this
+// far from its own vertices (relative to the scale). It bounds what the hull's ε can differ from
+// the exact hull's of the joggled points by, and sits far below the joggle's effect on ε.
+constexpr double kCheckTol = 1e-12;
+
+// A plane obtained by the two-plane combination whose estimated distance error exceeds this
+// (relative) is recomputed by elimination: well below the joggle (1e-11), so visibility
+// decisions between a point and a facet are right whenever the joggle decides them.
+#ifndef HULL6_MAXERR
+#define HULL6_MAXERR 1e-12
+#endif
+constexpr double kMaxPlaneErr = HULL6_MAXERR;
+
+// A point this many error estimates or fewer from a plane is on it to working precision.
+constexpr double kAmbiguous = 4.0;
+
+// Caps that keep a pathological input from costing more than qhull would: more points than a
+// ridge key holds (16 bits per id), or far more facets than a 6-D hull of n points has.
+constexpr int kMaxPoints = 4096;
+constexpr int kMaxFacets = 400000;
+
+struct Facet {
+  double n[kD];      // unit outward normal: the interior point is on the negative side
+  double o;          // offset: n·x + o is the signed distance of x
+  double err;        // estimated absolute error of that distance for |x| <= √6 scale
+  double dtmp;       // the current apex's distance (set during its visibility search)
+  int v[kD];         // vertex ids
+  int nb[kD];        // nb[k]: the facet across the ridge opposite v[k]
+  int hnew[kD];      // while visible: the new facet on its horizon ridge opposite v[k], or -1
+  int out_head;      // first point of the outside set (linked through Work::next), -1 if none
+  int far;           // the outside set's farthest point
+  double far_dist;
+  int visit;         // stamp of the last visibility search that tested this facet
+  bool visible;      // its outcome
+  bool alive;
+};
+
+
+// Per-thread scratch space: a grasp map evaluates thousands of sets, and the vectors keep their
+// capacity from one to the next (the grasp map may run on several threads).
+struct Work {
+  std::vector<double> P;  // joggled points, n × 6
+  std::vector<Facet> F;
+  std::vector<int> free_ids, next, visible, horizon_f, horizon_k, newf, pending;
+  std::vector<double> soa;  // verification: normals and offsets of the final facets, by column
+  int stamp = 0;
+};
+
+thread_local Work work;
+#ifdef HULL6_DEBUG
+std::map<int,int> dbg_f, dbg_g; std::map<int,double> dbg_df, dbg_dg;
+#endif
+
+inline double dist(const Facet& f, const double* x) {
+  double d = f.o;
+  for (int k = 0; k < kD; ++k) d += f.n[k] * x[k];
+  return d;
+}
+
+// The hyperplane through the 6 vertices by elimination: the system [v_i − v_0 (i = 1..5); hint]
+// x = e_6 has the normal direction as its solution whenever the hint is not orthogonal to it (the
+// hint is an approximate normal, or for the initial simplex a vector known to point outward).
+// The offset is the mean over the vertices (halves the round-off of taking one). Oriented so that
+// `inside` is on the negative side. False when the vertices are affinely dependent (to working
+// precision).
+bool plane_by_elimination(const double* P, const int* v, const double* hint, const double* inside,
+                          double scale, Facet& f) {
+  Eigen::Matrix<double, kD, kD> A;
+  const double* p0 = P + kD * v[0];
+  for (int i = 1; i < kD; ++i) {
+    const double* pi = P + kD * v[i];
+    for (int k = 0; k < kD; ++k) A(i - 1, k) = pi[k] - p0[k];
+  }
+  for (int k = 0; k < kD; ++k) A(kD - 1, k) = hint[k];
+  Eigen::Matrix<double, kD, 1> b = Eigen::Matrix<double, kD, 1>::Zero();
+  b[kD - 1] = 1.0;
+  const Eigen::Matrix<double, kD, 1> x = A.partialPivLu().solve(b);
+  const double len = x.norm();
+  if (!std::isfinite(len) || !(len > 0.0)) return false;
+  for (int k = 0; k < kD; ++k) f.n[k] = x[k] / len;
+  double o = 0.0;
+  for (int i = 0; i < kD; ++i) {
+    const double* pi = P + kD * v[i];
+    double d = 0.0;
+    for (int k = 0; k < kD; ++k) d += f.n[k] * pi[k];
+    o -= d;
+  }
+  f.o = o / kD;
+  if (dist(f, inside) > 0.0) {
+    for (int k = 0; k < kD; ++k) f.n[k] = -f.n[k];
+    f.o = -f.o;
+  }
+  // The residual on the vertices is the error the elimination left, which the round-off of later
+  // distance evaluations (a 6-term dot product of O(scale) values) adds to.
+  double res = 0.0;
+  for (int i = 0; i < kD; ++i) res = std::max(res, std::abs(dist(f, P + kD * v[i])));
+  f.err = res + 16.0 * kMachEps * scale;
+  return std::isfinite(f.o);
+}
+
+// splitmix64 (S. Vigna): a fixed-seed stream for the joggle, so a set's hull is the same on
+// every run and on every thread.
+inline double next_uniform(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * (2.0 / 9007199254740992.0) - 1.0;  // [-1, 1)
+}
+
+}  // namespace
+
+Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool want_volume) {
+  Hull6Result res;
+  if (n < kD + 1) {
+    res.failure = 1;
+    return res;
+  }
+  if (n > kMaxPoints) {
+    res.failure = 6;
+    return res;
+  }
+  Work& w = work;
+  if (w.stamp > (1 << 30)) {  // stamps only need to differ from the last search's: restart them
+    w.stamp = 0;
+    for (Facet& f : w.F) f.visit = 0;
+  }
+  w.P.assign(data, data + static_cast<size_t>(kD) * static_cast<size_t>(n));
+  std::uint64_t seed = 0x5eed6d11ULL;
+  const double jog = kJoggle * scale;
+  for (double& x : w.P) x += jog * next_uniform(seed);
+  const double* P = w.P.data();
+  auto pt = [&](int i) { return P + static_cast<std::ptrdiff_t>(kD) * i; };
+
+  // ---- Initial simplex: greedily the point farthest from the affine span of those chosen
+  // (a large simplex keeps the interior point far from every facet and the first planes well
+  // conditioned). The span's orthonormal basis by modified Gram–Schmidt.
+  int simplex[kD + 1];
+  {
+    double mean[kD] = {0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < kD; ++k) mean[k] += pt(i)[k];
+    for (double& m : mean) m /= n;
+    double best = -1.0;
+    for (int i = 0; i < n; ++i) {
+      double d = 0.0;
+      for (int k = 0; k < kD; ++k) d += (pt(i)[k] - mean[k]) * (pt(i)[k] - mean[k]);
+      if (d > best) {
+        best = d;
+        simplex[0] = i;
+      }
+    }
+    double basis[kD][kD];
+    for (int j = 1; j <= kD; ++j) {
+      int arg = -1;
+      double far2 = -1.0;
+      double far_r[kD];
+      for (int i = 0; i < n; ++i) {
+        double r[kD];
+        for (int k = 0; k < kD; ++k) r[k] = pt(i)[k] - pt(simplex[0])[k];
+        for (int b = 0; b < j - 1; ++b) {
+          double c = 0.0;
+          for (int k = 0; k < kD; ++k) c += r[k] * basis[b][k];
+          for (int k = 0; k < kD; ++k) r[k] -= c * basis[b][k];
+        }
+        double d = 0.0;
+        for (int k = 0; k < kD; ++k) d += r[k] * r[k];
+        if (d > far2) {
+          far2 = d;
+          arg = i;
+          std::copy(r, r + kD, far_r);
+        }
+      }
+      // Rank < 6 never reaches here (the caller's SVD test); this only guards against a set
+      // that is full-dimensional by less than working precision.
+      const double len = std::sqrt(far2);
+      if (!(len > 1e-9 * scale)) {
+        res.failure = 1;
+        return res;
+      }
+      simplex[j] = arg;
+      for (int k = 0; k < kD; ++k) basis[j - 1][k] = far_r[k] / len;
+    }
+  }
+  double inside[kD] = {0, 0, 0, 0, 0, 0};
+  for (int j = 0; j <= kD; ++j)
+    for (int k = 0; k < kD; ++k) inside[k] += pt(simplex[j])[k] / (kD + 1);
+
+  w.F.clear();
+  w.free_ids.clear();
+  w.pending.clear();
+  w.next.assign(static_cast<size_t>(n), -1);
+  for (int m = 0; m <= kD; ++m) {
+    // Facet m omits simplex vertex m; its neighbour across vertex simplex[j] is facet j.
+    Facet f{};
+    int s = 0;
+    double centre[kD] = {0, 0, 0, 0, 0, 0};
+    for (int j = 0; j <= kD; ++j) {
+      if (j == m) continue;
+      f.v[s] = simplex[j];
+      f.nb[s] = j;
+      for (int k = 0; k < kD; ++k) centre[k] += pt(simplex[j])[k] / kD;
+      ++s;
+    }
+    double hint[kD];
+    for (int k = 0; k < kD; ++k) hint[k] = centre[k] - pt(simplex[m])[k];
+    if (!plane_by_elimination(P, f.v, hint, inside, scale, f)) {
+      res.failure = 5;
+      return res;
+    }
+    f.out_head = -1;
+    f.far = -1;
+    f.far_dist = 0.0;
+    f.visit = 0;
+    f.visible = false;
+    f.alive = true;
+    w.F.push_back(f);
+  }
+
+  // A point joins the outside set of the facet it is farthest above (beyond the facet's error:
+  // a point within it of the plane is coplanar, kept off, and covered by the final check).
+  auto assign = [&](int q, const int* cand, int count) {
+    int best = -1;
+    double bd = 0.0;
+    for (int c = 0; c < count; ++c) {
+      const Facet& f = w.F[static_cast<size_t>(cand[c])];
+      const double d = dist(f, pt(q));
+      if (d > f.err && d > bd) {
+        bd = d;
+        best = cand[c];
+      }
+    }
+    if (best < 0) {
+#ifdef HULL6_DEBUG
+      fprintf(stderr, "discard %d (of %d cands) at facets %zu\n", q, count, w.F.size());
+#endif
+      return;  // inside the current hull: inside the final one
+    }
+    Facet& f = w.F[static_cast<size_t>(best)];
+    w.next[static_cast<size_t>(q)] = f.out_head;
+    f.out_head = q;
+    if (bd > f.far_dist || f.far < 0) {
+      f.far = q;
+      f.far_dist = bd;
+    }
+  };
+  {
+    int cand[kD + 1];
+    for (int m = 0; m <= kD; ++m) cand[m] = m;
+    for (int i = 0; i < n; ++i) {
+      if (std::find(simplex, simplex + kD + 1, i) != simplex + kD + 1) continue;
+      assign(i, cand, kD + 1);
+    }
+    for (int m = 0; m <= kD; ++m)
+      if (w.F[static_cast<size_t>(m)].out_head >= 0) w.pending.push_back(m);
+  }
+
+  auto fail = [&](int why) {
+    res.failure = why;
+    return res;
+  };
+
+  // ---- Insert the points, each the farthest of a facet's outside set.
+  while (!w.pending.empty()) {
+    const int fid = w.pending.back();
+    w.pending.pop_back();
+    if (!w.F[static_cast<size_t>(fid)].alive || w.F[static_cast<size_t>(fid)].out_head < 0) continue;
+    const int apex = w.F[static_cast<size_t>(fid)].far;
+    const double* pa = pt(apex);
+    const int stamp = ++w.stamp;
+
+    // Visible set: a search from the facet the apex is farthest above, over neighbours the apex
+    // is above by more than their error; the others met on the way are across horizon ridges.
+    w.visible.clear();
+    w.horizon_f.clear();
+    w.horizon_k.clear();
+    {
+      Facet& f0 = w.F[static_cast<size_t>(fid)];
+      f0.visit = stamp;
+      f0.visible = true;
+      f0.dtmp = dist(f0, pa);
+      std::fill(f0.hnew, f0.hnew + kD, -1);
+      w.visible.push_back(fid);
+    }
+    for (size_t i = 0; i < w.visible.size(); ++i) {
+      const int f = w.visible[i];
+      for (int k = 0; k < kD; ++k) {
+        const int g = w.F[static_cast<size_t>(f)].nb[k];
+        Facet& G = w.F[static_cast<size_t>(g)];
+        if (G.visit != stamp) {
+          G.visit = stamp;
+          G.dtmp = dist(G, pa);
+          if (std::abs(G.dtmp) <= kAmbiguous * G.err) {
+            // The apex within a few round-offs of the plane: whether g is visible decides the
+            // new facets, and a wrong call here leaves a reflex ridge whose new facet the
+            // apex's near neighbours are far above (the apex is then within the joggle of the
+            // ridge's span: a cone edge beside a facet through its cone's 2-flat). The plane
+            // from its vertices by elimination is exact to round-off; if the apex is still
+            // within its error, give up on this joggle.
+            ++res.eliminations;
+            if (!plane_by_elimination(P, G.v, G.n, inside, scale, G)) return fail(5);
+            G.dtmp = dist(G, pa);
+            if (std::abs(G.dtmp) <= kAmbiguous * G.err) {
+#ifdef HULL6_DEBUG
+              { int isv = 0; for (size_t i2 = 0; i2 < w.F.size(); ++i2) if (w.F[i2].alive) for (int s2 = 0; s2 < 6; ++s2) isv += w.F[i2].v[s2] == apex; fprintf(stderr, "apex is vertex of %d facets\n", isv); }
+              fprintf(stderr, "ambig apex %d d %g err %g scale %g verts %d %d %d %d %d %d\n", apex, G.dtmp, G.err, scale, G.v[0], G.v[1], G.v[2], G.v[3], G.v[4], G.v[5]);
+#endif
+#if HULL6_AMBIG == 0
+              return fail(7);
+#elif HULL6_AMBIG == 2
+              G.dtmp = std::max(G.dtmp, 2.0 * G.err);  // call it visible
+#endif
+            }
+          }
+          G.visible = G.dtmp > G.err;
+          if (G.visible) {
+            std::fill(G.hnew, G.hnew + kD, -1);
+            w.visible.push_back(g);
+            continue;
+          }
+        } else if (G.visible) {
+          continue;
+        }
+        w.horizon_f.push_back(f);
+        w.horizon_k.push_back(k);
+      }
+    }
+
+#ifdef HULL6_DEBUG
+    {
+      int missed = 0, wrongv = 0, topo = 0;
+      for (size_t i = 0; i < w.F.size(); ++i) { const Facet& A = w.F[i]; if (!A.alive) continue;
+        double d = dist(A, pa); bool vis = A.visit == stamp && A.visible; if (d > A.err && !vis) ++missed; if (vis && !(d > A.err)) ++wrongv;
+        for (int k = 0; k < kD; ++k) { const Facet& B = w.F[A.nb[k]]; if (!B.alive) ++topo; int shared = 0, back = 0;
+          for (int j = 0; j < kD; ++j) { back += B.nb[j] == (int)i; for (int s2 = 0; s2 < kD; ++s2) shared += s2 != k && B.v[j] == A.v[s2]; }
+          if (back != 1 || shared != 5) ++topo; } }
+      if (missed || wrongv || topo) fprintf(stderr, "before apex %d: missed %d wrongv %d topo %d\n", apex, missed, wrongv, topo);
+    }
+#endif
+    // New facets: each horizon ridge with the apex. Their planes by the two-plane combination
+    // (below); their neighbours across the apex's side by a rotation about each ridge (further below).
+    const size_t nh = w.horizon_f.size();
+    if (w.F.size() + nh > static_cast<size_t>(kMaxFacets)) return fail(6);
+    w.newf.clear();
+    for (size_t h = 0; h < nh; ++h) {
+      const int f = w.horizon_f[h];
+      const int k = w.horizon_k[h];
+      int id;
+      if (!w.free_ids.empty()) {
+        id = w.free_ids.back();
+        w.free_ids.pop_back();
+      } else {
+        id = static_cast<int>(w.F.size());
+        w.F.emplace_back();
+      }
+      // References into F only after the emplace_back above (it may reallocate).
+      const Facet& Fv = w.F[static_cast<size_t>(f)];
+      const int g = Fv.nb[k];
+      const Facet& Gh = w.F[static_cast<size_t>(g)];
+      Facet& H = w.F[static_cast<size_t>(id)];
+      for (int s = 0; s < kD; ++s) {
+        H.v[s] = Fv.v[s];
+        H.nb[s] = -1;
+      }
+      H.v[k] = apex;
+      H.nb[k] = g;
+      H.out_head = -1;
+      H.far = -1;
+      H.far_dist = 0.0;
+      H.visit = 0;
+      H.visible = false;
+      H.alive = true;
+      // The hyperplane through ridge R and the apex p is a combination of the two planes that
+      // share R, visible f and horizon g: d_f·g − d_g·f vanishes on R (both do) and at p
+      // (d_f d_g − d_g d_f), and with d_f > 0 ≥ d_g it keeps the interior point on the negative
+      // side. O(d) against a 6×6 elimination (qhull's qh_gausselim, 25 % of its time). Its error
+      // is the parents' scaled by (|d_f| + |d_g|) / |normal|, large where f and g are nearly
+      // opposite; past kMaxPlaneErr the plane is recomputed by elimination.
+      const double df = Fv.dtmp, dg = Gh.dtmp;
+      double len2 = 0.0;
+      for (int c = 0; c < kD; ++c) {
+        H.n[c] = df * Gh.n[c] - dg * Fv.n[c];
+        len2 += H.n[c] * H.n[c];
+      }
+      const double len = std::sqrt(len2);
+      const double amp = (std::abs(df) + std::abs(dg)) / len;
+      // Error of H(x) = (d_f g(x) − d_g f(x)) / |·|: the parents' plane errors scaled by amp.
+      H.err = amp * (std::max(Fv.err, Gh.err) + 4.0 * kMachEps * scale);
+#if HULL6_ERRMODE == 1
+      H.err += (Fv.err + Gh.err) * scale / len;
+#endif
+      if (std::isfinite(amp) && H.err <= kMaxPlaneErr * scale) {
+        H.o = (df * Gh.o - dg * Fv.o) / len;
+        for (int c = 0; c < kD; ++c) H.n[c] /= len;
+      } else {
+        double hint[kD];
+        const bool finite = std::isfinite(amp);
+        for (int c = 0; c < kD; ++c) hint[c] = finite ? H.n[c] / len : Fv.n[c] + Gh.n[c];
+        ++res.eliminations;
+        if (!plane_by_elimination(P, H.v, hint, inside, scale, H)) return fail(5);
+      }
+#ifdef HULL6_DEBUG
+      { double mr = 0; for (int s2 = 0; s2 < kD; ++s2) mr = std::max(mr, std::abs(dist(H, pt(H.v[s2]))));
+        double ins = dist(H, inside);
+        dbg_f[id] = f; dbg_g[id] = g; dbg_df[id] = df; dbg_dg[id] = dg;
+        if (mr > 1e-10 || ins > 0) fprintf(stderr, "new facet %d resid %g inside %g df %g dg %g err %g\n", id, mr, ins, df, dg, H.err); }
+#endif
+      // Point g's link to f at the new facet.
+      Facet& G = w.F[static_cast<size_t>(g)];
+      int j = 0;
+      while (j < kD && G.nb[j] != f) ++j;
+      if (j == kD) return fail(4);
+      G.nb[j] = id;
+      w.F[static_cast<size_t>(f)].hnew[k] = id;
+      w.newf.push_back(id);
+    }
+    // The other five neighbours of each new facet H = R ∪ {apex}: across ridge vertex r, the new
+    // facet on the next horizon ridge around Q = R \ {r}. Rotate about Q through the visible
+    // facets from f (each holds Q and two more vertices: one towards the last facet, one
+    // onwards) until the step onwards leaves the visible set: that ridge of the last visible
+    // facet is a horizon ridge, and its new facet shares Q ∪ {apex} with H. A few steps each,
+    // against a hash of sorted 4-vertex keys (qhull's ridge matching, 16 % of its time).
+    for (size_t h = 0; h < nh; ++h) {
+      const int id = w.newf[h];
+      const int f = w.horizon_f[h];
+      const int k = w.horizon_k[h];
+      for (int s = 0; s < kD; ++s) {
+        if (s == k || w.F[static_cast<size_t>(id)].nb[s] >= 0) continue;
+        int A = f;
+        int back = w.F[static_cast<size_t>(f)].v[k];
+        int fwd = w.F[static_cast<size_t>(f)].v[s];
+        int steps = 0;
+        while (true) {
+          const Facet& FA = w.F[static_cast<size_t>(A)];
+          int sf = 0;
+          while (sf < kD && FA.v[sf] != fwd) ++sf;
+          if (sf == kD) return fail(2);
+          const int B = FA.nb[sf];
+          const Facet& FB = w.F[static_cast<size_t>(B)];
+          if (!(FB.visit == stamp && FB.visible)) {
+            // (A, sf) is a horizon ridge: its new facet; H's vertex not in it is r, its vertex
+            // not in H is `back` (in A's slot order, which new facets keep).
+            const int other = FA.hnew[sf];
+            if (other < 0 || other == id) return fail(2);
+            int sb = 0;
+            while (sb < kD && FA.v[sb] != back) ++sb;
+            if (sb == kD) return fail(2);
+            Facet& O = w.F[static_cast<size_t>(other)];
+            if (O.nb[sb] >= 0 && O.nb[sb] != id) return fail(2);
+            O.nb[sb] = id;
+            w.F[static_cast<size_t>(id)].nb[s] = other;
+            break;
+          }
+          // Onwards into B: its vertex not in A is opposite its slot that points back at A.
+          int jb = 0;
+          while (jb < kD && FB.nb[jb] != A) ++jb;
+          if (jb == kD || ++steps > 4 * kMaxPoints) return fail(2);
+          fwd = back;
+          back = FB.v[jb];
+          A = B;
+        }
+      }
+    }
+
+
+    // The visible facets' outside points go to the new facets (or are inside now).
+    for (const int f : w.visible) {
+      int q = w.F[static_cast<size_t>(f)].out_head;
+      while (q >= 0) {
+        const int nq = w.next[static_cast<size_t>(q)];
+        if (q != apex) assign(q, w.newf.data(), static_cast<int>(w.newf.size()));
+        q = nq;
+      }
+      Facet& Fd = w.F[static_cast<size_t>(f)];
+      Fd.alive = false;
+      Fd.out_head = -1;
+      w.free_ids.push_back(f);
+    }
+    for (const int h : w.newf)
+      if (w.F[static_cast<size_t>(h)].out_head >= 0) w.pending.push_back(h);
+    res.created += static_cast<int>(nh);
+#ifdef HULL6_DEBUG
+    {
+      static std::vector<int> ins; if (res.created == static_cast<int>(nh)) { ins.assign(simplex, simplex + 7); }
+      ins.push_back(apex);
+      for (size_t i = 0; i < w.F.size(); ++i) { if (!w.F[i].alive) continue;
+        for (int q : ins) { double d = dist(w.F[i], pt(q)); if (d > 1e-9) { fprintf(stderr, "iter %zu apex %d: inserted %d above facet %zu by %g; visible %zu horizon %zu new? %d\n", ins.size(), apex, q, i, d, w.visible.size(), nh, (int)(std::find(w.newf.begin(), w.newf.end(), (int)i) != w.newf.end())); 
+        if (std::find(w.newf.begin(), w.newf.end(), (int)i) != w.newf.end()) { int f = dbg_f[i], g = dbg_g[i]; fprintf(stderr, "  f %d alive %d f(q) %g  g %d alive %d g(q) %g df %g dg %g  f(apex) %g g(apex) %g\n", f, w.F[f].alive, dist(w.F[f], pt(q)), g, w.F[g].alive, dist(w.F[g], pt(q)), dbg_df[i], dbg_dg[i], dist(w.F[f], pa), dist(w.F[g], pa)); }
+        goto done; } } }
+      done:;
+    }
+#endif
+  }
+
+  // ---- Verification. Closure: every ridge is shared by exactly two live facets that agree on it.
+  std::vector<int>& alive = w.newf;  // reuse
+  alive.clear();
+  for (size_t i = 0; i < w.F.size(); ++i)
+    if (w.F[i].alive) alive.push_back(static_cast<int>(i));
+  const int nf = static_cast<int>(alive.size());
+  res.facets = nf;
+  for (const int f : alive) {
+    const Facet& A = w.F[static_cast<size_t>(f)];
+    for (int k = 0; k < kD; ++k) {
+      const int g = A.nb[k];
+      if (g < 0 || !w.F[static_cast<size_t>(g)].alive) return fail(4);
+      const Facet& B = w.F[static_cast<size_t>(g)];
+      int back = 0, shared = 0;
+      for (int j = 0; j < kD; ++j) {
+        back += B.nb[j] == f;
+        for (int s = 0; s < kD; ++s) shared += s != k && B.v[j] == A.v[s];
+      }
+      if (back != 1 || shared != kD - 1) return fail(4);
+    }
+  }
+  // Every point beneath every facet, and every plane through its vertices: the facets, by column
+  // so that the loop over facets vectorises.
+  const double tol = kCheckTol * scale;
+  w.soa.resize(static_cast<size_t>(kD + 1) * static_cast<size_t>(nf));
+  double* S = w.soa.data();
+  for (int c = 0; c < nf; ++c) {
+    const Facet& A = w.F[static_cast<size_t>(alive[static_cast<size_t>(c)])];
+    for (int k = 0; k < kD; ++k) S[static_cast<size_t>(k) * nf + c] = A.n[k];
+    S[static_cast<size_t>(kD) * nf + c] = A.o;
+    for (int s = 0; s < kD; ++s)
+      if (std::abs(dist(A, pt(A.v[s]))) > tol) {
+#ifdef HULL6_DEBUG
+        fprintf(stderr, "vertex residual %g err %g\n", dist(A, pt(A.v[s])), A.err);
+#endif
+        return fail(3);
+      }
+  }
+  for (int i = 0; i < n; ++i) {
+    const double* x = pt(i);
+    const double x0 = x[0], x1 = x[1], x2 = x[2], x3 = x[3], x4 = x[4], x5 = x[5];
+    const double *n0 = S, *n1 = S + nf, *n2 = S + 2 * nf, *n3 = S + 3 * nf, *n4 = S + 4 * nf,
+                 *n5 = S + 5 * nf, *o = S + 6 * nf;
+    int above = 0;
+    for (int c = 0; c < nf; ++c) {
+      const double d = o[c] + n0[c] * x0 + n1[c] * x1 + n2[c] * x2 + n3[c] * x3 + n4[c] * x4 +
+                       n5[c] * x5;
+      above |= d > tol;
+    }
+    if (above) {
+#ifdef HULL6_DEBUG
+      double mx = 0; int arg = -1;
+      for (int c = 0; c < nf; ++c) { const Facet& A = w.F[alive[c]]; double d = dist(A, x); if (d > mx) { mx = d; arg = c; } }
+      fprintf(stderr, "point %d above by %g (err %g)\n", i, mx, w.F[alive[arg]].err);
+#endif
+      return fail(3);
+    }
+  }
+
+  // ---- ε: the nearest facet plane (and any within round-off of it) recomputed from its 6
+  // vertices by elimination, with the verified plane as the hint.
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const int f : alive) nearest = std::min(nearest, -w.F[static_cast<size_t>(f)].o);
+  double eps = std::numeric_limits<double>::infinity();
+  for (const int f : alive) {
+    const Facet& A = w.F[static_cast<size_t>(f)];
+    if (-A.o > nearest + 2.0 * tol) continue;
+    Facet E = A;
+    if (!plane_by_elimination(P, A.v, A.n, inside, scale, E)) return fail(5);
+    eps = std::min(eps, -E.o);
+  }
+  res.distance = eps;
+
+  // ---- Volume: with the origin inside, the facets' cones from the origin tile the hull.
+  if (want_volume && eps > 0.0) {
+    double vol = 0.0;
+    Eigen::Matrix<double, kD, kD> M;
+    for (const int f : alive) {
+      const Facet& A = w.F[static_cast<size_t>(f)];
+      for (int s = 0; s < kD; ++s)
+        for (int k = 0; k < kD; ++k) M(s, k) = pt(A.v[s])[k];
+      vol += std::abs(M.determinant());
+    }
+    res.volume = vol / 720.0;  // 6!
+  }
+  res.ok = true;
+  return res;
+}
+
+}  // namespace partgrasp::grasp::detail
