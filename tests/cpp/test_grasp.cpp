@@ -276,3 +276,150 @@ TEST(GraspQuality, InsideCertificateKeepsQhullsProjectionOutcome) {
   EXPECT_GT(fail, 120);
   EXPECT_GT(pass_below_margin, 20);  // inside by 1e-8 .. 1e-7: qhull decides these
 }
+
+namespace {
+
+// Contacts with inward normals on a cylinder (radius 0.5, height 2: around its side) or a box
+// (0.5 × 0.3 × 0.8 half-sizes: on its faces), k of them.
+void cylinder_or_box(std::mt19937& gen, int k, bool cylinder, Vertices& P, Vertices& N) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  P.resize(k, 3);
+  N.resize(k, 3);
+  for (int i = 0; i < k; ++i) {
+    if (cylinder) {
+      const double a = kPi * U(gen);
+      P.row(i) << 0.5 * std::cos(a), 0.5 * std::sin(a), U(gen);
+      N.row(i) << -std::cos(a), -std::sin(a), 0.0;
+    } else {
+      const Eigen::Vector3d half(0.5, 0.3, 0.8);
+      const int face = static_cast<int>((U(gen) + 1.0) * 3.0) % 6;
+      const int ax = face / 2;
+      const double sgn = face % 2 == 0 ? 1.0 : -1.0;
+      Eigen::Vector3d p(U(gen) * half.x(), U(gen) * half.y(), U(gen) * half.z());
+      p[ax] = sgn * half[ax];
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      n[ax] = -sgn;
+      P.row(i) = p.transpose();
+      N.row(i) = n.transpose();
+    }
+  }
+}
+
+// The beneath-beyond hull (the default) against qhull (HullMethod::Qhull) on one set: the same
+// force-closure decision and, for closure sets, ε and the volume equal up to the two joggles
+// (each ~1e-11 scale: ε within 1e-7 relative or 1e-10 scale absolute, the volume within 1e-6
+// relative). Returns the default's outcome.
+Quality agrees_with_qhull(const Wrenches& W, int trial) {
+  const Quality a = wrench_hull_quality(W, SEPARATION_ITERATIONS, HullMethod::Qhull);
+  const Quality b = wrench_hull_quality(W);
+  EXPECT_EQ(a.force_closure, b.force_closure) << "trial " << trial;
+  EXPECT_EQ(a.stage, b.stage) << "trial " << trial;
+  if (a.force_closure && b.force_closure) {
+    const double scale = std::max(1.0, W.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(a.epsilon, b.epsilon, std::max(1e-7 * a.epsilon, 1e-10 * scale)) << "trial " << trial;
+    EXPECT_NEAR(a.volume, b.volume, 1e-6 * a.volume) << "trial " << trial;
+    EXPECT_EQ(a.hull, 3);
+    EXPECT_NE(b.hull, 0);
+  }
+  return b;
+}
+
+}  // namespace
+
+// Cone-edge sets like the grasp sampler's (4-6 contacts on a cylinder or a box, friction 0.4,
+// 8 edges: every cone's 8 wrenches on one 2-flat, the degeneracy the joggle breaks), random
+// point clouds, and the sets of GraspQuality.SeparationPreCheckKeepsQhullsOutcome (contacts on
+// a sphere, some one-sided): the beneath-beyond hull decides, measures ε and the volume as qhull
+// does, and answers (passes its own verification) on nearly all closure sets.
+TEST(GraspQuality, BeneathBeyondHullAgreesWithQhull) {
+  std::mt19937 gen(41);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int closure = 0, own = 0;
+  for (int trial = 0; trial < 1200; ++trial) {
+    Wrenches W;
+    if (trial % 4 == 3) {
+      W.resize(30 + trial % 30, 6);
+      std::normal_distribution<double> G(0.0, 1.0);
+      for (Eigen::Index i = 0; i < W.rows(); ++i)
+        for (int k = 0; k < 6; ++k) W(i, k) = G(gen) + (k == trial % 6 ? 0.3 : 0.0);
+    } else {
+      Vertices P, N;
+      cylinder_or_box(gen, 4 + trial % 3, trial % 2 == 0, P, N);
+      QualityOptions o;
+      o.friction = 0.4;
+      W = primitive_wrenches(P, N, o);
+    }
+    const Quality q = agrees_with_qhull(W, trial);
+    if (q.force_closure) {
+      ++closure;
+      own += q.hull == 1;
+    }
+    if (::testing::Test::HasFailure()) return;
+  }
+  EXPECT_GT(closure, 400);
+  EXPECT_GE(own, closure - closure / 50);  // the qhull fallback on at most 2 % of closure sets
+}
+
+// Near the boundary: a facet at 0, ±1e-8 .. ±1e-3 from the origin (a 5-simplex in a random
+// hyperplane, centred on the origin's foot) and 20-40 points behind it; the exact rejection off
+// (separation_iterations = 0) so that every set reaches the 6-D hull. The origin is inside by the
+// gap (closure, ε = gap) or outside by it, or on the facet (not closure for either hull: the
+// joggles, ~1e-11, are far below the closure margin kRelTol = 1e-9). Same decision as qhull on
+// every set, ε and the volume as qhull's.
+TEST(GraspQuality, BeneathBeyondHullAgreesWithQhullNearTheBoundary) {
+  std::mt19937 gen(43);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double gaps[] = {0.0, 1e-8, 1e-7, 1e-5, 1e-3};
+  int closure = 0, open = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::Matrix<double, 6, 1> n;
+    for (int k = 0; k < 6; ++k) n[k] = U(gen);
+    n.normalize();
+    const double gap = gaps[trial % 5] * ((trial / 5) % 2 == 0 ? 1.0 : -1.0);
+    const int extra = 20 + trial % 21;
+    Wrenches W(6 + extra, 6);
+    auto across = [&]() {
+      Eigen::Matrix<double, 6, 1> p;
+      for (int k = 0; k < 6; ++k) p[k] = U(gen);
+      return Eigen::Matrix<double, 6, 1>(p - p.dot(n) * n);
+    };
+    Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::Matrix<double, 6, 1> p = across();
+      W.row(i) = p.transpose();
+      mean += p / 6.0;
+    }
+    for (int i = 0; i < 6; ++i) W.row(i) += (gap * n - mean).transpose();
+    for (int i = 6; i < 6 + extra; ++i) {
+      const Eigen::Matrix<double, 6, 1> p = across() + (gap - 0.05 - (U(gen) + 1.0)) * n;
+      W.row(i) = p.transpose();
+    }
+    const Quality a = wrench_hull_quality(W, 0, HullMethod::Qhull);
+    const Quality b = wrench_hull_quality(W, 0);
+    ASSERT_EQ(a.force_closure, b.force_closure) << "trial " << trial << " gap " << gap;
+    if (a.force_closure) {
+      const double scale = std::max(1.0, W.cwiseAbs().maxCoeff());
+      EXPECT_NEAR(a.epsilon, b.epsilon, std::max(1e-7 * a.epsilon, 1e-10 * scale));
+      EXPECT_NEAR(a.volume, b.volume, 1e-6 * a.volume);
+      EXPECT_EQ(b.hull, 1) << "trial " << trial;
+    }
+    closure += a.force_closure;
+    open += !a.force_closure;
+  }
+  EXPECT_GT(closure, 100);
+  EXPECT_GT(open, 100);
+}
+
+// The default and the forced qhull both say which hull answered; sets decided before the 6-D
+// hull say none.
+TEST(GraspQuality, QualityReportsWhichHullAnswered) {
+  Vertices P, N;
+  equator({0, 120, 240}, P, N);
+  const Wrenches W = primitive_wrenches(P, N, {});
+  EXPECT_EQ(wrench_hull_quality(W).hull, 1);
+  EXPECT_EQ(wrench_hull_quality(W, SEPARATION_ITERATIONS, HullMethod::Qhull).hull, 3);
+  Vertices Pf(4, 3), Nf(4, 3);
+  Pf << 0.2, 0.2, 0.5, -0.2, 0.2, 0.5, -0.2, -0.2, 0.5, 0.2, -0.2, 0.5;
+  for (int i = 0; i < 4; ++i) Nf.row(i) << 0, 0, -1;
+  EXPECT_EQ(evaluate_contacts(Pf, Nf, {}).hull, 0);
+}

@@ -25,10 +25,6 @@
 #include <cstdint>
 #include <limits>
 #include <vector>
-#ifdef HULL6_DEBUG
-#include <cstdio>
-#include <map>
-#endif
 
 namespace partgrasp::grasp::detail {
 
@@ -41,16 +37,7 @@ constexpr double kMachEps = std::numeric_limits<double>::epsilon();
 // (30000 · machine ε ≈ 6.7e-12 relative) it breaks the cone edges' degeneracy (8 points on a
 // 2-flat per contact) so that every facet is a simplex, and it moves ε by ~1e-11 scale, two
 // orders below kRelTol (1e-9 scale), the closure margin.
-#ifndef HULL6_AMBIG
-#define HULL6_AMBIG 2
-#endif
-#ifndef HULL6_ERRMODE
-#define HULL6_ERRMODE 0
-#endif
-#ifndef HULL6_JOGGLE
-#define HULL6_JOGGLE 1e-11
-#endif
-constexpr double kJoggle = HULL6_JOGGLE;
+constexpr double kJoggle = 1e-11;
 
 // Final check: every point at most this far above every facet, every facet plane at most this
 // far from its own vertices (relative to the scale). It bounds what the hull's ε can differ from
@@ -60,10 +47,7 @@ constexpr double kCheckTol = 1e-12;
 // A plane obtained by the two-plane combination whose estimated distance error exceeds this
 // (relative) is recomputed by elimination: well below the joggle (1e-11), so visibility
 // decisions between a point and a facet are right whenever the joggle decides them.
-#ifndef HULL6_MAXERR
-#define HULL6_MAXERR 1e-12
-#endif
-constexpr double kMaxPlaneErr = HULL6_MAXERR;
+constexpr double kMaxPlaneErr = 1e-12;
 
 // A point this many error estimates or fewer from a plane is on it to working precision.
 constexpr double kAmbiguous = 4.0;
@@ -73,20 +57,22 @@ constexpr double kAmbiguous = 4.0;
 constexpr int kMaxPoints = 4096;
 constexpr int kMaxFacets = 400000;
 
-struct Facet {
+// Cache-line aligned, the topology (what the visibility search and the rotation about ridges
+// read) in the first 80 bytes, the geometry after it.
+struct alignas(64) Facet {
+  int v[kD];         // vertex ids
+  int nb[kD];        // nb[k]: the facet across the ridge opposite v[k]
+  int hnew[kD];      // while visible: the new facet on its horizon ridge opposite v[k], or -1
+  int visit;         // stamp of the last visibility search that tested this facet
+  bool visible;      // its outcome
+  bool alive;
   double n[kD];      // unit outward normal: the interior point is on the negative side
   double o;          // offset: n·x + o is the signed distance of x
   double err;        // estimated absolute error of that distance for |x| <= √6 scale
   double dtmp;       // the current apex's distance (set during its visibility search)
-  int v[kD];         // vertex ids
-  int nb[kD];        // nb[k]: the facet across the ridge opposite v[k]
-  int hnew[kD];      // while visible: the new facet on its horizon ridge opposite v[k], or -1
+  double far_dist;   // the outside set's largest distance
   int out_head;      // first point of the outside set (linked through Work::next), -1 if none
   int far;           // the outside set's farthest point
-  double far_dist;
-  int visit;         // stamp of the last visibility search that tested this facet
-  bool visible;      // its outcome
-  bool alive;
 };
 
 
@@ -96,14 +82,12 @@ struct Work {
   std::vector<double> P;  // joggled points, n × 6
   std::vector<Facet> F;
   std::vector<int> free_ids, next, visible, horizon_f, horizon_k, newf, pending;
+  std::vector<std::int64_t> psum;  // verification: power sums of each facet's vertex ids
   std::vector<double> soa;  // verification: normals and offsets of the final facets, by column
   int stamp = 0;
 };
 
 thread_local Work work;
-#ifdef HULL6_DEBUG
-std::map<int,int> dbg_f, dbg_g; std::map<int,double> dbg_df, dbg_dg;
-#endif
 
 inline double dist(const Facet& f, const double* x) {
   double d = f.o;
@@ -152,6 +136,41 @@ bool plane_by_elimination(const double* P, const int* v, const double* hint, con
   return std::isfinite(f.o);
 }
 
+// |det| of the 6×6 matrix whose rows are the facet's vertices: 6! times the volume of the
+// simplex (origin, facet). Gaussian elimination with partial pivoting through a row index (no
+// row swaps), unrolled by the compiler for the fixed size. (The Gram-matrix route, |offset| ·
+// sqrt(det G) of the facet's edges, is ~2x cheaper but squares the condition number: the volume
+// then differed from qhull's by up to 8.5e-7 relative on the real sets against 7.6e-8 here.)
+inline double abs_det6(const double* P, const int* v) {
+  double a[kD][kD];
+  for (int s = 0; s < kD; ++s)
+    for (int k = 0; k < kD; ++k) a[s][k] = P[kD * v[s] + k];
+  int row[kD] = {0, 1, 2, 3, 4, 5};
+  double det = 1.0;
+  for (int c = 0; c < kD; ++c) {
+    int p = c;
+    double best = std::abs(a[row[c]][c]);
+    for (int r = c + 1; r < kD; ++r) {
+      const double x = std::abs(a[row[r]][c]);
+      if (x > best) {
+        best = x;
+        p = r;
+      }
+    }
+    if (best == 0.0) return 0.0;
+    std::swap(row[c], row[p]);
+    const double* pr = a[row[c]];
+    det *= pr[c];
+    const double inv = 1.0 / pr[c];
+    for (int r = c + 1; r < kD; ++r) {
+      double* ar = a[row[r]];
+      const double m = ar[c] * inv;
+      for (int k = c + 1; k < kD; ++k) ar[k] -= m * pr[k];
+    }
+  }
+  return std::abs(det);
+}
+
 // splitmix64 (S. Vigna): a fixed-seed stream for the joggle, so a set's hull is the same on
 // every run and on every thread.
 inline double next_uniform(std::uint64_t& s) {
@@ -164,7 +183,10 @@ inline double next_uniform(std::uint64_t& s) {
 
 }  // namespace
 
-Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool want_volume) {
+namespace {
+
+Hull6Result attempt(const double* data, int n, double scale, bool want_volume, double joggle,
+                    std::uint64_t seed) {
   Hull6Result res;
   if (n < kD + 1) {
     res.failure = 1;
@@ -180,8 +202,7 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
     for (Facet& f : w.F) f.visit = 0;
   }
   w.P.assign(data, data + static_cast<size_t>(kD) * static_cast<size_t>(n));
-  std::uint64_t seed = 0x5eed6d11ULL;
-  const double jog = kJoggle * scale;
+  const double jog = joggle * scale;
   for (double& x : w.P) x += jog * next_uniform(seed);
   const double* P = w.P.data();
   auto pt = [&](int i) { return P + static_cast<std::ptrdiff_t>(kD) * i; };
@@ -189,7 +210,7 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
   // ---- Initial simplex: greedily the point farthest from the affine span of those chosen
   // (a large simplex keeps the interior point far from every facet and the first planes well
   // conditioned). The span's orthonormal basis by modified Gram–Schmidt.
-  int simplex[kD + 1];
+  int simplex[kD + 1] = {0, 0, 0, 0, 0, 0, 0};
   {
     double mean[kD] = {0, 0, 0, 0, 0, 0};
     for (int i = 0; i < n; ++i)
@@ -208,7 +229,7 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
     for (int j = 1; j <= kD; ++j) {
       int arg = -1;
       double far2 = -1.0;
-      double far_r[kD];
+      double far_r[kD] = {0, 0, 0, 0, 0, 0};
       for (int i = 0; i < n; ++i) {
         double r[kD];
         for (int k = 0; k < kD; ++k) r[k] = pt(i)[k] - pt(simplex[0])[k];
@@ -285,9 +306,6 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
       }
     }
     if (best < 0) {
-#ifdef HULL6_DEBUG
-      fprintf(stderr, "discard %d (of %d cands) at facets %zu\n", q, count, w.F.size());
-#endif
       return;  // inside the current hull: inside the final one
     }
     Facet& f = w.F[static_cast<size_t>(best)];
@@ -345,25 +363,20 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
           G.visit = stamp;
           G.dtmp = dist(G, pa);
           if (std::abs(G.dtmp) <= kAmbiguous * G.err) {
-            // The apex within a few round-offs of the plane: whether g is visible decides the
-            // new facets, and a wrong call here leaves a reflex ridge whose new facet the
-            // apex's near neighbours are far above (the apex is then within the joggle of the
-            // ridge's span: a cone edge beside a facet through its cone's 2-flat). The plane
-            // from its vertices by elimination is exact to round-off; if the apex is still
-            // within its error, give up on this joggle.
+            // The apex within a few round-offs of the plane (a cone edge beside a facet through
+            // its own cone's 2-flat: the joggle puts it ~1e-11 off, now and then far less).
+            // First the plane from its vertices by elimination; if the apex is still within its
+            // error, call the facet visible, with d = 2 err so that the combinations over its
+            // ridges keep their signs: the new facets then pass at most ~err beyond the hull,
+            // which the final check bounds. Calling it hidden leaves a reflex ridge, and when
+            // the apex is within the joggle of that ridge's span its new facet has the apex's
+            // neighbours up to 1e-3 above it. Measured on 447 real closure sets (session 9):
+            // 362 failed with "hidden" (or with giving up), 2 with "visible".
             ++res.eliminations;
             if (!plane_by_elimination(P, G.v, G.n, inside, scale, G)) return fail(5);
             G.dtmp = dist(G, pa);
             if (std::abs(G.dtmp) <= kAmbiguous * G.err) {
-#ifdef HULL6_DEBUG
-              { int isv = 0; for (size_t i2 = 0; i2 < w.F.size(); ++i2) if (w.F[i2].alive) for (int s2 = 0; s2 < 6; ++s2) isv += w.F[i2].v[s2] == apex; fprintf(stderr, "apex is vertex of %d facets\n", isv); }
-              fprintf(stderr, "ambig apex %d d %g err %g scale %g verts %d %d %d %d %d %d\n", apex, G.dtmp, G.err, scale, G.v[0], G.v[1], G.v[2], G.v[3], G.v[4], G.v[5]);
-#endif
-#if HULL6_AMBIG == 0
-              return fail(7);
-#elif HULL6_AMBIG == 2
-              G.dtmp = std::max(G.dtmp, 2.0 * G.err);  // call it visible
-#endif
+              G.dtmp = std::max(G.dtmp, 2.0 * G.err);
             }
           }
           G.visible = G.dtmp > G.err;
@@ -380,17 +393,6 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
       }
     }
 
-#ifdef HULL6_DEBUG
-    {
-      int missed = 0, wrongv = 0, topo = 0;
-      for (size_t i = 0; i < w.F.size(); ++i) { const Facet& A = w.F[i]; if (!A.alive) continue;
-        double d = dist(A, pa); bool vis = A.visit == stamp && A.visible; if (d > A.err && !vis) ++missed; if (vis && !(d > A.err)) ++wrongv;
-        for (int k = 0; k < kD; ++k) { const Facet& B = w.F[A.nb[k]]; if (!B.alive) ++topo; int shared = 0, back = 0;
-          for (int j = 0; j < kD; ++j) { back += B.nb[j] == (int)i; for (int s2 = 0; s2 < kD; ++s2) shared += s2 != k && B.v[j] == A.v[s2]; }
-          if (back != 1 || shared != 5) ++topo; } }
-      if (missed || wrongv || topo) fprintf(stderr, "before apex %d: missed %d wrongv %d topo %d\n", apex, missed, wrongv, topo);
-    }
-#endif
     // New facets: each horizon ridge with the apex. Their planes by the two-plane combination
     // (below); their neighbours across the apex's side by a rotation about each ridge (further below).
     const size_t nh = w.horizon_f.size();
@@ -440,9 +442,6 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
       const double amp = (std::abs(df) + std::abs(dg)) / len;
       // Error of H(x) = (d_f g(x) − d_g f(x)) / |·|: the parents' plane errors scaled by amp.
       H.err = amp * (std::max(Fv.err, Gh.err) + 4.0 * kMachEps * scale);
-#if HULL6_ERRMODE == 1
-      H.err += (Fv.err + Gh.err) * scale / len;
-#endif
       if (std::isfinite(amp) && H.err <= kMaxPlaneErr * scale) {
         H.o = (df * Gh.o - dg * Fv.o) / len;
         for (int c = 0; c < kD; ++c) H.n[c] /= len;
@@ -453,12 +452,6 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
         ++res.eliminations;
         if (!plane_by_elimination(P, H.v, hint, inside, scale, H)) return fail(5);
       }
-#ifdef HULL6_DEBUG
-      { double mr = 0; for (int s2 = 0; s2 < kD; ++s2) mr = std::max(mr, std::abs(dist(H, pt(H.v[s2]))));
-        double ins = dist(H, inside);
-        dbg_f[id] = f; dbg_g[id] = g; dbg_df[id] = df; dbg_dg[id] = dg;
-        if (mr > 1e-10 || ins > 0) fprintf(stderr, "new facet %d resid %g inside %g df %g dg %g err %g\n", id, mr, ins, df, dg, H.err); }
-#endif
       // Point g's link to f at the new facet.
       Facet& G = w.F[static_cast<size_t>(g)];
       int j = 0;
@@ -533,17 +526,6 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
     for (const int h : w.newf)
       if (w.F[static_cast<size_t>(h)].out_head >= 0) w.pending.push_back(h);
     res.created += static_cast<int>(nh);
-#ifdef HULL6_DEBUG
-    {
-      static std::vector<int> ins; if (res.created == static_cast<int>(nh)) { ins.assign(simplex, simplex + 7); }
-      ins.push_back(apex);
-      for (size_t i = 0; i < w.F.size(); ++i) { if (!w.F[i].alive) continue;
-        for (int q : ins) { double d = dist(w.F[i], pt(q)); if (d > 1e-9) { fprintf(stderr, "iter %zu apex %d: inserted %d above facet %zu by %g; visible %zu horizon %zu new? %d\n", ins.size(), apex, q, i, d, w.visible.size(), nh, (int)(std::find(w.newf.begin(), w.newf.end(), (int)i) != w.newf.end())); 
-        if (std::find(w.newf.begin(), w.newf.end(), (int)i) != w.newf.end()) { int f = dbg_f[i], g = dbg_g[i]; fprintf(stderr, "  f %d alive %d f(q) %g  g %d alive %d g(q) %g df %g dg %g  f(apex) %g g(apex) %g\n", f, w.F[f].alive, dist(w.F[f], pt(q)), g, w.F[g].alive, dist(w.F[g], pt(q)), dbg_df[i], dbg_dg[i], dist(w.F[f], pa), dist(w.F[g], pa)); }
-        goto done; } } }
-      done:;
-    }
-#endif
   }
 
   // ---- Verification. Closure: every ridge is shared by exactly two live facets that agree on it.
@@ -553,18 +535,44 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
     if (w.F[i].alive) alive.push_back(static_cast<int>(i));
   const int nf = static_cast<int>(alive.size());
   res.facets = nf;
+  // Ridges compared by the power sums 1..5 of their vertex ids: five power sums fix a multiset
+  // of five integers (Newton's identities), exactly in 64 bits for ids below 4096.
+  auto powers = [](int v, std::int64_t* p) {
+    const std::int64_t x = v;
+    p[0] = x;
+    for (int e = 1; e < 5; ++e) p[e] = p[e - 1] * x;
+  };
+  w.psum.resize(static_cast<size_t>(5) * w.F.size());
+  for (const int f : alive) {
+    std::int64_t* ps = &w.psum[static_cast<size_t>(5) * static_cast<size_t>(f)];
+    std::fill(ps, ps + 5, 0);
+    for (int s = 0; s < kD; ++s) {
+      std::int64_t p[5];
+      powers(w.F[static_cast<size_t>(f)].v[s], p);
+      for (int e = 0; e < 5; ++e) ps[e] += p[e];
+    }
+  }
   for (const int f : alive) {
     const Facet& A = w.F[static_cast<size_t>(f)];
+    const std::int64_t* pa = &w.psum[static_cast<size_t>(5) * static_cast<size_t>(f)];
     for (int k = 0; k < kD; ++k) {
       const int g = A.nb[k];
       if (g < 0 || !w.F[static_cast<size_t>(g)].alive) return fail(4);
       const Facet& B = w.F[static_cast<size_t>(g)];
-      int back = 0, shared = 0;
-      for (int j = 0; j < kD; ++j) {
-        back += B.nb[j] == f;
-        for (int s = 0; s < kD; ++s) shared += s != k && B.v[j] == A.v[s];
+      int back = 0, j = -1;
+      for (int t = 0; t < kD; ++t) {
+        if (B.nb[t] == f) {
+          ++back;
+          j = t;
+        }
       }
-      if (back != 1 || shared != kD - 1) return fail(4);
+      if (back != 1 || B.v[j] == A.v[k]) return fail(4);
+      const std::int64_t* pb = &w.psum[static_cast<size_t>(5) * static_cast<size_t>(g)];
+      std::int64_t qa[5], qb[5];
+      powers(A.v[k], qa);
+      powers(B.v[j], qb);
+      for (int e = 0; e < 5; ++e)
+        if (pa[e] - qa[e] != pb[e] - qb[e]) return fail(4);
     }
   }
   // Every point beneath every facet, and every plane through its vertices: the facets, by column
@@ -578,9 +586,6 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
     S[static_cast<size_t>(kD) * nf + c] = A.o;
     for (int s = 0; s < kD; ++s)
       if (std::abs(dist(A, pt(A.v[s]))) > tol) {
-#ifdef HULL6_DEBUG
-        fprintf(stderr, "vertex residual %g err %g\n", dist(A, pt(A.v[s])), A.err);
-#endif
         return fail(3);
       }
   }
@@ -596,11 +601,6 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
       above |= d > tol;
     }
     if (above) {
-#ifdef HULL6_DEBUG
-      double mx = 0; int arg = -1;
-      for (int c = 0; c < nf; ++c) { const Facet& A = w.F[alive[c]]; double d = dist(A, x); if (d > mx) { mx = d; arg = c; } }
-      fprintf(stderr, "point %d above by %g (err %g)\n", i, mx, w.F[alive[arg]].err);
-#endif
       return fail(3);
     }
   }
@@ -622,16 +622,31 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
   // ---- Volume: with the origin inside, the facets' cones from the origin tile the hull.
   if (want_volume && eps > 0.0) {
     double vol = 0.0;
-    Eigen::Matrix<double, kD, kD> M;
     for (const int f : alive) {
       const Facet& A = w.F[static_cast<size_t>(f)];
-      for (int s = 0; s < kD; ++s)
-        for (int k = 0; k < kD; ++k) M(s, k) = pt(A.v[s])[k];
-      vol += std::abs(M.determinant());
+      vol += abs_det6(P, A.v);
     }
     res.volume = vol / 720.0;  // 6!
   }
   res.ok = true;
+  return res;
+}
+
+}  // namespace
+
+Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool want_volume) {
+  Hull6Result res = attempt(data, n, scale, want_volume, kJoggle, 0x5eed6d11ULL);
+  // A failed check (a rare near-degeneracy the joggle left, 3 of 747 measured sets) gets one more
+  // try with a joggle ten times larger and another stream, as qhull's QJ retries with a larger
+  // joggle: it still moves ε by ~1e-10 scale, a tenth of kRelTol. Degenerate input and the caps
+  // are not retried.
+  if (!res.ok && res.failure != 1 && res.failure != 6) {
+    const int created = res.created, eliminations = res.eliminations;
+    res = attempt(data, n, scale, want_volume, 10.0 * kJoggle, 0x9e3779b97f4a7c15ULL);
+    res.created += created;
+    res.eliminations += eliminations;
+    res.retried = true;
+  }
   return res;
 }
 

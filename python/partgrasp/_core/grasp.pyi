@@ -21,10 +21,16 @@ class Quality:
     def force_closure(self) -> bool:
         ...
     @property
+    def hull(self) -> int:
+        ...
+    @property
     def n_wrenches(self) -> int:
         ...
     @property
     def rank(self) -> int:
+        ...
+    @property
+    def stage(self) -> int:
         ...
     @property
     def volume(self) -> float:
@@ -37,7 +43,7 @@ def primitive_wrenches(points: typing.Annotated[numpy.typing.NDArray[numpy.float
     """
     Primitive wrenches (k, 6) of friction-cone edges.
     """
-def wrench_hull_quality(wrenches: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]", "flags.c_contiguous"], separation_iterations: typing.SupportsInt | typing.SupportsIndex = 1000) -> Quality:
+def wrench_hull_quality(wrenches: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 6]", "flags.c_contiguous"], separation_iterations: typing.SupportsInt | typing.SupportsIndex = 1000, qhull: bool = False) -> Quality:
     """
-    Quality of the convex hull of (k, 6) wrenches (separation_iterations of the exact rejection before qhull; 0: qhull alone, the same outcome).
+    Quality of the convex hull of (k, 6) wrenches (separation_iterations of the exact rejection before the 6-D hull; 0: the hull alone, the same outcome; qhull: qhull's hull, not partgrasp's verified one).
     """
