@@ -150,12 +150,10 @@ inline double abs_det6(const double* P, const int* v) {
   for (int c = 0; c < kD; ++c) {
     int p = c;
     double best = std::abs(a[row[c]][c]);
-    for (int r = c + 1; r < kD; ++r) {
+    for (int r = c + 1; r < kD; ++r) {  // branch-free: the pivot rows are data-dependent
       const double x = std::abs(a[row[r]][c]);
-      if (x > best) {
-        best = x;
-        p = r;
-      }
+      p = x > best ? r : p;
+      best = x > best ? x : best;
     }
     if (best == 0.0) return 0.0;
     std::swap(row[c], row[p]);
@@ -473,38 +471,39 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
       const int k = w.horizon_k[h];
       for (int s = 0; s < kD; ++s) {
         if (s == k || w.F[static_cast<size_t>(id)].nb[s] >= 0) continue;
-        int A = f;
-        int back = w.F[static_cast<size_t>(f)].v[k];
-        int fwd = w.F[static_cast<size_t>(f)].v[s];
+        // At A: crossing slot sf goes onwards, slot sb holds the vertex towards the last facet.
+        // From f they are H's own slots (H keeps f's slot order), so most walks, which end at
+        // their first ridge, search for no slot.
+        int A = f, sf = s, sb = k;
         int steps = 0;
         while (true) {
           const Facet& FA = w.F[static_cast<size_t>(A)];
-          int sf = 0;
-          while (sf < kD && FA.v[sf] != fwd) ++sf;
-          if (sf == kD) return fail(2);
-          const int B = FA.nb[sf];
-          const Facet& FB = w.F[static_cast<size_t>(B)];
-          if (!(FB.visit == stamp && FB.visible)) {
-            // (A, sf) is a horizon ridge: its new facet; H's vertex not in it is r, its vertex
-            // not in H is `back` (in A's slot order, which new facets keep).
-            const int other = FA.hnew[sf];
-            if (other < 0 || other == id) return fail(2);
-            int sb = 0;
-            while (sb < kD && FA.v[sb] != back) ++sb;
-            if (sb == kD) return fail(2);
+          // A visible facet's hnew is set on exactly its horizon ridges: the test needs no
+          // look at the facet across.
+          const int other = FA.hnew[sf];
+          if (other >= 0) {
+            // (A, sf) is a horizon ridge: its new facet O; H's vertex not in O is r, O's vertex
+            // not in H is A's vertex at sb (O keeps A's slot order).
+            if (other == id) return fail(2);
             Facet& O = w.F[static_cast<size_t>(other)];
             if (O.nb[sb] >= 0 && O.nb[sb] != id) return fail(2);
             O.nb[sb] = id;
             w.F[static_cast<size_t>(id)].nb[s] = other;
             break;
           }
-          // Onwards into B: its vertex not in A is opposite its slot that points back at A.
-          int jb = 0;
+          // Onwards into the visible B: its vertex not in A (opposite its slot that points back
+          // at A) is the one towards A there; onwards is across A's vertex at sb.
+          const int B = FA.nb[sf];
+          const Facet& FB = w.F[static_cast<size_t>(B)];
+          if (!(FB.visit == stamp && FB.visible) || ++steps > 4 * kMaxPoints) return fail(2);
+          const int fwd = FA.v[sb];
+          int jb = 0, nf = 0;
           while (jb < kD && FB.nb[jb] != A) ++jb;
-          if (jb == kD || ++steps > 4 * kMaxPoints) return fail(2);
-          fwd = back;
-          back = FB.v[jb];
+          while (nf < kD && FB.v[nf] != fwd) ++nf;
+          if (jb == kD || nf == kD) return fail(2);
           A = B;
+          sf = nf;
+          sb = jb;
         }
       }
     }
@@ -559,14 +558,14 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
       const int g = A.nb[k];
       if (g < 0 || !w.F[static_cast<size_t>(g)].alive) return fail(4);
       const Facet& B = w.F[static_cast<size_t>(g)];
-      int back = 0, j = -1;
+      int back = 0, j = 0;
       for (int t = 0; t < kD; ++t) {
-        if (B.nb[t] == f) {
-          ++back;
-          j = t;
-        }
+        const bool hit = B.nb[t] == f;
+        back += hit;
+        j = hit ? t : j;
       }
       if (back != 1 || B.v[j] == A.v[k]) return fail(4);
+      if (g < f) continue;  // the pair's ridge was compared from g
       const std::int64_t* pb = &w.psum[static_cast<size_t>(5) * static_cast<size_t>(g)];
       std::int64_t qa[5], qb[5];
       powers(A.v[k], qa);
