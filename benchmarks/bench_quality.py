@@ -80,24 +80,28 @@ def _time(W: np.ndarray, qhull: bool, repeat: int) -> tuple[float, object]:
     return best, q
 
 
-def _group(sets: list[np.ndarray], repeat: int) -> dict:
+def _group(sets: list[np.ndarray], repeat: int, stored_fc: list[bool] | None = None) -> dict:
     ours, ref = [], []
     decision = 0
-    eps_rel = vol_rel = 0.0
+    eps_rel = vol_rel = eps_abs = 0.0
     fallback = closure = fast = 0
-    for W in sets:
+    stored = 0
+    for i, W in enumerate(sets):
         t_ref, q_ref = _time(W, True, repeat)
         t_ours, q = _time(W, False, repeat)
         ref.append(t_ref * 1e3)
         ours.append(t_ours * 1e3)
         decision += q.force_closure != q_ref.force_closure
+        if stored_fc is not None:
+            stored += q.force_closure != stored_fc[i]
         fallback += q.hull == 2
         fast += q.hull == 1
         if q.force_closure and q_ref.force_closure:
             closure += 1
             eps_rel = max(eps_rel, abs(q.epsilon - q_ref.epsilon) / q_ref.epsilon)
+            eps_abs = max(eps_abs, abs(q.epsilon - q_ref.epsilon) / max(1.0, np.abs(W).max()))
             vol_rel = max(vol_rel, abs(q.volume - q_ref.volume) / q_ref.volume)
-    return {
+    out = {
         "sets": len(sets),
         "wrenches_median": int(statistics.median(len(W) for W in sets)) if sets else 0,
         "closure_sets": closure,
@@ -108,10 +112,15 @@ def _group(sets: list[np.ndarray], repeat: int) -> dict:
         "speedup_median": round(statistics.median(ref) / statistics.median(ours), 2) if sets else None,
         "decision_differs": decision,
         "eps_max_rel_diff": eps_rel,
+        "eps_max_abs_diff_over_scale": eps_abs,
         "volume_max_rel_diff": vol_rel,
         "answered_by_ours": fast,
         "fallback": fallback,
     }
+    if stored_fc is not None:
+        # The verdict stored with the sets (qhull's, when they were recorded).
+        out["stored_decision_differs"] = stored
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -127,15 +136,20 @@ def main(argv: list[str] | None = None) -> int:
         "cones": _cone_sets(rng, args.sets),
         "random": _random_sets(rng, args.sets),
     }
+    stored: dict[str, list[bool]] = {}
     if args.real.is_file():
         with args.real.open("rb") as f:
-            groups["real"] = [np.ascontiguousarray(d["W"], dtype=np.float64) for d in pickle.load(f)]
+            recs = pickle.load(f)
+        groups["real"] = [np.ascontiguousarray(d["W"], dtype=np.float64) for d in recs]
+        if all("fc" in d for d in recs):
+            stored["real"] = [bool(d["fc"]) for d in recs]
     else:
         print(f"no real sets at {args.real}: skipped", file=sys.stderr)
     out = {
         "repeat": args.repeat,
         "loadavg": [round(x, 2) for x in os.getloadavg()],
-        "groups": {name: _group(sets, args.repeat) for name, sets in groups.items()},
+        "groups": {name: _group(sets, args.repeat, stored.get(name))
+                   for name, sets in groups.items()},
     }
     json.dump(out, sys.stdout, indent=2)
     print()
