@@ -109,7 +109,8 @@ def _group(sets: list[np.ndarray], repeat: int, stored_fc: list[bool] | None = N
         "qhull_median_ms": round(statistics.median(ref), 4) if sets else None,
         "ours_mean_ms": round(statistics.fmean(ours), 4) if sets else None,
         "qhull_mean_ms": round(statistics.fmean(ref), 4) if sets else None,
-        "speedup_median": round(statistics.median(ref) / statistics.median(ours), 2) if sets else None,
+        "speedup_median": (round(statistics.median(ref) / statistics.median(ours), 2)
+                           if sets else None),
         "decision_differs": decision,
         "eps_max_rel_diff": eps_rel,
         "eps_max_abs_diff_over_scale": eps_abs,
@@ -126,7 +127,8 @@ def _group(sets: list[np.ndarray], repeat: int, stored_fc: list[bool] | None = N
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sets", type=int, default=300, help="synthetic sets per group")
-    ap.add_argument("--repeat", type=int, default=3, help="calls per set and hull (the least counts)")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="calls per set and hull (the least counts)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--real", type=Path, default=Path("/tmp/realsets.pkl"),
                     help="pickle of a list of dicts with key 'W' (skipped when absent)")

@@ -316,7 +316,8 @@ Quality agrees_with_qhull(const Wrenches& W, int trial) {
   EXPECT_EQ(a.stage, b.stage) << "trial " << trial;
   if (a.force_closure && b.force_closure) {
     const double scale = std::max(1.0, W.cwiseAbs().maxCoeff());
-    EXPECT_NEAR(a.epsilon, b.epsilon, std::max(1e-7 * a.epsilon, 1e-10 * scale)) << "trial " << trial;
+    EXPECT_NEAR(a.epsilon, b.epsilon, std::max(1e-7 * a.epsilon, 1e-10 * scale))
+        << "trial " << trial;
     EXPECT_NEAR(a.volume, b.volume, 1e-6 * a.volume) << "trial " << trial;
     EXPECT_EQ(a.hull, 3);
     EXPECT_NE(b.hull, 0);

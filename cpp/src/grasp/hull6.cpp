@@ -5,7 +5,8 @@
 // a SHREC'07 table/fourleg grasp map's CPU time (session 9). The sets are small (40-48 points,
 // 2000-2800 facets) and always full-dimensional (the caller rejects rank < 6), so a hull with
 // none of qhull's generality (merging, any dimension, option parsing) and a cheap plane update
-// does the same work in a fraction of the time.
+// does the same work in a fraction of the time (measured 2.6-2.7x faster per call on real, cone
+// and random sets: benchmarks/bench_quality.py).
 //
 // References: the beneath-beyond method (P. McMullen, G. C. Shephard, "Convex Polytopes and the
 // Upper Bound Conjecture", 1971; H. Edelsbrunner, "Algorithms in Combinatorial Geometry", 1987,
@@ -33,10 +34,10 @@ namespace {
 constexpr int kD = 6;
 constexpr double kMachEps = std::numeric_limits<double>::epsilon();
 
-// Joggle, relative to the scale: each coordinate moves by up to this. Like qhull's QJ
-// (30000 · machine ε ≈ 6.7e-12 relative) it breaks the cone edges' degeneracy (8 points on a
-// 2-flat per contact) so that every facet is a simplex, and it moves ε by ~1e-11 scale, two
-// orders below kRelTol (1e-9 scale), the closure margin.
+// Joggle, relative to the scale: each coordinate moves by up to this. Like qhull's QJ (which
+// ended at 1.1e-10 .. 1.1e-9 relative on the real sets of session 9) it breaks the cone edges'
+// degeneracy (8 points on a 2-flat per contact) so that every facet is a simplex, and it moves ε
+// by ~1e-11 scale, two orders below kRelTol (1e-9 scale), the closure margin.
 constexpr double kJoggle = 1e-11;
 
 // Final check: every point at most this far above every facet, every facet plane at most this
@@ -45,15 +46,18 @@ constexpr double kJoggle = 1e-11;
 constexpr double kCheckTol = 1e-12;
 
 // A plane obtained by the two-plane combination whose estimated distance error exceeds this
-// (relative) is recomputed by elimination: well below the joggle (1e-11), so visibility
-// decisions between a point and a facet are right whenever the joggle decides them.
+// (relative) is recomputed by elimination: below the joggle (1e-11), so visibility decisions
+// between a point and a facet are right whenever the joggle decides them clearly (the rest is
+// kAmbiguous's). 1e-12 against 1e-13: the same answers on the real sets with 131 instead of 555
+// eliminations a set.
 constexpr double kMaxPlaneErr = 1e-12;
 
 // A point this many error estimates or fewer from a plane is on it to working precision.
 constexpr double kAmbiguous = 4.0;
 
-// Caps that keep a pathological input from costing more than qhull would: more points than a
-// ridge key holds (16 bits per id), or far more facets than a 6-D hull of n points has.
+// Caps that keep a pathological input from costing more than qhull would: more points than the
+// closure check's power sums of vertex ids hold exactly in 64 bits, or far more facets than a
+// 6-D hull of that many points has.
 constexpr int kMaxPoints = 4096;
 constexpr int kMaxFacets = 400000;
 
@@ -303,9 +307,7 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
         best = cand[c];
       }
     }
-    if (best < 0) {
-      return;  // inside the current hull: inside the final one
-    }
+    if (best < 0) return;  // inside the current hull: inside the final one
     Facet& f = w.F[static_cast<size_t>(best)];
     w.next[static_cast<size_t>(q)] = f.out_head;
     f.out_head = q;
@@ -334,8 +336,9 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
   while (!w.pending.empty()) {
     const int fid = w.pending.back();
     w.pending.pop_back();
-    if (!w.F[static_cast<size_t>(fid)].alive || w.F[static_cast<size_t>(fid)].out_head < 0) continue;
-    const int apex = w.F[static_cast<size_t>(fid)].far;
+    const Facet& top = w.F[static_cast<size_t>(fid)];
+    if (!top.alive || top.out_head < 0) continue;
+    const int apex = top.far;
     const double* pa = pt(apex);
     const int stamp = ++w.stamp;
 
@@ -392,7 +395,8 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
     }
 
     // New facets: each horizon ridge with the apex. Their planes by the two-plane combination
-    // (below); their neighbours across the apex's side by a rotation about each ridge (further below).
+    // (below); their neighbours across the apex's side by a rotation about each ridge (further
+    // below).
     const size_t nh = w.horizon_f.size();
     if (w.F.size() + nh > static_cast<size_t>(kMaxFacets)) return fail(6);
     w.newf.clear();

@@ -17,17 +17,18 @@ struct Hull6Result {
   int created = 0;        ///< Facets created during the construction (cost measure).
   int eliminations = 0;   ///< Planes recomputed by elimination (cost measure).
   bool retried = false;   ///< The first joggle failed a check; the result is the second's.
-  /// Why ok is false: 1 degenerate initial simplex, 2 a ridge matched other than twice, 3 a point
-  /// above a facet or a facet's plane off its vertices, 4 the facet complex not closed, 5 a plane
-  /// that could not be computed, 6 too many points or facets.
+  /// Why ok is false: 1 degenerate initial simplex, 2 no consistent neighbour across a new
+  /// facet's ridge, 3 a point above a facet or a facet's plane off its vertices, 4 the facet
+  /// complex not closed, 5 a plane that could not be computed, 6 too many points or facets.
   int failure = 0;
 };
 
 /// Convex hull of the n rows (6 doubles each, row-major) of `data` after a deterministic joggle
 /// of 1e-11 `scale` (scale ≥ the largest |coordinate|; once more at 1e-10 if a check fails), by
-/// the beneath-beyond method (quickhull point order). Verified before it is returned: every input point beneath every facet, every
-/// facet's plane through its 6 vertices (both within 1e-12 scale) and every ridge shared by
-/// exactly two facets; a failed check returns ok = false (no partial answer).
+/// the beneath-beyond method (quickhull point order). Verified before it is returned: every
+/// input point beneath every facet, every facet's plane through its 6 vertices (both within
+/// 1e-12 scale) and every ridge shared by exactly two facets; a failed check returns ok = false
+/// (no partial answer).
 Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool want_volume);
 
 }  // namespace partgrasp::grasp::detail

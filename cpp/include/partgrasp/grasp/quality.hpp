@@ -4,8 +4,9 @@
 /// @file
 /// Grasp quality in the wrench space: Coulomb friction cones linearised by cone edges, force
 /// closure as "the origin lies strictly inside the convex hull of the primitive wrenches"
-/// (6-D hull by a verified beneath-beyond construction, libqhull_r as its fallback), the Ferrari–Canny ε (L1: the radius of the largest origin-centred
-/// ball inside that hull, each contact's normal force summing to at most 1) and the hull volume.
+/// (6-D hull by a verified beneath-beyond construction, libqhull_r as its fallback), the
+/// Ferrari–Canny ε (L1: the radius of the largest origin-centred ball inside that hull, each
+/// contact's normal force summing to at most 1) and the hull volume.
 ///
 /// @par Conventions
 /// Contact points p_i are in the object frame; normals n_i are unit vectors pointing INTO the
