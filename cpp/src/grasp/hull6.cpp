@@ -140,11 +140,44 @@ bool plane_by_elimination(const double* P, const int* v, const double* hint, con
   return std::isfinite(f.o);
 }
 
+// 6! times the volume of the simplex (origin, facet), the cheap way: the facet's distance from
+// the origin times 5! times its 5-volume, sqrt(det G) for the Gram matrix G of its 5 edges from
+// the first vertex (LDLᵀ without pivoting: G is positive definite). That squares the edges'
+// condition number, so a facet whose smallest pivot is below 1e-6 of G's largest diagonal (κ²
+// past 1e6) returns -1 and gets abs_det6 instead. ~7 % of a hull less than abs_det6 alone, the
+// volume as close to qhull's (7.6e-8 relative on the real sets; without the guard 8.5e-7).
+inline double cone_det(const double* P, const int* v, double offset) {
+  double e[kD - 1][kD];
+  const double* p0 = P + kD * v[0];
+  for (int i = 1; i < kD; ++i)
+    for (int k = 0; k < kD; ++k) e[i - 1][k] = P[kD * v[i] + k] - p0[k];
+  double G[kD - 1][kD - 1];
+  for (int i = 0; i < kD - 1; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double d = 0.0;
+      for (int k = 0; k < kD; ++k) d += e[i][k] * e[j][k];
+      G[i][j] = d;
+    }
+  double dmax = 0.0;
+  for (int i = 0; i < kD - 1; ++i) dmax = std::max(dmax, G[i][i]);
+  double det = 1.0, pmin = dmax;
+  for (int c = 0; c < kD - 1; ++c) {
+    const double piv = G[c][c];
+    pmin = std::min(pmin, piv);
+    det *= piv;
+    const double inv = 1.0 / piv;
+    for (int i = c + 1; i < kD - 1; ++i) {
+      const double m = G[i][c] * inv;
+      for (int j = c + 1; j <= i; ++j) G[i][j] -= m * G[j][c];
+    }
+  }
+  if (!(pmin > 1e-6 * dmax)) return -1.0;
+  return std::abs(offset) * std::sqrt(det);
+}
+
 // |det| of the 6×6 matrix whose rows are the facet's vertices: 6! times the volume of the
 // simplex (origin, facet). Gaussian elimination with partial pivoting through a row index (no
-// row swaps), unrolled by the compiler for the fixed size. (The Gram-matrix route, |offset| ·
-// sqrt(det G) of the facet's edges, is ~2x cheaper but squares the condition number: the volume
-// then differed from qhull's by up to 8.5e-7 relative on the real sets against 7.6e-8 here.)
+// row swaps), unrolled by the compiler for the fixed size.
 inline double abs_det6(const double* P, const int* v) {
   double a[kD][kD];
   for (int s = 0; s < kD; ++s)
@@ -627,7 +660,8 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
     double vol = 0.0;
     for (const int f : alive) {
       const Facet& A = w.F[static_cast<size_t>(f)];
-      vol += abs_det6(P, A.v);
+      const double g = cone_det(P, A.v, A.o);
+      vol += g >= 0.0 ? g : abs_det6(P, A.v);
     }
     res.volume = vol / 720.0;  // 6!
   }
