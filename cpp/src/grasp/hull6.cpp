@@ -5,7 +5,7 @@
 // a SHREC'07 table/fourleg grasp map's CPU time (session 9). The sets are small (40-48 points,
 // 2000-2800 facets) and always full-dimensional (the caller rejects rank < 6), so a hull with
 // none of qhull's generality (merging, any dimension, option parsing) and a cheap plane update
-// does the same work in a fraction of the time (measured 2.6-2.7x faster per call on real, cone
+// does the same work in a fraction of the time (measured 2.8-3.1x faster per call on real, cone
 // and random sets: benchmarks/bench_quality.py).
 //
 // References: the beneath-beyond method (P. McMullen, G. C. Shephard, "Convex Polytopes and the

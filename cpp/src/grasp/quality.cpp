@@ -422,7 +422,7 @@ Quality wrench_hull_quality(const Eigen::Ref<const Wrenches>& W, int separation_
     q.stage = 3;
     return q;
   }
-  // The beneath-beyond hull first (hull6.cpp: ~5x cheaper than qhull on these sets, session 9);
+  // The beneath-beyond hull first (hull6.cpp: ~3x cheaper than qhull on these sets, session 9);
   // it answers only when its own verification passes, otherwise qhull decides exactly as before.
   Hull hull;
   if (method == HullMethod::Fast) {
