@@ -56,8 +56,9 @@ struct Quality {
 /// verified on every set (every wrench beneath every facet within 1e-12 scale, every ridge shared
 /// by two facets), with qhull as the fallback when a check fails; Qhull: qhull alone (options
 /// Pp QJ), the reference the tests and benchmarks compare against. Both decide force closure the
-/// same way except within the joggle (~1e-11 scale) of the closure margin, and their ε and volume
-/// agree to the joggle's effect (~1e-11 scale on ε).
+/// same way except within the joggles of the closure margin, and their ε and volume agree to the
+/// joggles' effect: qhull's QJ (1.1e-10 .. 1.1e-9 scale on the real sets) dominates; measured, ε
+/// within 5.9e-10 scale and volumes within 7.6e-8 relative (benchmarks/bench_quality.py).
 enum class HullMethod { Fast, Qhull };
 
 /// @brief Primitive wrenches of a contact set, (n·m, 6) (n when μ = 0). Throws
