@@ -404,8 +404,9 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
             // ridges keep their signs: the new facets then pass at most ~err beyond the hull,
             // which the final check bounds. Calling it hidden leaves a reflex ridge, and when
             // the apex is within the joggle of that ridge's span its new facet has the apex's
-            // neighbours up to 1e-3 above it. Measured on 447 real closure sets (session 9):
-            // 362 failed with "hidden" (or with giving up), 2 with "visible".
+            // neighbours up to 1e-3 above it. Measured on 447 real closure sets (session 9,
+            // joggle 1e-11): "hidden" failed the final check on 56, giving up on the joggle
+            // would have failed 362, "visible" failed 2 (both pass on the retry).
             ++res.eliminations;
             if (!plane_by_elimination(P, G.v, G.n, inside, scale, G)) return fail(5);
             G.dtmp = dist(G, pa);
