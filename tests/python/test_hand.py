@@ -113,3 +113,23 @@ def test_quality_known_answers():
     P2 = np.column_stack([np.cos(a2), np.sin(a2), np.zeros(3)])
     worse = _core.grasp.evaluate_contacts(P2, -P2)
     assert worse.epsilon < good.epsilon
+
+
+def test_wrench_hull_quality_own_hull_matches_qhull():
+    # The default 6-D hull is partgrasp's verified beneath-beyond hull (Quality.hull 1); qhull=True
+    # forces qhull (3). Same decision, ε and volume up to the two joggles.
+    a = np.radians([0.0, 120.0, 240.0])
+    P = np.column_stack([np.cos(a), np.sin(a), np.zeros(3)])
+    W = _core.grasp.primitive_wrenches(P, -P)
+    ours = _core.grasp.wrench_hull_quality(W)
+    ref = _core.grasp.wrench_hull_quality(W, qhull=True)
+    assert ours.force_closure and ref.force_closure
+    assert (ours.hull, ref.hull) == (1, 3)
+    assert ours.stage == ref.stage == 0
+    assert ours.epsilon == pytest.approx(ref.epsilon, rel=1e-7)
+    assert ours.volume == pytest.approx(ref.volume, rel=1e-6)
+    # A set decided before the 6-D hull (every contact pushing down on one face) names none.
+    P1 = np.array([[0.2, 0.2, 0.5], [-0.2, 0.2, 0.5], [-0.2, -0.2, 0.5], [0.2, -0.2, 0.5]])
+    N1 = np.tile([0.0, 0.0, -1.0], (4, 1))
+    flat = _core.grasp.evaluate_contacts(P1, N1)
+    assert not flat.force_closure and flat.hull == 0 and flat.stage > 0
