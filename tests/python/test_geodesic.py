@@ -156,20 +156,26 @@ def test_heat_mu_on_a_mesh_with_long_edges_needs_the_split():
     assert rel_max(integral_geodesic(mesh, method="heat", heat_max_edge_ratio=2.0)) < 0.04
 
 
-def test_fast_marching_on_obtuse_triangles_matches_great_circles():
-    # Every face of this sphere has a 120-degree angle (icosphere(4), each face split 1-to-3 at its
-    # centroid, lifted onto the sphere). Vertices are often final, by an edge path, before the
-    # triangle update that reaches them straight across is available; the solver reopens them
-    # (dijkstra.cpp, kReopen). Measured: mean 0.3%, max 1.3% relative error beyond 0.2 rad.
+def _obtuse_sphere() -> Mesh:
+    """icosphere(4) with every face split 1-to-3 at its centroid, lifted onto the unit sphere:
+    a 120-degree angle in every face."""
     tm = trimesh.creation.icosphere(4)
     v0, f0 = np.asarray(tm.vertices), np.asarray(tm.faces)
     c = v0[f0].mean(axis=1)
     c /= np.linalg.norm(c, axis=1, keepdims=True)
     ci = len(v0) + np.arange(len(f0))
-    v = np.vstack([v0, c])
     f = np.vstack([np.c_[f0[:, 0], f0[:, 1], ci], np.c_[f0[:, 1], f0[:, 2], ci],
                    np.c_[f0[:, 2], f0[:, 0], ci]])
-    mesh = Mesh(v, f)
+    return Mesh(np.vstack([v0, c]), f)
+
+
+def test_fast_marching_on_obtuse_triangles_matches_great_circles():
+    # Every face of this sphere has a 120-degree angle (icosphere(4), each face split 1-to-3 at its
+    # centroid, lifted onto the sphere). Vertices are often final, by an edge path, before the
+    # triangle update that reaches them straight across is available; the solver reopens them
+    # (dijkstra.cpp, kReopen). Measured: mean 0.3%, max 1.3% relative error beyond 0.2 rad.
+    mesh = _obtuse_sphere()
+    v = mesh.vertices
     solver = DijkstraGeodesicSolver(mesh, triangle_updates=True)
     for source in (0, 100, 1000):
         exact = np.arccos(np.clip(v @ v[source], -1.0, 1.0))
@@ -214,6 +220,16 @@ def _brick_slab(rows: int, h: float, cols: int = 24, w: float = 1.0, depth: floa
     return mesh, np.arange(2 * n) < n
 
 
+def _brick_slab_problem(h: float) -> tuple[Mesh, np.ndarray, int, np.ndarray, np.ndarray]:
+    """The brick slab at spacing h, a source on its top near (7, 3.1), the planar distances
+    from it and the top vertices more than 2 away (where the error is measured)."""
+    mesh, top = _brick_slab(rows=int(round(9 / h)), h=h)
+    v = mesh.vertices
+    source = int(np.flatnonzero(top)[np.argmin(np.linalg.norm(v[top] - [7.0, 3.1, 0.0], axis=1))])
+    exact = np.linalg.norm(v[:, :2] - v[source, :2], axis=1)
+    return mesh, top, source, exact, top & (exact > 2.0)
+
+
 @pytest.mark.parametrize(("h", "fallback_min", "unfolded_max"), [(0.08, 1.2e-3, 2e-5),
                                                                    (0.04, 3e-3, 5e-4)])
 def test_obtuse_angles_are_unfolded_on_a_brick_slab(h, fallback_min, unfolded_max):
@@ -221,11 +237,7 @@ def test_obtuse_angles_are_unfolded_on_a_brick_slab(h, fallback_min, unfolded_ma
     # 157° and 171°) the edge fallback at obtuse angles leaves a max relative error of 0.18% and
     # 0.42% (measured), the unfolded updates 3e-8 and 0.011%: the planar answer up to the
     # strips that are too narrow to unfold within kMaxUnfoldSteps.
-    mesh, top = _brick_slab(rows=int(round(9 / h)), h=h)
-    v = mesh.vertices
-    source = int(np.flatnonzero(top)[np.argmin(np.linalg.norm(v[top] - [7.0, 3.1, 0.0], axis=1))])
-    exact = np.linalg.norm(v[:, :2] - v[source, :2], axis=1)
-    keep = top & (exact > 2.0)
+    mesh, top, source, exact, keep = _brick_slab_problem(h)
     worst = {}
     for unfold in (False, True):
         solver = DijkstraGeodesicSolver(mesh, triangle_updates=True, unfold_obtuse=unfold)
@@ -243,11 +255,7 @@ def test_intrinsic_delaunay_is_exact_on_a_brick_slab(h):
     # measured max relative error 3e-8 (the single-precision wings), against 1.1e-4 and 8e-7 for
     # the 171° and 176° slivers of the input triangulation, and never below the planar distance
     # by more than that round-off.
-    mesh, top = _brick_slab(rows=int(round(9 / h)), h=h)
-    v = mesh.vertices
-    source = int(np.flatnonzero(top)[np.argmin(np.linalg.norm(v[top] - [7.0, 3.1, 0.0], axis=1))])
-    exact = np.linalg.norm(v[:, :2] - v[source, :2], axis=1)
-    keep = top & (exact > 2.0)
+    mesh, top, source, exact, keep = _brick_slab_problem(h)
     worst = {}
     for idt in (False, True):
         solver = DijkstraGeodesicSolver(mesh, triangle_updates=True, intrinsic_delaunay=idt)
@@ -265,15 +273,8 @@ def test_intrinsic_delaunay_on_obtuse_sphere_is_at_least_as_accurate():
     # icosphere(4) with every face split 1-to-3 at its centroid: 120° angles everywhere, which
     # the flips undo (the split edges are not Delaunay). Measured against great circles beyond
     # 0.2 rad.
-    tm = trimesh.creation.icosphere(4)
-    v0, f0 = np.asarray(tm.vertices), np.asarray(tm.faces)
-    c = v0[f0].mean(axis=1)
-    c /= np.linalg.norm(c, axis=1, keepdims=True)
-    ci = len(v0) + np.arange(len(f0))
-    v = np.vstack([v0, c])
-    f = np.vstack([np.c_[f0[:, 0], f0[:, 1], ci], np.c_[f0[:, 1], f0[:, 2], ci],
-                   np.c_[f0[:, 2], f0[:, 0], ci]])
-    mesh = Mesh(v, f)
+    mesh = _obtuse_sphere()
+    v = mesh.vertices
     fmm = DijkstraGeodesicSolver(mesh, triangle_updates=True)
     idt = DijkstraGeodesicSolver(mesh, triangle_updates=True, intrinsic_delaunay=True)
     assert idt.intrinsic_flips > 0

@@ -77,6 +77,16 @@ struct alignas(64) Facet {
   double far_dist;   // the outside set's largest distance
   int out_head;      // first point of the outside set (linked through Work::next), -1 if none
   int far;           // the outside set's farthest point
+
+  // A new live facet: empty outside set, not yet met by a visibility search.
+  void start_live() {
+    out_head = -1;
+    far = -1;
+    far_dist = 0.0;
+    visit = 0;
+    visible = false;
+    alive = true;
+  }
 };
 
 
@@ -318,12 +328,7 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
       res.failure = 5;
       return res;
     }
-    f.out_head = -1;
-    f.far = -1;
-    f.far_dist = 0.0;
-    f.visit = 0;
-    f.visible = false;
-    f.alive = true;
+    f.start_live();
     w.F.push_back(f);
   }
 
@@ -456,12 +461,7 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
       }
       H.v[k] = apex;
       H.nb[k] = g;
-      H.out_head = -1;
-      H.far = -1;
-      H.far_dist = 0.0;
-      H.visit = 0;
-      H.visible = false;
-      H.alive = true;
+      H.start_live();
       // The hyperplane through ridge R and the apex p is a combination of the two planes that
       // share R, visible f and horizon g: d_f·g − d_g·f vanishes on R (both do) and at p
       // (d_f d_g − d_g d_f), and with d_f > 0 ≥ d_g it keeps the interior point on the negative
