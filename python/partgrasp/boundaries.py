@@ -38,7 +38,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra, maximum_flow
 
-__all__ = ["BoundaryRefinement", "DualGraph", "dual_graph", "refine_boundaries",
+__all__ = ["BoundaryRefinement", "DualGraph", "dual_graph", "edge_faces", "refine_boundaries",
            "vertex_labels_from_faces"]
 
 #: Largest integer capacity of one arc: ``maximum_flow`` takes int32 capacities, and a cut
@@ -92,6 +92,19 @@ class BoundaryRefinement:
     log: list[str] = field(default_factory=list)
 
 
+def edge_faces(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The two faces (e,), (e,) and the vertices (e, 2) of every edge of a closed 2-manifold,
+    edges in order of their sorted vertex pair."""
+    f = np.asarray(faces, dtype=np.int64)
+    key = np.sort(f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    code = key[:, 0] * (int(key.max()) + 1) + key[:, 1]
+    order = np.argsort(code)
+    code = code[order]
+    # A closed 2-manifold lists every edge twice, consecutively once sorted.
+    first = np.flatnonzero(code[:-1] == code[1:])
+    return order[first] // 3, order[first + 1] // 3, key[order[first]]
+
+
 def dual_graph(vertices: np.ndarray, faces: np.ndarray, *, convex_eta: float = 0.03) -> DualGraph:
     """The dual graph of a closed, oriented mesh with Katz & Tal's angular distances.
 
@@ -112,15 +125,7 @@ def dual_graph(vertices: np.ndarray, faces: np.ndarray, *, convex_eta: float = 0
     """
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
-    m = len(f)
-    half = f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-    key = np.sort(half, axis=1)
-    code = key[:, 0] * (int(key.max()) + 1) + key[:, 1]
-    order = np.argsort(code)
-    code = code[order]
-    # A closed 2-manifold lists every edge twice, consecutively once sorted.
-    first = np.flatnonzero(code[:-1] == code[1:])
-    fa, fb, ev = order[first] // 3, order[first + 1] // 3, key[order[first]]
+    fa, fb, ev = edge_faces(f)
     p0, p1, p2 = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
     normal = np.cross(p1 - p0, p2 - p0)
     normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)

@@ -948,8 +948,7 @@ def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | Non
     forbid = np.zeros((graph.n_parts, proto.n_parts), dtype=bool)
     if proto.loop_parts:
         forbid |= ~cyclic[:, None] & loop_nodes[None, :]
-    else:
-        perm = list(perm)
+    perm = list(perm)
     for round_ in range(_EQUIVALENCE_ROUNDS + 1):
         if forbid.any():
             mt = _match(graph, proto, alpha, LOOP_PENALTY * forbid.astype(np.float64),

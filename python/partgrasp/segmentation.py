@@ -48,7 +48,7 @@ from scipy.spatial import cKDTree
 from partgrasp import _core
 from partgrasp._validation import frozen
 from partgrasp.boundaries import refine_boundaries as _refine
-from partgrasp.boundaries import vertex_labels_from_faces
+from partgrasp.boundaries import edge_faces, vertex_labels_from_faces
 from partgrasp.errors import InvalidInputError
 from partgrasp.geodesic import integral_geodesic
 from partgrasp.mesh import Mesh, simplify, validate
@@ -329,15 +329,10 @@ def _relabelled(mesh: Mesh, mu: np.ndarray, face_labels: np.ndarray, vertex_labe
             elongation=float(extents[0] / max(extents[1], 1e-12)),
             n_vertices=int((vertex_labels == i).sum()), n_faces=int(mine.sum())))
     # Boundary length per pair, from the mesh edges between faces of different parts.
-    half = f[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-    key = np.sort(half, axis=1)
-    owner = np.repeat(face_labels, 3)
-    order_e = np.lexsort((key[:, 1], key[:, 0]))
-    key, owner = key[order_e], owner[order_e]
-    first = np.flatnonzero(np.all(key[:-1] == key[1:], axis=1))
-    la, lb = owner[first], owner[first + 1]
+    fa, fb, ev = edge_faces(f)
+    la, lb = face_labels[fa], face_labels[fb]
     cut = la != lb
-    length = np.linalg.norm(v[key[first, 0]] - v[key[first, 1]], axis=1)
+    length = np.linalg.norm(v[ev[:, 0]] - v[ev[:, 1]], axis=1)
     lo, hi = np.minimum(la, lb)[cut], np.maximum(la, lb)[cut]
     between: dict[tuple[int, int], float] = {}
     for a, b, ln in zip(lo.tolist(), hi.tolist(), length[cut].tolist()):

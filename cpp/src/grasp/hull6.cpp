@@ -412,7 +412,6 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
             // neighbours up to 1e-3 above it. Measured on 447 real closure sets (session 9,
             // joggle 1e-11): "hidden" failed the final check on 56, giving up on the joggle
             // would have failed 362, "visible" failed 2 (both pass on the retry).
-            ++res.eliminations;
             if (!plane_by_elimination(P, G.v, G.n, inside, scale, G)) return fail(5);
             G.dtmp = dist(G, pa);
             if (std::abs(G.dtmp) <= kAmbiguous * G.err) {
@@ -485,7 +484,6 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
         double hint[kD];
         const bool finite = std::isfinite(amp);
         for (int c = 0; c < kD; ++c) hint[c] = finite ? H.n[c] / len : Fv.n[c] + Gh.n[c];
-        ++res.eliminations;
         if (!plane_by_elimination(P, H.v, hint, inside, scale, H)) return fail(5);
       }
       // Point g's link to f at the new facet.
@@ -562,7 +560,6 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
     }
     for (const int h : w.newf)
       if (w.F[static_cast<size_t>(h)].out_head >= 0) w.pending.push_back(h);
-    res.created += static_cast<int>(nh);
   }
 
   // ---- Verification. Closure: every ridge is shared by exactly two live facets that agree on it.
@@ -571,7 +568,6 @@ Hull6Result attempt(const double* data, int n, double scale, bool want_volume, d
   for (size_t i = 0; i < w.F.size(); ++i)
     if (w.F[i].alive) alive.push_back(static_cast<int>(i));
   const int nf = static_cast<int>(alive.size());
-  res.facets = nf;
   // Ridges compared by the power sums 1..5 of their vertex ids: five power sums fix a multiset
   // of five integers (Newton's identities), exactly in 64 bits for ids below 4096.
   auto powers = [](int v, std::int64_t* p) {
@@ -679,11 +675,7 @@ Hull6Result hull6_origin_distance(const double* data, int n, double scale, bool 
   // joggle: it still moves ε by ~1e-10 scale, a tenth of kRelTol. Degenerate input and the caps
   // are not retried.
   if (!res.ok && res.failure != 1 && res.failure != 6) {
-    const int created = res.created, eliminations = res.eliminations;
     res = attempt(data, n, scale, want_volume, 10.0 * kJoggle, 0x9e3779b97f4a7c15ULL);
-    res.created += created;
-    res.eliminations += eliminations;
-    res.retried = true;
   }
   return res;
 }

@@ -13,10 +13,6 @@ struct Hull6Result {
   bool ok = false;
   double distance = 0.0;  ///< Signed distance of the origin to the nearest facet (> 0 inside).
   double volume = 0.0;    ///< 6-D volume (only when asked and distance > 0).
-  int facets = 0;         ///< Facets of the final (joggled, simplicial) hull.
-  int created = 0;        ///< Facets created during the construction (cost measure).
-  int eliminations = 0;   ///< Planes recomputed by elimination (cost measure).
-  bool retried = false;   ///< The first joggle failed a check; the result is the second's.
   /// Why ok is false: 1 degenerate initial simplex, 2 no consistent neighbour across a new
   /// facet's ridge, 3 a point above a facet or a facet's plane off its vertices, 4 the facet
   /// complex not closed, 5 a plane that could not be computed, 6 too many points or facets.
