@@ -48,6 +48,7 @@ from scipy.spatial import cKDTree
 from partgrasp import _core
 from partgrasp._validation import frozen
 from partgrasp.boundaries import refine_boundaries as _refine
+from partgrasp.limbs import extend_limbs as _extend_limbs
 from partgrasp.boundaries import edge_faces, vertex_labels_from_faces
 from partgrasp.errors import InvalidInputError
 from partgrasp.geodesic import integral_geodesic
@@ -167,7 +168,7 @@ class Segmentation:
     part_edges : tuple of PartEdgeInfo
     reeb : ReebGraphInfo
     timings : dict of str to float
-        Wall-clock seconds per stage: validate, decimate, mu, transfer, reeb, merge, refine,
+        Wall-clock seconds per stage: validate, decimate, mu, transfer, reeb, merge, limbs, refine,
         output, total.
     cpu_timings : dict of str to float
         The same stages in CPU seconds of the calling process (``time.process_time``): the
@@ -376,6 +377,8 @@ def segment(
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
+    extend_limbs: bool = True,
+    limb_flare: float = 1.0,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -559,6 +562,19 @@ def segment(
         20 / 20 / 19; at 0.1 the cut ran along a box's sharp convex edges around a rounded
         recess (SHREC'07 mech 322, 323: 1−RI +0.12; their mean angular distance is tiny, so a
         convex right angle at η 0.1 was still 20 times it).
+    extend_limbs : bool
+        Before the refinement, move each limb's boundary (a leaf part's, one loop) up to where
+        the limb flares into its parent (:func:`partgrasp.limbs.extend_limbs`): the filter cuts
+        a limb that meets the body obliquely well down its length (the SHREC'07 fourlegs kept
+        their hooves, human arms ended below the shoulder), further than the refinement's band
+        reaches. Parts and the part graph stay. On by default (session 10): SHREC'07 dev 1−RI /
+        GCE / LCE / CD 0.1403 / 0.107 / 0.070 / 0.213 -> 0.1362 / 0.104 / 0.068 / 0.205,
+        per-class 20 -> 20 of 25; better on humans, hands, pliers, armadillos, ants, octopuses
+        and fourlegs, worse on airplanes, birds and fish (wings and fins taper flat into the
+        body). ``limb_flare`` 1 was the first value run, not chosen among others.
+    limb_flare : float
+        A limb ends at the first ring, beyond its boundary, whose length grows faster than
+        ``limb_flare`` · π per unit distance (1: the surface turned 30° from the limb's axis).
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -666,6 +682,16 @@ def segment(
         PartEdgeInfo(int(e.a), int(e.b), int(e.junctions), float(e.boundary_length))
         for e in seg.edges
     )
+    merged_labels = face_labels
+    limb_log: list[str] = []
+    limb_faces = 0
+    if extend_limbs and len(parts) > 2:
+        say("limb boundaries")
+        limbs = _extend_limbs(mesh.vertices, mesh.faces, face_labels, mu, flare=float(limb_flare),
+                              min_part_area=float(min_part_area))
+        limb_log, limb_faces = limbs.log, limbs.moved_faces
+        face_labels = limbs.face_labels
+    clock.lap("limbs")
     refine_log: list[str] = []
     moved_faces = 0
     if refine_boundaries and len(parts) > 1:
@@ -673,13 +699,14 @@ def segment(
         refined = _refine(mesh.vertices, mesh.faces, face_labels,
                           band_width=float(refine_band_width), convex_eta=float(refine_convex_eta))
         refine_log, moved_faces = refined.log, refined.moved_faces
-        if moved_faces:
-            changed = refined.face_labels != face_labels
-            vertex_labels = vertex_labels_from_faces(mesh.faces, refined.face_labels,
-                                                     vertex_labels, changed)
-            face_labels = refined.face_labels
-            face_labels, vertex_labels, node_part, parts, edges = _relabelled(
-                mesh, mu, face_labels, vertex_labels, node_part, parts, edges)
+        face_labels = refined.face_labels
+    if limb_faces or moved_faces:
+        # Both steps keep every part and the part graph (they refuse any move that would not),
+        # so only the attributes and the boundary lengths are recomputed.
+        changed = face_labels != merged_labels
+        vertex_labels = vertex_labels_from_faces(mesh.faces, face_labels, vertex_labels, changed)
+        face_labels, vertex_labels, node_part, parts, edges = _relabelled(
+            mesh, mu, face_labels, vertex_labels, node_part, parts, edges)
     clock.lap("refine")
     nodes = graph.nodes
     reeb = ReebGraphInfo(
@@ -723,6 +750,8 @@ def segment(
         "refine_band_width": float(refine_band_width),
         "refine_convex_eta": float(refine_convex_eta),
         "refined_faces": int(moved_faces), "refine_log": list(refine_log),
+        "extend_limbs": bool(extend_limbs), "limb_flare": float(limb_flare),
+        "limb_faces": int(limb_faces), "limb_log": list(limb_log),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
         "merge_log": [str(line) for line in seg.merge_log],

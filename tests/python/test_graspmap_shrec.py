@@ -94,14 +94,12 @@ def test_every_part_free_where_the_floor_leaves_it_short(cls, model):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="session 9 boundary refinement: fourleg 385's leg "
-                   "boundaries moved, and only one leg keeps 0.101 m of room beside it (best "
-                   "headroom 0.112, 0.091, 0.082, 0.085 m; without it 0.105, 0.102, 0.078, "
-                   "0.078)")
 def test_the_legs_with_room_for_the_hand_on_the_floor():
     # Fourleg 385 standing on the floor: the legs with room beside them for the hand held
     # horizontally (hand_headroom: no other part below 0.101 m in some direction; the front
-    # legs, ~0.11 m tall) get 20 grasps each, every one voted for the leg.
+    # legs, ~0.11 m tall) get 20 grasps each, every one voted for the leg. (Session 9's boundary
+    # refinement left one leg with that room; session 10's limb step, which carries the legs up
+    # to where they meet the body, gives it back.)
     _, mesh, labels, ids = _model("fourleg", 385)
     room = [pid for pid in ids if hand_headroom(mesh, labels, pid)["fits"]]
     assert len(room) >= 2, [hand_headroom(mesh, labels, pid) for pid in ids]

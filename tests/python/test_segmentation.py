@@ -334,16 +334,16 @@ def test_a_one_level_part_joins_the_part_below():
     # SHREC'07 human 4 with fast-marching μ: the saddle where head and arms leave the shoulders
     # lies just below a band boundary, so the shoulders split one band early and leave one-band
     # pieces (μ range 5/24-6/24) as parts of their own; with exact μ the saddle lies above it.
-    # The merge filter's own parts (μ ranges of whole Reeb nodes), before the boundary
-    # refinement moves faces across band boundaries.
+    # The merge filter's own parts (μ ranges of whole Reeb nodes), before the limb step and the
+    # boundary refinement move faces across band boundaries.
     mesh = load_mesh(shrec_path(4))
     band = 1.0 / 24
     off = segment(mesh, geodesic="fast_marching", merge_one_level_parts=False,
-                  refine_boundaries=False)
+                  refine_boundaries=False, extend_limbs=False)
     one_band = [p for p in off.parts if p.mu_range[1] - p.mu_range[0] <= band + 1e-9
                 and p.mu_range[0] > 0]
     assert len(one_band) >= 2 and min(p.relative_area for p in one_band) > 0.01
-    seg = segment(mesh, geodesic="fast_marching", refine_boundaries=False)
+    seg = segment(mesh, geodesic="fast_marching", refine_boundaries=False, extend_limbs=False)
     assert seg.params["merge_one_level_parts"] is True
     assert seg.n_parts == off.n_parts - len(one_band)
     assert not [p for p in seg.parts if p.mu_range[1] - p.mu_range[0] <= band + 1e-9

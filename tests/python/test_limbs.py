@@ -1,0 +1,155 @@
+"""Limb boundaries moved up to where the limb flares into its parent (partgrasp.limbs)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import manifold3d as m3d
+import numpy as np
+import pytest
+
+from partgrasp.limbs import extend_limbs, isoline_lengths
+from partgrasp.mesh import Mesh, load_mesh
+from partgrasp.metrics import read_seg
+from partgrasp.segmentation import segment
+
+SHREC = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "shrec07-dev"
+
+
+def _mesh(solid) -> Mesh:
+    out = solid.refine_to_length(0.04).to_mesh()
+    return Mesh(np.asarray(out.vert_properties[:, :3], dtype=np.float64),
+                np.asarray(out.tri_verts, dtype=np.int64))
+
+
+def _bench(head: bool = False) -> Mesh:
+    """A slab (z in [0, 0.6]) on two round legs (radius 0.15, z in [-1, 0]); with ``head`` a
+    ball of radius 0.3 on a neck of radius 0.1 on top of it (z from 0.6 to about 1.45)."""
+    solid = m3d.Manifold.cube([2.0, 1.0, 0.6], center=True).translate([0, 0, 0.3])
+    for x in (-0.6, 0.6):
+        solid = solid + m3d.Manifold.cylinder(1.0, 0.15, 0.15, 32).translate([x, 0, -1.0])
+    if head:
+        solid = solid + m3d.Manifold.cylinder(0.6, 0.1, 0.1, 24).translate([0, 0, 0.55])
+        solid = solid + m3d.Manifold.sphere(0.3, 32).translate([0, 0, 1.35])
+    return _mesh(solid)
+
+
+def _labels(mesh: Mesh, leg_top: float, head_from: float | None = None) -> np.ndarray:
+    c = mesh.vertices[mesh.faces].mean(axis=1)
+    labels = np.zeros(mesh.n_faces, dtype=np.int64)
+    labels[(c[:, 2] < leg_top) & (c[:, 0] < 0)] = 1
+    labels[(c[:, 2] < leg_top) & (c[:, 0] > 0)] = 2
+    if head_from is not None:
+        labels[c[:, 2] > head_from] = 3
+    return labels
+
+
+def test_isoline_lengths_of_a_cylinder_are_its_circumference():
+    mesh = _mesh(m3d.Manifold.cylinder(2.0, 0.25, 0.25, 64))
+    z = mesh.vertices[:, 2] + 0.0123  # levels off the refined mesh's vertex rows
+    p = isoline_lengths(mesh.vertices, mesh.faces, z, 0.1, 19)
+    circumference = 64 * 2 * 0.25 * np.sin(np.pi / 64)  # the inscribed polygon's (float32 points)
+    assert np.allclose(p, circumference, rtol=1e-6, atol=0)
+
+
+def test_a_leg_cut_low_grows_to_where_it_meets_the_body():
+    mesh = _bench()
+    c = mesh.vertices[mesh.faces].mean(axis=1)
+    labels = _labels(mesh, leg_top=-0.7)
+    out = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
+    for leg in (1, 2):
+        mine = out.face_labels == leg
+        # The legs' side walls end at z = 0 (edges 0.04 long); nothing of the slab is taken.
+        assert c[mine, 2].max() > -0.05, out.log
+        assert c[mine, 2].max() <= 1e-9, out.log
+    moved = out.face_labels != labels
+    assert np.all(labels[moved] == 0) and out.moved_faces == int(moved.sum())
+
+
+def test_a_head_on_a_neck_keeps_its_boundary():
+    # The head is cut where its ball meets the neck; beyond that the ring is the neck's, far
+    # shorter than the ball's: a bulge, not a limb cut short, so it stays.
+    mesh = _bench(head=True)
+    labels = _labels(mesh, leg_top=-0.7, head_from=1.1)
+    mu = np.abs(mesh.vertices[:, 2] - 0.3)
+    out = extend_limbs(mesh.vertices, mesh.faces, labels, mu)
+    assert np.array_equal(out.face_labels == 3, labels == 3), out.log
+    assert any(line.startswith("limb 3") and "narrows" in line for line in out.log), out.log
+    # The legs still grow.
+    assert ((out.face_labels == 1) & (labels == 0)).any()
+
+
+def test_a_limb_stops_before_it_would_border_a_third_part():
+    mesh = _bench()
+    c = mesh.vertices[mesh.faces].mean(axis=1)
+    labels = _labels(mesh, leg_top=-0.7)
+    # A patch of the slab's underside beside the left leg's top (half a ring round it) is part
+    # 4, an island in the body: the left leg's flare ring would reach it, so the leg stops
+    # just below it.
+    r = np.hypot(c[:, 0] + 0.6, c[:, 1])
+    labels[(np.abs(c[:, 2]) < 1e-9) & (r > 0.15) & (r < 0.3) & (c[:, 1] > 0)] = 4
+    before = _pairs(mesh, labels)
+    out = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
+    assert _pairs(mesh, out.face_labels) == before, out.log
+    left = out.face_labels == 1
+    assert c[left, 2].max() > -0.7 + 0.2, out.log  # it still grew
+    assert c[out.face_labels == 2, 2].max() > -0.05, out.log
+
+
+def _pairs(mesh: Mesh, labels: np.ndarray) -> set[tuple[int, int]]:
+    from partgrasp.boundaries import edge_faces
+
+    fa, fb, _ = edge_faces(mesh.faces)
+    la, lb = labels[fa], labels[fb]
+    cut = la != lb
+    return set(zip(np.minimum(la, lb)[cut].tolist(), np.maximum(la, lb)[cut].tolist()))
+
+
+@pytest.mark.parametrize(("kwargs", "name"), [({"flare": 0.0}, "flare"),
+                                             ({"narrowing": 1.5}, "narrowing"),
+                                             ({"max_take": 0.0}, "max_take"),
+                                             ({"min_part_area": 1.0}, "min_part_area")])
+def test_bad_parameters_name_themselves(kwargs, name):
+    mesh = _bench()
+    with pytest.raises(ValueError, match=name):
+        extend_limbs(mesh.vertices, mesh.faces, _labels(mesh, -0.7), -mesh.vertices[:, 2],
+                     **kwargs)
+
+
+def test_segment_without_the_step_is_unchanged_by_it():
+    mesh = _bench()
+    on = segment(mesh)
+    off = segment(mesh, extend_limbs=False)
+    assert on.params["extend_limbs"] and not off.params["extend_limbs"]
+    assert off.params["limb_faces"] == 0 and off.params["limb_log"] == []
+    assert on.n_parts == off.n_parts
+    assert {(e.a, e.b) for e in on.part_edges} == {(e.a, e.b) for e in off.part_edges}
+
+
+@pytest.mark.skipif(not (SHREC / "off" / "381.off").exists(),
+                    reason="SHREC'07 dev data not found beside the project")
+def test_shrec_cow_legs_are_whole_legs():
+    # SHREC'07 381 (a cow with short legs): the filter cut each leg at its hoof (1 % of the
+    # area), since the rump and the shoulders reach the legs' μ. In three people's
+    # segmentations every leg has most of its area in one of our leaf parts, four distinct
+    # ones, only with the limb step (without it, 381_3's and 381_6's front legs fall in body
+    # parts).
+    mesh = load_mesh(SHREC / "off" / "381.off")
+    area = mesh.face_areas()
+    seg = segment(mesh)
+    labels = np.asarray(seg.face_labels)
+    degree = np.zeros(seg.n_parts, dtype=np.int64)
+    for e in seg.part_edges:
+        degree[e.a] += 1
+        degree[e.b] += 1
+    legs = {"381_0": (5, 6, 7, 8), "381_3": (1, 2, 3, 4), "381_6": (1, 4, 5, 6)}
+    for name, segments in legs.items():
+        human = read_seg(SHREC / "seg" / "381" / f"{name}.seg", n_faces=mesh.n_faces)
+        ours = []
+        for s in segments:
+            inside = human == s
+            w = np.bincount(labels[inside], weights=area[inside], minlength=seg.n_parts)
+            best = int(np.argmax(w))
+            assert degree[best] == 1 and w[best] > 0.6 * area[inside].sum(), (name, s)
+            ours.append(best)
+        assert len(set(ours)) == 4, (name, ours)
