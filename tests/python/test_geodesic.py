@@ -307,6 +307,27 @@ def test_intrinsic_delaunay_removes_the_sliver_fan_error_of_bearing_344():
     assert err[True] < 0.015, err
 
 
+
+def test_intrinsic_delaunay_edges_are_surface_paths():
+    # Every edge of the intrinsic Delaunay triangulation stands for a straight segment across
+    # the input faces, so plain Dijkstra on its graph measures surface paths and can never be
+    # shorter than the exact polyhedral geodesic (MMP). A flip whose new length came out short
+    # (round-off in the quad's unfolding on slivers, a flip across a near-degenerate triangle)
+    # would show here. Built-in chair 4, a manifold3d union with long thin faces: 507 flips;
+    # measured shortfall at most 1e-15 (session 10), where fast marching on the same graph is
+    # up to 4.5% short near the legs' rims (its point-source update, not the lengths).
+    pg = pytest.importorskip("pygeodesic.geodesic", reason="pygeodesic is a bench dependency")
+    from partgrasp.objects import make_object
+
+    mesh = make_object("chair", seed=4).to_mesh()
+    solver = DijkstraGeodesicSolver(mesh, triangle_updates=False, intrinsic_delaunay=True)
+    assert solver.intrinsic_flips > 100 and solver.refused_flips == 0
+    algo = pg.PyGeodesicAlgorithmExact(mesh.vertices, mesh.faces.astype(np.int32))
+    for source in (0, 1730, 3428):
+        exact = np.asarray(algo.geodesicDistances(np.array([source], dtype=np.int32), None)[0])
+        d = solver.distance(source)
+        assert (d >= exact * (1 - 1e-9) - 1e-12).all(), (source, float(np.min(d - exact)))
+
 def _plate_with_a_long_edge(H: float, h: float, eps: float = 0.05):
     """A closed unit-square plate of thickness H whose top has the edge A–B across its whole
     width (A, B at eps from the left and right rims) with apexes C, D at ±h off its midpoint;

@@ -3,6 +3,8 @@ models where present, invariance, and bad input."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -101,6 +103,63 @@ def test_builtin_objects_keep_their_parts(name, seed):
     if name == "cup":  # body + handle, and the handle's loop
         assert seg.n_parts == 2 and seg.cycle_rank == 1
 
+
+
+def _shared_expected_parts(obj, seg, area):
+    """Pairs of expected ground-truth parts whose majority part is the same one."""
+    tags = _EXPECTED[obj.name]
+    major = {gt: _majority(seg.face_labels, obj.face_parts == gt, area)[0]
+             for gt, tag in enumerate(obj.part_tags) if tag in tags}
+    return {(a, b) for a in major for b in major if a < b and major[a] == major[b]}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("name", "seed"), [("table", 8), ("chair", 4)])
+def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatch):
+    # Built-in table 8 and chair 4 keep their parts with fast-marching μ (the default) but not
+    # with geodesic="fast_marching_idt" (session 9). The intrinsic Delaunay μ is not to blame:
+    # μ from exact polyhedral geodesics (MMP) at the same bases segments both the same way
+    # (session 10, benchmarks/bench_seg_exact_mu.py: on all 60 built-ins the iDT and exact μ
+    # keep the parts of the same 56, fast marching's 58 include these two). Table 8: a 0.2%
+    # piece at a leg's foot forms at level 6 and the region it joins is kept by a crease score
+    # of 0.41 against the 0.4 threshold, a sixth part; chair 4: the seat/back junction scores
+    # 0.374 with exact μ, 0.375 with iDT μ and 0.437 with fast marching's (threshold 0.4), so
+    # only fast marching keeps the back. A change that brought the iDT's μ back to fast
+    # marching's segmentation here would be tuning to fast marching's error.
+    pg = pytest.importorskip("pygeodesic.geodesic", reason="pygeodesic is a bench dependency")
+    import partgrasp.segmentation as segmentation
+    from partgrasp.geodesic import integral_geodesic, vertex_areas
+
+    def exact_mu(mesh, **kwargs):
+        ig = integral_geodesic(mesh, **kwargs)
+        algo = pg.PyGeodesicAlgorithmExact(mesh.vertices, mesh.faces.astype(np.int32))
+        d = np.stack([np.asarray(algo.geodesicDistances(np.array([b], dtype=np.int32), None)[0])
+                      for b in ig.bases], axis=1)
+        # Each base weighted by the area of its exact geodesic Voronoi cell (bench_mu_accuracy).
+        weights = np.bincount(np.argmin(d, axis=1), weights=vertex_areas(mesh),
+                              minlength=d.shape[1])
+        raw = d @ weights
+        return dataclasses.replace(ig, mu=(raw - raw.min()) / (raw.max() - raw.min()), mu_raw=raw)
+
+    obj = make_object(name, seed=seed)
+    mesh = obj.to_mesh()
+    area = mesh.face_areas()
+    idt = segment(mesh, geodesic="fast_marching_idt")
+    monkeypatch.setattr(segmentation, "integral_geodesic", exact_mu)
+    exact = segment(mesh, geodesic="fast_marching_idt")  # the iDT's bases, exact distances
+    assert idt.n_parts == exact.n_parts
+    assert _shared_expected_parts(obj, idt, area) == _shared_expected_parts(obj, exact, area)
+    # The partitions themselves: measured 0.9997 (table 8) and 0.960 (chair 4; two legs reach
+    # 2% further up with the exact μ), each part mapped to its majority part.
+    assert _partition_agreement(idt.face_labels, exact.face_labels, area) > 0.9
+
+
+def _partition_agreement(a, b, area):
+    """Share of the area on which two partitions match (each part mapped to its majority part
+    in the other), the smaller of the two directions."""
+    def one(x, y):
+        return sum(np.bincount(y[x == v], weights=area[x == v]).max() for v in np.unique(x))
+    return min(one(a, b), one(b, a)) / area.sum()
 
 def test_a_merge_follows_the_branch_it_continues():
     # With fast-marching μ the cup's handle rejoins the body through a thin region that is a side
