@@ -28,6 +28,8 @@ Three solvers compute g, all in the C++ core, all built once per mesh and then q
     distances at the input vertices are read off directly. Against exact geodesics (μ's max
     relative error): SHREC'07 bearing 344 6.55% -> 0.40%, table 141 at 10K vertices 2.00% ->
     0.60%, all 100 dev meshes within 2%. The flips cost about 10 ms at 10K vertices, once.
+    Not :func:`partgrasp.segment`'s default: its merge filter keeps the parts of two built-in
+    objects only with fast marching's error (exact μ loses them too; session 10).
 
 Every mesh must be a closed, oriented, single-component 2-manifold
 (:class:`~partgrasp.errors.GeometryError` otherwise); the GIL is released while the core works.

@@ -395,15 +395,20 @@ def segment(
         between two poses of a built-in object decimated to 3,000 vertices, against 0.15–0.3 %
         undecimated), so the default decimates only large meshes.
     geodesic : {"fast_marching", "fast_marching_idt", "heat", "dijkstra"}
-        Geodesic distance method; fast marching by default (session 8). ``"fast_marching_idt"``
-        runs it on the intrinsic Delaunay triangulation (see :mod:`partgrasp.geodesic`). It gives the more
-        accurate μ (benchmarks/bench_mu_accuracy.py: within 2% of the μ of exact polyhedral
-        geodesics on 99 of the 100 SHREC'07 dev models as shipped, bearing 344 6.55%; heat
-        misses 2% on 58) and costs less. With this filter (session 8's one-band and rim-band
-        rules), fast marching / heat: built-in objects 56 / 56 of 60, SHREC'07 dev 1−RI 0.1726 /
-        0.1817, per-class check against the human segmentations 18 / 18 of 25 (both fail human
-        5, cup 25 and the five fourlegs). Before those rules fast marching lost the per-class
-        check 14 to 17 (humans 4, 5, cups 21, 22, 24), which kept heat the default.
+        Geodesic distance method; fast marching by default (session 8): its μ is within 2% of
+        the μ of exact polyhedral geodesics on 99 of the 100 SHREC'07 dev models as shipped
+        (benchmarks/bench_mu_accuracy.py; bearing 344 6.55%; heat misses 2% on 58).
+        ``"fast_marching_idt"`` runs it on the intrinsic Delaunay triangulation (see
+        :mod:`partgrasp.geodesic`): within 2% on all 100 (344 0.40%), at about the same cost.
+        It is not the default because the merge filter's thresholds, chosen on fast marching's
+        μ, profit from its error: built-in table 8 and chair 4 lose their parts with the iDT's
+        μ and equally with the exact μ (session 10, benchmarks/bench_seg_exact_mu.py; fast
+        marching / iDT: built-ins 58 / 56 of 60, dev 1−RI 0.1403 / 0.1425, per-class check 20 /
+        20 of 25). With session 8's filter (its one-band and rim-band rules), fast marching /
+        heat: built-in objects 56 / 56 of 60, SHREC'07 dev 1−RI 0.1726 / 0.1817, per-class check
+        against the human segmentations 18 / 18 of 25 (both fail human 5, cup 25 and the five
+        fourlegs). Before those rules fast marching lost the per-class check 14 to 17 (humans 4,
+        5, cups 21, 22, 24), which kept heat the default.
     heat_max_edge_ratio : float
         With the heat method: split edges longer than this many mean edge lengths before the
         heat flow (:class:`partgrasp.geodesic.HeatGeodesicSolver`; 0, the default, does not).
