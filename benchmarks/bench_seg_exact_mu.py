@@ -16,10 +16,11 @@ Measured (session 10, main e42853a, all 60 objects: six names, seeds 0-9): the e
 parts of 56 of 60, failing table 8, chair 4 and the two known failures (chair 8, fourleg 1);
 ``fast_marching_idt`` gives exactly that (the same 56, part count equal to exact on 58 of 60),
 ``fast_marching`` 58 of 60 (part count equal to exact on 54): it passes table 8 and chair 4
-through its own error. Table 8: with exact and iDT μ a 0.2 % piece at a leg's foot of the top
-forms at level 6 and the 3.1 % region it joins is kept by a crease score of 0.41 against the 0.4
-threshold (a sixth part); chair 4: the seat/back junction scores 0.374 exact, 0.375 iDT and
-0.437 with fast marching, so only fast marching keeps the back.
+through its own error. Table 8: with exact and iDT μ a 0.2 % piece forms at level 6 where a leg
+meets the top's corner, and the region it joins (that corner and the leg's upper end, 3.1 %) is
+kept by a crease score of 0.41 against the 0.4 threshold (a sixth part); chair 4: the seat/back
+junction scores 0.374 exact, 0.375 iDT and 0.437 with fast marching, so only fast marching keeps
+the back.
 
     python benchmarks/bench_seg_exact_mu.py [--objects table:8,chair:4 | --objects all]
         [--methods fast_marching,fast_marching_idt] [--cache DIR] [--png DIR]

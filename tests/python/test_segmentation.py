@@ -121,11 +121,12 @@ def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatc
     # μ from exact polyhedral geodesics (MMP) at the same bases segments both the same way
     # (session 10, benchmarks/bench_seg_exact_mu.py: on all 60 built-ins the iDT and exact μ
     # keep the parts of the same 56, fast marching's 58 include these two). Table 8: a 0.2%
-    # piece at a leg's foot forms at level 6 and the region it joins is kept by a crease score
-    # of 0.41 against the 0.4 threshold, a sixth part; chair 4: the seat/back junction scores
-    # 0.374 with exact μ, 0.375 with iDT μ and 0.437 with fast marching's (threshold 0.4), so
-    # only fast marching keeps the back. A change that brought the iDT's μ back to fast
-    # marching's segmentation here would be tuning to fast marching's error.
+    # piece forms at level 6 where a leg meets the top's corner, and the region it joins (that
+    # corner and the leg's upper end) is kept by a crease score of 0.41 against the 0.4
+    # threshold, a sixth part; chair 4: the seat/back junction scores 0.374 with exact μ, 0.375
+    # with iDT μ and 0.437 with fast marching's (threshold 0.4), so only fast marching keeps the
+    # back. A change that brought the iDT's μ back to fast marching's segmentation here would be
+    # tuning to fast marching's error.
     pg = pytest.importorskip("pygeodesic.geodesic", reason="pygeodesic is a bench dependency")
     import partgrasp.segmentation as segmentation
     from partgrasp.geodesic import integral_geodesic, vertex_areas
