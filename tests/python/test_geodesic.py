@@ -307,7 +307,6 @@ def test_intrinsic_delaunay_removes_the_sliver_fan_error_of_bearing_344():
     assert err[True] < 0.015, err
 
 
-
 def test_intrinsic_delaunay_edges_are_surface_paths():
     # Every edge of the intrinsic Delaunay triangulation stands for a straight segment across
     # the input faces, so plain Dijkstra on its graph measures surface paths and can never be
@@ -327,6 +326,7 @@ def test_intrinsic_delaunay_edges_are_surface_paths():
         exact = np.asarray(algo.geodesicDistances(np.array([source], dtype=np.int32), None)[0])
         d = solver.distance(source)
         assert (d >= exact * (1 - 1e-9) - 1e-12).all(), (source, float(np.min(d - exact)))
+
 
 def _plate_with_a_long_edge(H: float, h: float, eps: float = 0.05):
     """A closed unit-square plate of thickness H whose top has the edge A–B across its whole

@@ -104,7 +104,6 @@ def test_builtin_objects_keep_their_parts(name, seed):
         assert seg.n_parts == 2 and seg.cycle_rank == 1
 
 
-
 def _shared_expected_parts(obj, seg, area):
     """Pairs of expected ground-truth parts whose majority part is the same one."""
     tags = _EXPECTED[obj.name]
