@@ -29,7 +29,7 @@ not change): the limb then ends at the last ring before the flare that does neit
 Rings come from Dijkstra on the mesh's edges (a graph metric, a few per cent longer than the
 geodesic, the same for every ring, so slopes are comparable), limited to a few limb lengths.
 Measured on the SHREC'07 development set (README, ``partgrasp.limbs``): 1−RI 0.1403 → 0.1362 and
-CD 0.2135 → 0.2048 over 95 models, the per-class check unchanged (20 / 25).
+CD 0.2135 → 0.2037 over 95 models, the per-class check unchanged (20 / 25).
 """
 
 from __future__ import annotations
