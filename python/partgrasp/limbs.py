@@ -197,6 +197,12 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         parent = next(iter(nbrs[leaf]))
         if len(nbrs[parent]) == 1:
             continue  # two parts: neither is a limb of the other
+        parent_area = float(area[labels == parent].sum())
+        if parent_area < float(area[labels == leaf].sum()):
+            # A limb grows into a body; a parent smaller than the limb is a piece of the same
+            # limb (a chair leg the filter cut in two), which the step must not eat away.
+            log.append(f"limb {leaf} of {parent}: kept (its parent is smaller than it)")
+            continue
         on_cut = ((labels[fa] == leaf) & (labels[fb] == parent)) | (
             (labels[fa] == parent) & (labels[fb] == leaf))
         ring = ev[on_cut]
@@ -221,7 +227,7 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         finite = np.isfinite(d)
         n_levels = int(float(d[finite].max()) / step)
         levels = step * np.arange(1, n_levels + 1)
-        p = isoline_lengths(v, f, d, step, n_levels)
+        p = isoline_lengths(v, f[np.isfinite(d[f]).all(axis=1)], d, step, n_levels)
         ps = np.convolve(p, np.ones(_SMOOTH) / _SMOOTH, mode="same")
         slope = np.gradient(ps, step) if len(ps) > 1 else np.zeros_like(ps)
         flares = np.flatnonzero((levels > s_lo) & (slope > flare * np.pi))
@@ -239,12 +245,6 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
             log.append(f"limb {leaf} of {parent}: kept (narrows beyond its boundary)")
             continue
         face_d = d[f].max(axis=1)
-        parent_area = float(area[labels == parent].sum())
-        if parent_area < float(area[labels == leaf].sum()):
-            # A limb grows into a body; a parent smaller than the limb is a piece of the same
-            # limb (a chair leg the filter cut in two), which the step must not eat away.
-            log.append(f"limb {leaf} of {parent}: kept (its parent is smaller than it)")
-            continue
         total_area = float(area.sum())
         # The limb ends at the flare, or at the last ring before it whose faces neither border a
         # third part nor cut the parent in two (the part graph must not change): one ring less
