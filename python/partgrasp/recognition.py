@@ -339,6 +339,13 @@ one table or animal differ by, and far inside what separates a leg from a top or
 
 _EQUIVALENCE_ROUNDS = 3  # re-matches for equivalence outliers (each forbids what it found)
 
+TWIN_TOLERANCE = 0.1
+"""Two leaves of the part graph hanging from the same part whose attributes (in the units of
+:data:`ATTRIBUTE_SCALES`) all differ by less than this are twins -- a pair of legs, of arms, the
+mirror images a symmetric object is made of -- and get one equivalence class in the tagging
+match. The SHREC'07 dev fourlegs' leg pairs differ by 0.01-0.03 units; a leg and a tail or a head
+by 0.3 and more."""
+
 
 def _match(obj: PartGraph, other: PartGraph | PrototypeGraph, alpha: float,
            extra: np.ndarray | None = None, fold_deletion: bool = True) -> _Match:
@@ -960,6 +967,61 @@ def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | Non
             break
         for i, eq in bad:
             forbid[i] |= np.array([proto.equivalence_class(pid) == eq for pid in proto.part_ids])
+    return _twins_agree(graph, proto, perm)
+
+
+def _twins_agree(graph: PartGraph, proto: PrototypeGraph,
+                 perm: list[str | None]) -> list[str | None]:
+    """Twins (:data:`TWIN_TOLERANCE`) given a repeated class and a single part apart get the class.
+
+    PATH matches parts one by one, so where a prototype's single part looks like an object's leg
+    it can take one leg of a pair: SHREC'07 pig 383's front legs (3.4 % of the area, elongation
+    2.2) are the fourleg prototype's tail to a hair (4.8 %, 2.2), and its real tail, small and
+    curled, took the leg's place. When one twin holds a member of a repeated equivalence class
+    and the other a part of its own, the other twin swaps with the member of that class least
+    like the class (farthest, in attribute units, from the median of the members and the twin;
+    a leaf, as the single part it takes was):
+    the twins are both members, and the single part goes to the odd one out (the twins, mirror
+    images, are not it, whatever their attributes: a pig's front legs sit lower in μ than its
+    hind legs).
+    """
+    adj = graph.adjacency > 0
+    degree = adj.sum(axis=1)
+    x = _normalised(graph.attributes)
+    perm = list(perm)
+
+    def eq_of(i: int) -> str | None:
+        return None if perm[i] is None else proto.equivalence_class(perm[i])
+
+    def repeated(eq: str | None) -> bool:
+        return eq is not None and len(proto.equivalence.get(eq, ())) >= 2
+
+    leaves = [i for i in range(graph.n_parts) if degree[i] == 1]
+    for a in leaves:
+        for b in leaves:
+            if b <= a or not np.array_equal(adj[a], adj[b]):
+                continue
+            if np.max(np.abs(x[a] - x[b])) >= TWIN_TOLERANCE:
+                continue
+            ea, eb = eq_of(a), eq_of(b)
+            if ea == eb or eb is None or ea is None:
+                continue
+            if repeated(ea) and not repeated(eb):
+                holder, single, eq = a, b, ea
+            elif repeated(eb) and not repeated(ea):
+                holder, single, eq = b, a, eb
+            else:
+                continue
+            members = [i for i in range(graph.n_parts) if eq_of(i) == eq]
+            others = [i for i in members if i != holder]
+            if not others:
+                continue
+            med = np.median(x[members + [single]], axis=0)
+            far = np.max(np.abs(x[others] - med), axis=1)
+            odd = others[int(np.argmax(far))]
+            if degree[odd] != 1:
+                continue
+            perm[single], perm[odd] = perm[odd], perm[single]
     return perm
 
 

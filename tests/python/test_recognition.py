@@ -235,6 +235,37 @@ def test_an_extra_part_unlike_the_repeated_ones_keeps_its_neighbours_tag() -> No
     assert rec.parts_tagged("leg") == [2, 3, 4, 5, 6, 7]
 
 
+def _pig_383() -> PartGraph:
+    # SHREC'07 pig 383 as segmented (limb step, session 10) and resized for the grasp benchmark:
+    # the body in three pieces (0: front and head, 1: hindquarters, 2: middle), hind legs 3 and 4
+    # and the small curled tail 7 on 1, front legs 5 and 6 (twins: 3.4 %, elongation 2.2, the
+    # fourleg prototype's tail to a hair) on 0.
+    a = np.zeros((8, 8))
+    for i, j in [(0, 2), (0, 5), (0, 6), (1, 2), (1, 3), (1, 4), (1, 7)]:
+        a[i, j] = a[j, i] = 1
+    attrs = np.array([[0.382, 1.57, 0.317], [0.227, 0.932, 0.309], [0.225, 1.054, 0.063],
+                      [0.043, 1.783, 0.592], [0.041, 1.747, 0.603], [0.034, 2.225, 0.33],
+                      [0.034, 2.257, 0.327], [0.013, 1.267, 0.681]])
+    return PartGraph(a, attrs, 0, "pig383")
+
+
+def test_twins_share_their_tag_and_the_odd_one_out_takes_the_single_part() -> None:
+    from partgrasp.recognition import _twins_agree
+
+    graph = _pig_383()
+    proto = default_ontology()["fourleg"]
+    # The match the grasp benchmark's recognition made: a front leg as the tail, the tail a leg.
+    perm = ["head", None, "body", "leg1", "leg2", "tail", "leg4", "leg3"]
+    fixed = _twins_agree(graph, proto, perm)
+    assert fixed[5] == "leg3" and fixed[7] == "tail"
+    assert sorted(p for p in fixed if p) == sorted(p for p in perm if p)  # a swap, nothing lost
+    # Twins already alike, or parts that are no twins, are left as they are.
+    assert _twins_agree(graph, proto, fixed) == fixed
+    apart = graph.attributes.copy()
+    apart[5, 1] = 3.0  # elongation 3.0 against 2.26: no longer twins
+    assert _twins_agree(PartGraph(graph.adjacency, apart, 0, "x"), proto, perm) == perm
+
+
 def test_a_cup_without_a_loop_gets_no_handle() -> None:
     # A tumbler: wall, inside and bottom, a tree of parts. No part closes a loop, so none is the
     # handle, whatever its attributes; the result says the prototype's handle is missing.
