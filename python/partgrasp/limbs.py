@@ -8,26 +8,32 @@ refinement (:mod:`partgrasp.boundaries`) moves a boundary only inside a band abo
 wide, not the length of a thigh.
 
 :func:`extend_limbs` measures the limb instead of μ. For a leaf part L of the part graph (one
-neighbour P, one boundary loop) it grows geodesic rings from L's tip (its vertex farthest from the boundary) and
-records the length p(s) of the ring at distance s. Along a limb p is its girth and changes slowly;
-where the surface turns out onto the body the ring runs out over it and p grows like a circle's
-circumference on a plane (dp/ds = 2π). The limb ends at the first ring beyond its current
+neighbour P, one boundary loop) it grows geodesic rings from L's tip (its vertex farthest from
+the boundary) and records the length p(s) of the ring at distance s. Along a limb p is its girth
+and changes slowly; where the surface turns out onto the body the ring runs out over it and p
+grows like a circle's circumference on a plane (dp/ds = 2π). The limb ends at the first ring beyond its current
 boundary where dp/ds exceeds ``flare`` · π -- the surface turned more than 30° away from the limb
 (a cone of half-angle α has dp/ds = 2π sin α) at the default 1 -- and takes the faces of P inside
-that ring. The move is refused (the old boundary kept) when
+the last ring before it. L keeps its boundary when
 
 - a ring beyond the boundary is shorter than ``narrowing`` times the longest ring before it
   (from half-way along L on): L is a bulge such as a head whose boundary already sits at its
   neck, and going on would run down the neck;
-- P is smaller than L, or L would take more than ``max_take`` of P's area (P is then a piece of
-  L or its continuation, not a body), or leave P below ``min_part_area`` of the whole (the merge
-  filter's smallest part).
+- P is smaller than L (by the merge filter's areas): P is then a piece of the same limb;
 
-A ring whose faces would border a third part or cut P in two is not taken (the part graph must
-not change): the limb then ends at the last ring before the flare that does neither.
+- the ring holds more than ``max_take`` of P: P is then the limb's continuation, not a body.
 
-Rings come from Dijkstra on the mesh's edges (a graph metric, a few per cent longer than the
-geodesic, the same for every ring, so slopes are comparable), limited to a few limb lengths.
+Over all its limbs together P keeps at least ``1 − max_take`` of the area the merge filter gave
+it, and ``min_part_area`` of the whole; a ring whose faces would take more, border a third part
+or cut P into more pieces is not taken (the part graph must not change), and the limb ends at
+the last ring before the flare that does none of these.
+
+Rings come from Dijkstra on the mesh's edges: a graph metric, longer than the geodesic (13 % on
+a flat grid of right triangles, where the threshold is then nearer 32° than 30°) but the same
+for every ring, so slopes compare; the search stops at four times the straight distance from the
+tip to the far side of the boundary. Part ids in the log are the merge filter's (``segment``
+re-sorts parts by area afterwards).
+
 Measured on the SHREC'07 development set (README, ``partgrasp.limbs``): 1−RI 0.1403 → 0.1362 and
 CD 0.2135 → 0.2037 over 95 models, the per-class check unchanged (20 / 25).
 """
@@ -48,7 +54,9 @@ __all__ = ["LimbExtension", "extend_limbs", "isoline_lengths"]
 #: apart, and a single ring's length jitters with the triangles it crosses.
 _SMOOTH = 3
 #: The search from a limb's tip stops at this many times the straight distance to the far side
-#: of its boundary: the flare lies within a limb length or two beyond it.
+#: of its boundary. A limb the filter cut near its end (a hoof, the foot of a leg cut at a third
+#: of its length) has its flare three limb stubs or more beyond the boundary; 2 was as good on
+#: the SHREC'07 dev models a review checked, and 40 % cheaper, but misses those.
 _REACH = 4.0
 
 
@@ -82,15 +90,18 @@ def isoline_lengths(vertices: np.ndarray, faces: np.ndarray, values: np.ndarray,
     faces : (m, 3) int
         The faces to sum over (any subset of a mesh's faces).
     values : (n,) float
-        A per-vertex function, linear on each face; faces with a non-finite value are skipped.
+        A per-vertex function, linear on each face; faces with a non-finite value are skipped,
+        and levels at or below 0 are not counted.
     step : float
-        Spacing of the levels.
+        Spacing of the levels (> 0).
     n_levels : int
 
     Returns
     -------
     (n_levels,) float
     """
+    if not step > 0:
+        raise ValueError(f"isoline_lengths: step must be > 0, got {step}")
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     d = np.asarray(values, dtype=np.float64)
@@ -109,7 +120,8 @@ def isoline_lengths(vertices: np.ndarray, faces: np.ndarray, values: np.ndarray,
     for j in range(span):
         k = k0 + j
         s = k * step
-        ok = (s > a) & (s < c) & (k <= n_levels)
+        # Half-open (a, c]: a level running along a mesh edge counts once, in the face below it.
+        ok = (s > a) & (s <= c) & (k >= 1) & (k <= n_levels)
         if not ok.any():
             continue
         s, a_, b_, c_ = s[ok], a[ok], b[ok], c[ok]
@@ -190,6 +202,8 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         _, comp = connected_components(g, directed=False)
         return len(np.unique(comp[mask]))
 
+    total_area = float(area.sum())
+    original_area = np.bincount(original, weights=area)
     for leaf in sorted(neighbours()):
         nbrs = neighbours()
         if len(nbrs.get(leaf, ())) != 1:
@@ -197,10 +211,10 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         parent = next(iter(nbrs[leaf]))
         if len(nbrs[parent]) == 1:
             continue  # two parts: neither is a limb of the other
-        parent_area = float(area[labels == parent].sum())
-        if parent_area < float(area[labels == leaf].sum()):
+        if original_area[parent] < original_area[leaf]:
             # A limb grows into a body; a parent smaller than the limb is a piece of the same
-            # limb (a chair leg the filter cut in two), which the step must not eat away.
+            # limb (a chair leg the filter cut in two), which the step must not eat away. The
+            # merge filter's areas decide, so the order the leaves come in does not.
             log.append(f"limb {leaf} of {parent}: kept (its parent is smaller than it)")
             continue
         on_cut = ((labels[fa] == leaf) & (labels[fb] == parent)) | (
@@ -224,41 +238,38 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         reach = float(np.linalg.norm(v[boundary] - v[tip], axis=1).max())
         d = dijkstra(graph, directed=False, indices=tip, limit=_REACH * reach)
         s_lo = float(d[boundary].min())
-        finite = np.isfinite(d)
-        n_levels = int(float(d[finite].max()) / step)
+        near = np.isfinite(d[f]).all(axis=1)
+        n_levels = int(float(d[np.isfinite(d)].max()) / step)
+        if n_levels < _SMOOTH:
+            log.append(f"limb {leaf} of {parent}: kept (too few rings: edges long against it)")
+            continue
         levels = step * np.arange(1, n_levels + 1)
-        p = isoline_lengths(v, f[np.isfinite(d[f]).all(axis=1)], d, step, n_levels)
+        p = isoline_lengths(v, f[near], d, step, n_levels)
         ps = np.convolve(p, np.ones(_SMOOTH) / _SMOOTH, mode="same")
-        slope = np.gradient(ps, step) if len(ps) > 1 else np.zeros_like(ps)
+        slope = np.gradient(ps, step)
         flares = np.flatnonzero((levels > s_lo) & (slope > flare * np.pi))
         if len(flares) == 0:
             log.append(f"limb {leaf} of {parent}: kept (no flare within reach)")
             continue
-        s_end = float(levels[flares[0]] - step)
-        if s_end <= s_lo:
+        k_end = int(flares[0]) - 1  # the last ring before the flare
+        if k_end < 0 or levels[k_end] <= s_lo:
             log.append(f"limb {leaf} of {parent}: kept (flares at its boundary)")
             continue
         # Rings of the limb's outer half count too: a head ends in a neck narrower than itself.
-        span = (levels > 0.5 * s_lo) & (levels <= s_end)
+        span = (levels > 0.5 * s_lo) & (levels <= levels[k_end])
         beyond = levels[span] > s_lo
         if (ps[span] < narrowing * np.maximum.accumulate(ps[span]))[beyond].any():
             log.append(f"limb {leaf} of {parent}: kept (narrows beyond its boundary)")
             continue
-        face_d = d[f].max(axis=1)
-        total_area = float(area.sum())
-        # The limb ends at the flare, or at the last ring before it whose faces neither border a
-        # third part nor cut the parent in two (the part graph must not change): one ring less
-        # at a time, a limb whose flare crosses into a neighbouring body piece stops short of it.
-        outcome = "kept (no face of it inside the flare ring)"
-        while s_end > s_lo:
-            take = (labels == parent) & (face_d <= s_end)
-            share = float(area[take].sum()) / parent_area
-            if share > max_take:
-                outcome = f"kept (would take {share:.0%} of it)"
-                break
-            if parent_area - float(area[take].sum()) < min_part_area * total_area:
-                outcome = "kept (would leave it smaller than a part)"
-                break
+        face_d = np.where(near, d[f].max(axis=1), np.inf)
+        # What the parent must keep: half of what the merge filter gave it (over all its limbs
+        # together, so no order of the leaves lets two limbs eat it away), and a part's worth.
+        keep_area = max((1.0 - max_take) * original_area[parent], min_part_area * total_area)
+        pieces = n_components(labels == parent)
+
+        def trial_at(k: int) -> tuple[np.ndarray | None, str]:
+            """The labels with the limb grown to ring k, or None and why not."""
+            take = (labels == parent) & (face_d <= levels[k])
             trial = labels.copy()
             trial[take] = leaf
             # Only faces the limb reaches through its own.
@@ -269,18 +280,50 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
             attached = np.isin(comp, np.unique(comp[labels == leaf]))
             trial[take & ~attached] = parent
             take &= attached
+            if not take.any():
+                return None, "no face of it inside the ring"
+            if float(area[trial == parent].sum()) < keep_area:
+                return None, "would take too much of it"
             tl, tr = trial[fa], trial[fb]
             touched = ((tl == leaf) & (tr != leaf) & (tr != parent)) | (
                 (tr == leaf) & (tl != leaf) & (tl != parent))
-            if not take.any():
-                break
-            if touched.any() or n_components(trial == parent) != 1:
-                outcome = "kept (every ring to the flare touches another part or splits it)"
-                s_end -= step
-                continue
-            labels = trial
-            outcome = (f"ring {s_lo:.3g} -> {s_end:.3g}, {int(take.sum())} faces "
-                       f"({share:.1%} of it)")
-            break
-        log.append(f"limb {leaf} of {parent}: {outcome}")
+            if touched.any():
+                return None, "would touch another part"
+            if n_components(trial == parent) > pieces:
+                return None, "would split it"
+            return trial, ""
+
+        # The limb ends at the last ring before the flare or, where that ring's faces would
+        # border a third part, split the parent or take too much of it (the part graph must not
+        # change), at the last ring before it that does none of these. Taking more only adds
+        # faces, so the search halves the rings between the boundary and the flare.
+        k_lo = int(np.searchsorted(levels, s_lo, side="right"))  # first ring past the boundary
+        whole = (labels == parent) & (face_d <= levels[k_end])
+        if float(area[whole].sum()) > max_take * original_area[parent]:
+            # The flare ring holds more than max_take of the parent: the parent is the limb's
+            # continuation (a bird's wing running into a narrow body), not a body it hangs from.
+            log.append(f"limb {leaf} of {parent}: kept (its flare ring holds "
+                       f"{float(area[whole].sum()) / original_area[parent]:.0%} of it)")
+            continue
+        best, why = trial_at(k_end)
+        k_best = k_end
+        if best is None:
+            lo, hi = k_lo, k_end - 1
+            k_best = -1
+            while lo <= hi:
+                mid = (lo + hi) // 2
+                t, _ = trial_at(mid)
+                if t is None:
+                    hi = mid - 1
+                else:
+                    best, k_best, lo = t, mid, mid + 1
+        if best is None:
+            log.append(f"limb {leaf} of {parent}: kept ({why} at every ring to the flare)")
+            continue
+        moved = int((best != labels).sum())
+        share = float(area[(best == leaf) & (labels == parent)].sum()) / original_area[parent]
+        labels = best
+        log.append(f"limb {leaf} of {parent}: ring {s_lo:.3g} -> {levels[k_best]:.3g}, "
+                   f"{moved} faces ({share:.1%} of it)"
+                   + ("" if k_best == k_end else f"; stopped short of the flare ({why})"))
     return LimbExtension(labels, int((labels != original).sum()), log)

@@ -48,10 +48,10 @@ from scipy.spatial import cKDTree
 from partgrasp import _core
 from partgrasp._validation import frozen
 from partgrasp.boundaries import refine_boundaries as _refine
-from partgrasp.limbs import extend_limbs as _extend_limbs
 from partgrasp.boundaries import edge_faces, vertex_labels_from_faces
 from partgrasp.errors import InvalidInputError
 from partgrasp.geodesic import integral_geodesic
+from partgrasp.limbs import extend_limbs as _extend_limbs
 from partgrasp.mesh import Mesh, simplify, validate
 
 __all__ = ["PartEdgeInfo", "PartInfo", "ReebGraphInfo", "Segmentation", "segment"]

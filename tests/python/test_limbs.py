@@ -57,13 +57,82 @@ def test_a_leg_cut_low_grows_to_where_it_meets_the_body():
     c = mesh.vertices[mesh.faces].mean(axis=1)
     labels = _labels(mesh, leg_top=-0.7)
     out = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
+    moved = out.face_labels != labels
     for leg in (1, 2):
         mine = out.face_labels == leg
-        # The legs' side walls end at z = 0 (edges 0.04 long); nothing of the slab is taken.
+        # The legs' side walls end at z = 0 (edges 0.04 long) ...
         assert c[mine, 2].max() > -0.05, out.log
-        assert c[mine, 2].max() <= 1e-9, out.log
-    moved = out.face_labels != labels
+    # ... and nothing of the slab is taken, not even its underside round a leg (z = 0).
+    assert not (moved & (c[:, 2] > -1e-9)).any(), out.log
     assert np.all(labels[moved] == 0) and out.moved_faces == int(moved.sum())
+
+
+def test_a_parent_keeps_its_share_over_all_its_limbs():
+    # Each leg's flare ring holds about 7 % of the slab. With max_take 0.1 either leg alone may
+    # take it, both together may not: the budget is the slab's, so the second leg stops short.
+    mesh = _bench()
+    area = mesh.face_areas()
+    labels = _labels(mesh, leg_top=-0.7)
+    out = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2], max_take=0.1)
+    before, after = area[labels == 0].sum(), area[out.face_labels == 0].sum()
+    assert 0.9 * before - 1e-12 <= after < 0.93 * before, out.log
+    assert "stopped short" in out.log[1] and "stopped short" not in out.log[0], out.log
+    # A flare ring holding more than max_take of the parent: the parent is no body, the leg
+    # keeps its boundary.
+    out = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2], max_take=0.05)
+    assert out.moved_faces == 0 and all("flare ring holds" in line for line in out.log), out.log
+
+
+def test_a_limb_on_a_smaller_piece_keeps_its_boundary():
+    # The left leg cut in two by the filter: its foot (z < -0.7) hangs from its upper piece
+    # (-0.7 < z < -0.4), smaller than the foot; the foot must not eat it away.
+    mesh = _bench()
+    c = mesh.vertices[mesh.faces].mean(axis=1)
+    labels = _labels(mesh, leg_top=-0.7)
+    labels[(labels == 0) & (c[:, 0] < 0) & (c[:, 2] < -0.4)] = 3
+    out = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
+    assert np.array_equal(out.face_labels == 1, labels == 1), out.log
+    assert "limb 1 of 3: kept (its parent is smaller than it)" in out.log
+
+
+def test_a_parent_in_two_pieces_still_takes_its_limbs_faces():
+    # A band across the slab's middle is another part, leaving the slab (part 0) in two
+    # pieces, one per leg: not splitting it further is what counts, not its being whole.
+    mesh = _bench()
+    c = mesh.vertices[mesh.faces].mean(axis=1)
+    labels = _labels(mesh, leg_top=-0.7)
+    labels[(labels == 0) & (np.abs(c[:, 0]) < 0.1)] = 3
+    out = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
+    for leg in (1, 2):
+        assert c[out.face_labels == leg, 2].max() > -0.05, out.log
+
+
+def test_a_limb_with_too_few_rings_is_left_alone():
+    # A coarse mesh: edges as long as the limb, so fewer rings than the smoothing needs.
+    solid = m3d.Manifold.cube([2.0, 1.0, 0.6], center=True).translate([0, 0, 0.3])
+    for x in (-0.6, 0.6):
+        solid = solid + m3d.Manifold.cylinder(1.0, 0.15, 0.15, 6).translate([x, 0, -1.0])
+    out = solid.to_mesh()
+    mesh = Mesh(np.asarray(out.vert_properties[:, :3], dtype=np.float64),
+                np.asarray(out.tri_verts, dtype=np.int64))
+    labels = _labels(mesh, leg_top=-0.5)
+    res = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
+    assert res.face_labels.shape == labels.shape
+
+
+def test_isoline_lengths_count_a_level_along_mesh_edges_once_and_no_level_below_zero():
+    mesh = _mesh(m3d.Manifold.cylinder(2.0, 0.25, 0.25, 64))
+    z = mesh.vertices[:, 2]
+    rows = np.unique(np.round(z, 6))
+    step = float(rows[1] - rows[0])  # levels on the vertex rows, along mesh edges
+    circumference = 64 * 2 * 0.25 * np.sin(np.pi / 64)
+    p = isoline_lengths(mesh.vertices, mesh.faces, z, step, 3)
+    assert np.allclose(p, circumference, rtol=1e-5, atol=0), p
+    # Values below zero: their levels are not counted (and do not wrap to the array's end).
+    p = isoline_lengths(mesh.vertices, mesh.faces, z - 1.0 + 0.0123, 0.1, 9)
+    assert np.allclose(p, circumference, rtol=1e-6, atol=0), p
+    with pytest.raises(ValueError, match="step"):
+        isoline_lengths(mesh.vertices, mesh.faces, z, 0.0, 3)
 
 
 def test_a_head_on_a_neck_keeps_its_boundary():
@@ -123,7 +192,17 @@ def test_segment_without_the_step_is_unchanged_by_it():
     assert on.params["extend_limbs"] and not off.params["extend_limbs"]
     assert off.params["limb_faces"] == 0 and off.params["limb_log"] == []
     assert on.n_parts == off.n_parts
-    assert {(e.a, e.b) for e in on.part_edges} == {(e.a, e.b) for e in off.part_edges}
+    # The part graph from the labels themselves (part_edges carry the filter's pairs over).
+    filt = segment(mesh, extend_limbs=False, refine_boundaries=False)
+    mine = segment(mesh, refine_boundaries=False)
+    assert mine.params["limb_faces"] > 0
+
+    # Parts are re-sorted by area afterwards, so compare the graphs up to their ids: the
+    # number of adjacent pairs and the degree sequence.
+    deg = [sorted(np.bincount(np.array(sorted(_pairs(mesh, s.face_labels))).ravel(),
+                              minlength=s.n_parts).tolist()) for s in (filt, mine)]
+    assert deg[0] == deg[1]
+    assert len(_pairs(mesh, filt.face_labels)) == len(_pairs(mesh, mine.face_labels))
 
 
 @pytest.mark.skipif(not (SHREC / "off" / "381.off").exists(),
