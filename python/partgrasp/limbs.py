@@ -34,8 +34,8 @@ for every ring, so slopes compare; the search stops at four times the straight d
 tip to the far side of the boundary. Part ids in the log are the merge filter's (``segment``
 re-sorts parts by area afterwards).
 
-Measured on the SHREC'07 development set (README, ``partgrasp.limbs``): 1−RI 0.1403 → 0.1362 and
-CD 0.2135 → 0.2037 over 95 models, the per-class check unchanged (20 / 25).
+Measured on the SHREC'07 development set (README, ``partgrasp.limbs``): 1−RI 0.1403 → 0.1363 and
+CD 0.2135 → 0.2038 over 95 models, the per-class check unchanged (20 / 25).
 """
 
 from __future__ import annotations

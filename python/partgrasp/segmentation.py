@@ -573,7 +573,7 @@ def segment(
         a limb that meets the body obliquely well down its length (the SHREC'07 fourlegs kept
         their hooves, human arms ended below the shoulder), further than the refinement's band
         reaches. Parts and the part graph stay. On by default (session 10): SHREC'07 dev 1−RI /
-        GCE / LCE / CD 0.1403 / 0.107 / 0.070 / 0.213 -> 0.1362 / 0.103 / 0.067 / 0.204,
+        GCE / LCE / CD 0.1403 / 0.107 / 0.070 / 0.213 -> 0.1363 / 0.103 / 0.068 / 0.204,
         per-class 20 -> 20 of 25; better on humans, hands, pliers, birds, fourlegs, ants,
         armadillos and airplanes, slightly worse on fish, busts and teddies. ``limb_flare`` 1
         was the first value run, not chosen among others.
