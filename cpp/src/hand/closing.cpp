@@ -178,29 +178,36 @@ class ObbQueryTree {
     }
   }
 
-  // Every triangle the box (centre c, axes R columns, half extents h) overlaps, appended to
-  // `out` in no particular order (the caller orders them).
-  void all_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
-                    std::vector<int>& out) const {
-    visit_overlaps(c, R, h, [&out](int tri) {
-      out.push_back(tri);
-      return false;
-    });
-  }
-
   // Whether the box (centre c, axes R columns, half extents h) overlaps any triangle.
   bool any_overlap(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
                    const Eigen::Vector3d& h) const {
     return visit_overlaps(c, R, h, [](int) { return true; });
   }
 
+  // Calls on_triangle(triangle, corners) for every triangle in the leaves the box (centre c,
+  // axes R columns, half extents h) is not culled from, without the exact test: a caller whose
+  // own test implies overlap (contacts(): a point of the triangle within the box) skips the
+  // separating-axis test, the most expensive step for a triangle that does overlap (all 13
+  // axes). The corners are the triangle's vertices in its face order.
+  template <class OnTriangle>
+  void visit_candidates(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                        const Eigen::Vector3d& h, OnTriangle&& on_triangle) const {
+    visit_leaves(c, R, h, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        on_triangle(tri_[static_cast<size_t>(i)], &corner_[3 * static_cast<size_t>(i)]);
+      }
+      return false;
+    });
+  }
+
  private:
-  // Calls on_hit(triangle) for every triangle the box overlaps, in the tree's depth-first order,
-  // until it returns true; returns whether it did. One traversal serves both queries, so the
-  // culling and the exact leaf test cannot drift apart.
-  template <class OnHit>
-  bool visit_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
-                      const Eigen::Vector3d& h, OnHit&& on_hit) const {
+  // Calls on_leaf(first, end) for the leaf ranges [first, end) of tri_/corner_ whose node
+  // boxes the box (centre c, axes R columns, half extents h) may overlap, in the tree's
+  // depth-first order, until it returns true; returns whether it did. The culling of every
+  // query, so no query can drift from another's.
+  template <class OnLeaf>
+  bool visit_leaves(const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
+                    OnLeaf&& on_leaf) const {
     if (nodes_.empty()) return false;
     const Eigen::Matrix3d A = R.cwiseAbs();
     const Eigen::Vector3d ext = A * h;  // the box's AABB half extents
@@ -215,13 +222,7 @@ class ObbQueryTree {
       const Eigen::Vector3d dl = (R.transpose() * d).cwiseAbs();
       if ((dl - h - A.transpose() * n.half).maxCoeff() > 0.0) continue;
       if (n.left < 0) {
-        for (int i = n.begin; i < n.end; ++i) {
-          const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
-          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2]) &&
-              on_hit(tri_[static_cast<size_t>(i)])) {
-            return true;
-          }
-        }
+        if (on_leaf(n.begin, n.end)) return true;
         continue;
       }
       // Depth is about log2(m / 4) + 1: 128 levels cannot be reached by any index range.
@@ -230,6 +231,22 @@ class ObbQueryTree {
       stack[top++] = n.right;
     }
     return false;
+  }
+
+  // Calls on_hit(triangle) for every triangle the box overlaps (exact separating-axis test), in
+  // the tree's depth-first order, until it returns true; returns whether it did.
+  template <class OnHit>
+  bool visit_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                      const Eigen::Vector3d& h, OnHit&& on_hit) const {
+    return visit_leaves(c, R, h, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
+        if (box_triangle_overlap(c, R, h, t[0], t[1], t[2]) && on_hit(tri_[static_cast<size_t>(i)])) {
+          return true;
+        }
+      }
+      return false;
+    });
   }
 
   // A node's box as centre and half extents, the form both queries test (computed once here
@@ -571,44 +588,58 @@ std::vector<ContactPoint> GraspSimulator::contacts(const Eigen::Isometry3d& X_OH
     int face;
     double distance;
   };
+  std::vector<Candidate> cand;
   for (int i = 0; i < N_LINKS; ++i) {
     const Link l = static_cast<Link>(i);
-    // Triangles within max_distance of the box: the box inflated by it, exact SAT.
-    BoxOverlap cb;
-    cb.collect = true;
+    cand.clear();
+    // The contact point of a triangle is its point nearest the box centre: on small triangles
+    // (the procedural and SHREC meshes) it lies in the contact patch; its depth is the
+    // box-frame distance to the box surface (negative inside). A triangle is a candidate when
+    // that point is within max_distance of the box.
+    auto candidate = [&](int f, const Eigen::Vector3d& centre, const Eigen::Matrix3d& R,
+                         const Eigen::Vector3d& h, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+      const Eigen::Vector3d p = closest_on_triangle(centre, a, b, c);
+      const Eigen::Vector3d local = (R.transpose() * (p - centre)).cwiseAbs() - h;
+      const double dist = local.maxCoeff() > 0 ? local.cwiseMax(0.0).norm() : local.maxCoeff();
+      if (dist <= max_distance) cand.push_back({p, f, dist});
+    };
     if (m.bullet_candidates || m.bullet_rank.empty()) {
+      // Triangles within max_distance of the box: the box inflated by it, exact SAT.
+      BoxOverlap cb;
+      cb.collect = true;
       m.overlap(l, X_OH, q, distal, max_distance, cb);
+      if (cb.triangles.empty()) continue;
+      const Eigen::Vector3d h = cb.h - Eigen::Vector3d::Constant(max_distance);
+      cand.reserve(cb.triangles.size());
+      for (const int f : cb.triangles) {
+        candidate(f, cb.c, cb.R, h, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
+                  m.V.row(m.F(f, 2)).transpose());
+      }
     } else {
-      // The same triangles as Bullet's BVH gives (the exact SAT test decides both; Bullet's
-      // quantized AABB pre-test is conservative), from the tree that also culls by the box's
-      // own axes, put in Bullet's report order: the sort below is not stable, so equal depths
-      // (two triangles sharing the nearest vertex) keep the order, hence the contact, they had.
+      // The same candidates as through Bullet's BVH, in Bullet's report order: the sort below
+      // is not stable, so equal depths (two triangles sharing the nearest vertex) keep the
+      // order, hence the contact, they had. The tree also culls by the box's own axes, and no
+      // separating-axis test is needed: a candidate's point lies on the triangle and within
+      // max_distance of the box, so inside the box inflated by it, which the triangle then
+      // overlaps; the SAT test (all 13 axes for a triangle that overlaps) was most of a
+      // contact query's cost on a finely meshed cup (SHREC'07 teacup 23, 30K faces: ~270
+      // triangles per hand). Ordered by rank once filtered: the same sequence as filtering
+      // the rank-ordered overlaps.
       const OrientedBox box = link_box(l, q, distal);
       const Eigen::Isometry3d X = X_OH * box.X_HB;
-      cb.c = X.translation();
-      cb.R = X.linear();
-      cb.h = box.half_extents + Eigen::Vector3d::Constant(max_distance);
+      const Eigen::Vector3d centre = X.translation();
+      const Eigen::Matrix3d R = X.linear();
+      const Eigen::Vector3d inflated = box.half_extents + Eigen::Vector3d::Constant(max_distance);
+      // The same expression as the Bullet path (inflated, then deflated): the same bits.
+      const Eigen::Vector3d h = inflated - Eigen::Vector3d::Constant(max_distance);
       ++m.queries;
-      m.tree.all_overlaps(cb.c, cb.R, cb.h, cb.triangles);
-      std::sort(cb.triangles.begin(), cb.triangles.end(), [&](int a, int b) {
-        return m.bullet_rank[static_cast<size_t>(a)] < m.bullet_rank[static_cast<size_t>(b)];
+      m.tree.visit_candidates(centre, R, inflated, [&](int f, const Eigen::Vector3d* t) {
+        candidate(f, centre, R, h, t[0], t[1], t[2]);
       });
-    }
-    if (cb.triangles.empty()) continue;
-    const Eigen::Vector3d h = cb.h - Eigen::Vector3d::Constant(max_distance);
-    std::vector<Candidate> cand;
-    cand.reserve(cb.triangles.size());
-    for (const int f : cb.triangles) {
-      // The contact point of a triangle is its point nearest the box centre: on small
-      // triangles (the procedural and SHREC meshes) it lies in the contact patch; its depth
-      // is the box-frame distance to the box surface (negative inside).
-      const Eigen::Vector3d a = m.V.row(m.F(f, 0)).transpose(), b = m.V.row(m.F(f, 1)).transpose(),
-                            c = m.V.row(m.F(f, 2)).transpose();
-      const Eigen::Vector3d p = closest_on_triangle(cb.c, a, b, c);
-      const Eigen::Vector3d local = (cb.R.transpose() * (p - cb.c)).cwiseAbs() - h;
-      const double dist = local.maxCoeff() > 0 ? local.cwiseMax(0.0).norm() : local.maxCoeff();
-      if (dist > max_distance) continue;
-      cand.push_back({p, f, dist});
+      std::sort(cand.begin(), cand.end(), [&](const Candidate& x, const Candidate& y) {
+        return m.bullet_rank[static_cast<size_t>(x.face)] < m.bullet_rank[static_cast<size_t>(y.face)];
+      });
     }
     // Deepest first, then greedy thinning: a box resting on a facet overlaps many triangles;
     // nearby points add no new wrench direction, only hull cost.
