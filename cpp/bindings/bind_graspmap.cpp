@@ -128,7 +128,8 @@ void bind_graspmap(py::module_ m) {
       .def_readwrite("support_wrist", &SamplerOptions::support_wrist)
       .def_readwrite("support_predict", &SamplerOptions::support_predict)
       .def_readwrite("max_draws", &SamplerOptions::max_draws)
-      .def_readwrite("junction_radius", &SamplerOptions::junction_radius);
+      .def_readwrite("junction_radius", &SamplerOptions::junction_radius)
+      .def_readwrite("vote_stop", &SamplerOptions::vote_stop);
 
   m.def(
       "part_frame",
@@ -156,6 +157,7 @@ void bind_graspmap(py::module_ m) {
         d["start_in_collision"] = s.start_in_collision;
         d["no_contact"] = s.no_contact;
         d["closed_off_part"] = s.closed_off_part;
+        d["stopped_off_part"] = s.stopped_off_part;
         d["rejected_rank"] = s.rejected_rank;
         d["rejected_projection"] = s.rejected_projection;
         d["rejected_hull"] = s.rejected_hull;

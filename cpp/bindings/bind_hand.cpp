@@ -115,7 +115,8 @@ void bind_hand(py::module_ m) {
   py::enum_<ClosingStatus>(m, "ClosingStatus", "How an approach-and-close trial ended.")
       .value("closed", ClosingStatus::Closed)
       .value("no_contact", ClosingStatus::NoContact)
-      .value("start_in_collision", ClosingStatus::StartInCollision);
+      .value("start_in_collision", ClosingStatus::StartInCollision)
+      .value("stopped", ClosingStatus::Stopped);
 
   py::class_<ClosingResult>(m, "ClosingResult", "Outcome of one approach-and-close trial.")
       .def_readonly("status", &ClosingResult::status)

@@ -625,6 +625,10 @@ class PartBasedOptions:
     the draw stays uniform: there a part also meets the support, and neither weighting tried
     (with or without the distance to the support) kept every dev model's floor coverage
     (fourleg 384 lost 15 of its 220 grasps over seeds 0-2, table 142 9 of 26).
+    ``vote_stop`` ends a trial's closing once the intended part has lost the eq. (1)-(2) vote
+    whatever the fingers still to close could add (counted in ``stopped_off_part``, a subset of
+    ``closed_off_part``): the kept grasps are the same, bit for bit, as with every trial closed
+    fully (the paper's reading), and a trial that closes on another part costs less.
     ``max_trials_per_part`` bounds the trials whose open hand starts free of the object (a draw
     whose every roll starts in collision is found by a collision test alone, like a support
     pre-check, and counts as ``start_in_collision`` but not against the budget).
@@ -662,6 +666,7 @@ class PartBasedOptions:
     support_predict: bool = True
     max_draws_per_part: int = 0
     junction_radius: float = _core.hand.PALM_DIAMETER / 2
+    vote_stop: bool = True
 
     def _sampler(self, has_samples: bool, supports: tuple[Support, ...] = ()) -> Any:
         o = _core.graspmap.SamplerOptions()
@@ -673,6 +678,7 @@ class PartBasedOptions:
         o.support_predict = bool(self.support_predict)
         o.max_draws = int(self.max_draws_per_part or DRAWS_PER_TRIAL * self.max_trials_per_part)
         o.junction_radius = float(self.junction_radius)
+        o.vote_stop = bool(self.vote_stop)
         # A part too small to hold a surface sample is sampled along its axis only.
         o.surface_probability = self.surface_probability if has_samples else 0.0
         for name in ("local_radius", "axis_fraction", "tilt_deg", "roll_deg", "max_spread",

@@ -407,6 +407,31 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     if (!(total > 0.0)) cum.clear();
   }
   std::vector<Eigen::Vector3d> pts;
+  // The early end of a closing whose eq. (1)-(2) vote is already lost (SamplerOptions::
+  // vote_stop): the contacts so far are final (hand::ContactStop), each link still to close
+  // adds at most max_contacts_per_link votes, and PartVoter::vote gives ties to the smaller
+  // label. So the part has lost when another label o has n_o > n_part + room, or n_o = n_part +
+  // room with o < part. On SHREC'07 teacup 23 (handle under a palm-sized body) 31% of the trials
+  // that close on the body are decided once two fingers have closed; on table 142's legs only
+  // 3% (there the fingers mostly touch the top alone, which the third finger could still
+  // outvote).
+  std::map<Index, int> stop_counts;
+  size_t stop_seen = 0;
+  const int per_link = sim.options().max_contacts_per_link;
+  const hand::ContactStop vote_lost = [&](const std::vector<hand::ContactPoint>& cs, int left) {
+    for (; stop_seen < cs.size(); ++stop_seen) {
+      ++stop_counts[voter.labels()[voter.nearest(cs[stop_seen].point)]];
+    }
+    const auto it = stop_counts.find(part);
+    const int mine = it == stop_counts.end() ? 0 : it->second;
+    const int room = left * per_link;
+    for (const auto& [label, n] : stop_counts) {
+      if (label != part && (n > mine + room || (n == mine + room && label < part))) return true;
+    }
+    return false;
+  };
+  const hand::ContactStop no_stop;
+  const hand::ContactStop& stop_rule = o.vote_stop ? vote_lost : no_stop;
   // The trial budget counts trials whose open hand starts free (approached and closed): a start
   // in collision is found by one collision test before any motion, like the support pre-check
   // of a draw, and costs as little. Between a horse's legs and under its body most draws start
@@ -545,8 +570,9 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     hand::ClosingResult r;
     Eigen::Isometry3d X = rolls.front().second;
     for (const auto& [rk, Xs] : rolls) {
-      r = walls.empty() ? sim.simulate(Xs, q, offset, max_travel)
-                        : sim.simulate(Xs, q, offset, max_travel, walls);
+      stop_counts.clear();
+      stop_seen = 0;
+      r = sim.simulate(Xs, q, offset, max_travel, walls, stop_rule);
       roll = rk;
       X = Xs;
       if (r.status != hand::ClosingStatus::StartInCollision) break;
@@ -555,6 +581,13 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
     if (r.status == hand::ClosingStatus::StartInCollision) {
       ++st.start_in_collision;
       st.seconds_start_in_collision += seconds_since(t_draw);
+      continue;
+    }
+    if (r.status == hand::ClosingStatus::Stopped) {
+      // Closed on another part (the vote was lost before the last finger closed).
+      ++st.closed_off_part;
+      ++st.stopped_off_part;
+      st.seconds_off_part += seconds_since(t_draw);
       continue;
     }
     if (r.status != hand::ClosingStatus::Closed) {
@@ -579,9 +612,26 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
       }
     }
     t0 = std::chrono::steady_clock::now();
-    pts.clear();
-    for (const auto& ct : r.contacts) pts.push_back(ct.point);
-    const PartVoter::Vote v = voter.vote(pts);
+    PartVoter::Vote v;
+    if (o.vote_stop) {
+      // The stop rule has counted the votes of all but the last finger's contacts: the rest,
+      // then PartVoter::vote's decision on the counts (the smaller label wins a tie).
+      for (; stop_seen < r.contacts.size(); ++stop_seen) {
+        ++stop_counts[voter.labels()[voter.nearest(r.contacts[stop_seen].point)]];
+      }
+      int best = 0;
+      for (const auto& [label, n] : stop_counts) {
+        if (n > best) {
+          best = n;
+          v.part = label;
+        }
+      }
+      v.share = double(best) / double(r.contacts.size());
+    } else {
+      pts.clear();
+      for (const auto& ct : r.contacts) pts.push_back(ct.point);
+      v = voter.vote(pts);
+    }
     st.seconds_vote += seconds_since(t0);
     if (v.part != part) {
       ++st.closed_off_part;

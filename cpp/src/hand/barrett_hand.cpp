@@ -112,19 +112,32 @@ Eigen::Isometry3d knuckle_frame(int finger, double spread) {
   return X;
 }
 
-Eigen::Isometry3d proximal_frame(int finger, double spread, double theta) {
-  Eigen::Isometry3d X = knuckle_frame(finger, spread);
+namespace {
+
+// The proximal and distal frames from the knuckle frame K (one expression each, shared by the
+// frame functions and the boxes, so both give the same bits).
+Eigen::Isometry3d proximal_from(const Eigen::Isometry3d& K, double theta) {
+  Eigen::Isometry3d X = K;
   X.linear() = X.linear() * link_rotation(theta);
   return X;
 }
 
-Eigen::Isometry3d distal_frame(int finger, double spread, double theta, double phi) {
-  const Eigen::Isometry3d K = knuckle_frame(finger, spread);
-  const Eigen::Isometry3d P = proximal_frame(finger, spread, theta);
+Eigen::Isometry3d distal_from(const Eigen::Isometry3d& K, double theta, double phi) {
+  const Eigen::Isometry3d P = proximal_from(K, theta);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = K.linear() * link_rotation(theta + phi);
   X.translation() = P.translation() + A2 * P.linear().col(0);
   return X;
+}
+
+}  // namespace
+
+Eigen::Isometry3d proximal_frame(int finger, double spread, double theta) {
+  return proximal_from(knuckle_frame(finger, spread), theta);
+}
+
+Eigen::Isometry3d distal_frame(int finger, double spread, double theta, double phi) {
+  return distal_from(knuckle_frame(finger, spread), theta, phi);
 }
 
 Eigen::Vector3d fingertip(int finger, double spread, double theta, double phi) {
@@ -142,16 +155,22 @@ OrientedBox link_box(Link link, const Joints& q, const DistalAngles& distal) {
     return box;
   }
   const int k = link_finger(link);
-  const double spread = q[0], theta = q[1 + k];
-  if (link_is_distal(link)) {
-    box.X_HB = distal_frame(k, spread, theta, distal[k]);
-    box.X_HB.translation() += 0.5 * A3 * box.X_HB.linear().col(0);
-    box.half_extents = Eigen::Vector3d(0.5 * A3, 0.5 * DISTAL_WIDTH, 0.5 * DISTAL_THICKNESS);
-  } else {
-    box.X_HB = proximal_frame(k, spread, theta);
-    box.X_HB.translation() += 0.5 * A2 * box.X_HB.linear().col(0);
-    box.half_extents = Eigen::Vector3d(0.5 * A2, 0.5 * PROXIMAL_WIDTH, 0.5 * PROXIMAL_THICKNESS);
-  }
+  const Eigen::Isometry3d K = knuckle_frame(k, q[0]);
+  return link_is_distal(link) ? distal_box(link, K, q[1 + k], distal[k])
+                              : proximal_box(link, K, q[1 + k]);
+}
+
+OrientedBox proximal_box(Link link, const Eigen::Isometry3d& K, double theta) {
+  OrientedBox box{link, proximal_from(K, theta), Eigen::Vector3d::Zero()};
+  box.X_HB.translation() += 0.5 * A2 * box.X_HB.linear().col(0);
+  box.half_extents = Eigen::Vector3d(0.5 * A2, 0.5 * PROXIMAL_WIDTH, 0.5 * PROXIMAL_THICKNESS);
+  return box;
+}
+
+OrientedBox distal_box(Link link, const Eigen::Isometry3d& K, double theta, double phi) {
+  OrientedBox box{link, distal_from(K, theta, phi), Eigen::Vector3d::Zero()};
+  box.X_HB.translation() += 0.5 * A3 * box.X_HB.linear().col(0);
+  box.half_extents = Eigen::Vector3d(0.5 * A3, 0.5 * DISTAL_WIDTH, 0.5 * DISTAL_THICKNESS);
   return box;
 }
 

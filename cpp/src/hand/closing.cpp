@@ -320,6 +320,8 @@ struct GraspSimulator::Impl {
   mutable int queries = 0;
   // Half-spaces of the current simulate()/close() call (none outside one).
   const std::vector<HalfSpace>* walls = nullptr;
+  // Stop rule of the current simulate() call (none outside one).
+  const ContactStop* stop = nullptr;
 
   // Whether a link box at X_OH crosses or touches one of the walls: the box's support function
   // along the wall normal (centre plus Σ h_k |n·a_k|) against the offset.
@@ -581,84 +583,88 @@ bool GraspSimulator::in_collision(const Eigen::Isometry3d& X_OH, const Joints& q
 std::vector<ContactPoint> GraspSimulator::contacts(const Eigen::Isometry3d& X_OH, const Joints& q,
                                                    const DistalAngles& distal,
                                                    double max_distance) const {
-  Impl& m = *impl_;
   std::vector<ContactPoint> out;
+  for (int i = 0; i < N_LINKS; ++i) {
+    append_link_contacts(static_cast<Link>(i), X_OH, q, distal, max_distance, out);
+  }
+  return out;
+}
+
+void GraspSimulator::append_link_contacts(Link l, const Eigen::Isometry3d& X_OH, const Joints& q,
+                                          const DistalAngles& distal, double max_distance,
+                                          std::vector<ContactPoint>& out) const {
+  Impl& m = *impl_;
   struct Candidate {
     Eigen::Vector3d point;
     int face;
     double distance;
   };
   std::vector<Candidate> cand;
-  for (int i = 0; i < N_LINKS; ++i) {
-    const Link l = static_cast<Link>(i);
-    cand.clear();
-    // The contact point of a triangle is its point nearest the box centre: on small triangles
-    // (the procedural and SHREC meshes) it lies in the contact patch; its depth is the
-    // box-frame distance to the box surface (negative inside). A triangle is a candidate when
-    // that point is within max_distance of the box.
-    auto candidate = [&](int f, const Eigen::Vector3d& centre, const Eigen::Matrix3d& R,
-                         const Eigen::Vector3d& h, const Eigen::Vector3d& a,
-                         const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-      const Eigen::Vector3d p = closest_on_triangle(centre, a, b, c);
-      const Eigen::Vector3d local = (R.transpose() * (p - centre)).cwiseAbs() - h;
-      const double dist = local.maxCoeff() > 0 ? local.cwiseMax(0.0).norm() : local.maxCoeff();
-      if (dist <= max_distance) cand.push_back({p, f, dist});
-    };
-    if (m.bullet_candidates || m.bullet_rank.empty()) {
-      // Triangles within max_distance of the box: the box inflated by it, exact SAT.
-      BoxOverlap cb;
-      cb.collect = true;
-      m.overlap(l, X_OH, q, distal, max_distance, cb);
-      if (cb.triangles.empty()) continue;
-      const Eigen::Vector3d h = cb.h - Eigen::Vector3d::Constant(max_distance);
-      cand.reserve(cb.triangles.size());
-      for (const int f : cb.triangles) {
-        candidate(f, cb.c, cb.R, h, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
-                  m.V.row(m.F(f, 2)).transpose());
-      }
-    } else {
-      // The same candidates as through Bullet's BVH, in Bullet's report order: the sort below
-      // is not stable, so equal depths (two triangles sharing the nearest vertex) keep the
-      // order, hence the contact, they had. The tree also culls by the box's own axes, and no
-      // separating-axis test is needed: a candidate's point lies on the triangle and within
-      // max_distance of the box, so inside the box inflated by it, which the triangle then
-      // overlaps; the SAT test (all 13 axes for a triangle that overlaps) was most of a
-      // contact query's cost on a finely meshed cup (SHREC'07 teacup 23, 30K faces: ~270
-      // triangles per hand). Ordered by rank once filtered: the same sequence as filtering
-      // the rank-ordered overlaps.
-      const OrientedBox box = link_box(l, q, distal);
-      const Eigen::Isometry3d X = X_OH * box.X_HB;
-      const Eigen::Vector3d centre = X.translation();
-      const Eigen::Matrix3d R = X.linear();
-      const Eigen::Vector3d inflated = box.half_extents + Eigen::Vector3d::Constant(max_distance);
-      // The same expression as the Bullet path (inflated, then deflated): the same bits.
-      const Eigen::Vector3d h = inflated - Eigen::Vector3d::Constant(max_distance);
-      ++m.queries;
-      m.tree.visit_candidates(centre, R, inflated, [&](int f, const Eigen::Vector3d* t) {
-        candidate(f, centre, R, h, t[0], t[1], t[2]);
-      });
-      std::sort(cand.begin(), cand.end(), [&](const Candidate& x, const Candidate& y) {
-        return m.bullet_rank[static_cast<size_t>(x.face)] < m.bullet_rank[static_cast<size_t>(y.face)];
-      });
+  // The contact point of a triangle is its point nearest the box centre: on small triangles
+  // (the procedural and SHREC meshes) it lies in the contact patch; its depth is the
+  // box-frame distance to the box surface (negative inside). A triangle is a candidate when
+  // that point is within max_distance of the box.
+  auto candidate = [&](int f, const Eigen::Vector3d& centre, const Eigen::Matrix3d& R,
+                       const Eigen::Vector3d& h, const Eigen::Vector3d& a,
+                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    const Eigen::Vector3d p = closest_on_triangle(centre, a, b, c);
+    const Eigen::Vector3d local = (R.transpose() * (p - centre)).cwiseAbs() - h;
+    const double dist = local.maxCoeff() > 0 ? local.cwiseMax(0.0).norm() : local.maxCoeff();
+    if (dist <= max_distance) cand.push_back({p, f, dist});
+  };
+  if (m.bullet_candidates || m.bullet_rank.empty()) {
+    // Triangles within max_distance of the box: the box inflated by it, exact SAT.
+    BoxOverlap cb;
+    cb.collect = true;
+    m.overlap(l, X_OH, q, distal, max_distance, cb);
+    if (cb.triangles.empty()) return;
+    const Eigen::Vector3d h = cb.h - Eigen::Vector3d::Constant(max_distance);
+    cand.reserve(cb.triangles.size());
+    for (const int f : cb.triangles) {
+      candidate(f, cb.c, cb.R, h, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
+                m.V.row(m.F(f, 2)).transpose());
     }
-    // Deepest first, then greedy thinning: a box resting on a facet overlaps many triangles;
-    // nearby points add no new wrench direction, only hull cost.
-    std::sort(cand.begin(), cand.end(),
-              [](const Candidate& x, const Candidate& y) { return x.distance < y.distance; });
-    int kept = 0;
-    const size_t first = out.size();
-    for (const Candidate& cd : cand) {
-      if (kept >= options_.max_contacts_per_link) break;
-      bool near = false;
-      for (size_t j = first; j < out.size(); ++j) {
-        near = near || (out[j].point - cd.point).norm() < options_.contact_merge;
-      }
-      if (near) continue;
-      out.push_back({cd.point, -m.face_normals[cd.face], l, cd.face, cd.distance});
-      ++kept;
-    }
+  } else {
+    // The same candidates as through Bullet's BVH, in Bullet's report order: the sort below
+    // is not stable, so equal depths (two triangles sharing the nearest vertex) keep the
+    // order, hence the contact, they had. The tree also culls by the box's own axes, and no
+    // separating-axis test is needed: a candidate's point lies on the triangle and within
+    // max_distance of the box, so inside the box inflated by it, which the triangle then
+    // overlaps; the SAT test (all 13 axes for a triangle that overlaps) was most of a
+    // contact query's cost on a finely meshed cup (SHREC'07 teacup 23, 30K faces: ~270
+    // triangles per hand). Ordered by rank once filtered: the same sequence as filtering
+    // the rank-ordered overlaps.
+    const OrientedBox box = link_box(l, q, distal);
+    const Eigen::Isometry3d X = X_OH * box.X_HB;
+    const Eigen::Vector3d centre = X.translation();
+    const Eigen::Matrix3d R = X.linear();
+    const Eigen::Vector3d inflated = box.half_extents + Eigen::Vector3d::Constant(max_distance);
+    // The same expression as the Bullet path (inflated, then deflated): the same bits.
+    const Eigen::Vector3d h = inflated - Eigen::Vector3d::Constant(max_distance);
+    ++m.queries;
+    m.tree.visit_candidates(centre, R, inflated, [&](int f, const Eigen::Vector3d* t) {
+      candidate(f, centre, R, h, t[0], t[1], t[2]);
+    });
+    std::sort(cand.begin(), cand.end(), [&](const Candidate& x, const Candidate& y) {
+      return m.bullet_rank[static_cast<size_t>(x.face)] < m.bullet_rank[static_cast<size_t>(y.face)];
+    });
   }
-  return out;
+  // Deepest first, then greedy thinning: a box resting on a facet overlaps many triangles;
+  // nearby points add no new wrench direction, only hull cost.
+  std::sort(cand.begin(), cand.end(),
+            [](const Candidate& x, const Candidate& y) { return x.distance < y.distance; });
+  int kept = 0;
+  const size_t first = out.size();
+  for (const Candidate& cd : cand) {
+    if (kept >= options_.max_contacts_per_link) break;
+    bool near = false;
+    for (size_t j = first; j < out.size(); ++j) {
+      near = near || (out[j].point - cd.point).norm() < options_.contact_merge;
+    }
+    if (near) continue;
+    out.push_back({cd.point, -m.face_normals[cd.face], l, cd.face, cd.distance});
+    ++kept;
+  }
 }
 
 namespace {
@@ -682,6 +688,13 @@ struct WallScope {
   ~WallScope() { slot = nullptr; }
 };
 
+// Sets the simulator's stop rule for one call and clears it however the call ends.
+struct StopScope {
+  const ContactStop*& slot;
+  StopScope(const ContactStop*& s, const ContactStop* rule) : slot(s) { slot = rule; }
+  ~StopScope() { slot = nullptr; }
+};
+
 }  // namespace
 
 ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre,
@@ -696,6 +709,16 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
                                        const std::vector<HalfSpace>& walls) const {
   check_walls(walls);
   WallScope scope(impl_->walls, &walls);
+  return simulate(X_OH_start, joints_pre, offset, max_approach);
+}
+
+ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
+                                       double offset, double max_approach,
+                                       const std::vector<HalfSpace>& walls,
+                                       const ContactStop& stop) const {
+  check_walls(walls);
+  WallScope scope(impl_->walls, &walls);
+  StopScope stop_scope(impl_->stop, stop ? &stop : nullptr);
   return simulate(X_OH_start, joints_pre, offset, max_approach);
 }
 
@@ -716,8 +739,36 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
     return r;
   }
   const double tol = options_.angle_tolerance;
+  // With a stop rule the contacts are found link by link as each becomes final (the palm now,
+  // a finger once it has closed): each link's contacts depend on its own box only, so they are
+  // those contacts() finds on the closed hand, in the same (link) order.
+  const ContactStop* stop = m.stop;
+  std::vector<ContactPoint> found;
+  auto stopped_here = [&](int links_left) {
+    if (links_left <= 0 || !(*stop)(found, links_left)) return false;
+    r.status = ClosingStatus::Stopped;
+    r.joints = q;
+    r.distal = d;
+    r.contacts = std::move(found);
+    r.n_queries = m.queries - q0;
+    return true;
+  };
+  if (stop != nullptr) {
+    append_link_contacts(Link::Palm, X_OH, q, d, options_.contact_distance, found);
+    if (stopped_here(N_LINKS - 1)) return r;
+  }
   for (int k = 0; k < N_FINGERS; ++k) {
     const Link prox = static_cast<Link>(1 + 2 * k), dist = static_cast<Link>(2 + 2 * k);
+    // The knuckle does not move while the finger closes (the spread is fixed): its frame once
+    // per finger instead of in every link box (link_box() computes the same boxes from it;
+    // the kinematics were a sixth of a SHREC'07 table's closing instructions).
+    const Eigen::Isometry3d K = knuckle_frame(k, q[0]);
+    auto prox_hits = [&](const Joints& qq, const DistalAngles& dd) {
+      return m.box_hits(proximal_box(prox, K, qq[1 + k]), X_OH, qq, dd);
+    };
+    auto dist_hits = [&](const Joints& qq, const DistalAngles& dd) {
+      return m.box_hits(distal_box(dist, K, qq[1 + k], dd[k]), X_OH, qq, dd);
+    };
     // Coupled phase: both links move together (θ, θ/3 + 42°).
     auto pose_at = [&](double theta, Joints& qq, DistalAngles& dd) {
       qq = q;
@@ -732,8 +783,8 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
       Joints qq;
       DistalAngles dd;
       pose_at(next, qq, dd);
-      const bool hp = m.link_hits(prox, X_OH, qq, dd);
-      const bool hd = !hp && m.link_hits(dist, X_OH, qq, dd);
+      const bool hp = prox_hits(qq, dd);
+      const bool hd = !hp && dist_hits(qq, dd);
       if (!hp && !hd) {
         theta = next;
         continue;
@@ -744,8 +795,8 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
       while (hi - lo > tol) {
         const double mid = 0.5 * (lo + hi);
         pose_at(mid, qq, dd);
-        const bool mp = m.link_hits(prox, X_OH, qq, dd);
-        const bool md = !mp && m.link_hits(dist, X_OH, qq, dd);
+        const bool mp = prox_hits(qq, dd);
+        const bool md = !mp && dist_hits(qq, dd);
         if (mp || md) {
           hi = mid;
           hi_prox = mp;
@@ -760,35 +811,41 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
     q[1 + k] = theta;
     d[k] = theta * DISTAL_RATIO + DISTAL_OFFSET;
     r.finger_contact[k] = stopped;
-    if (!proximal_blocked) continue;
-    // TorqueSwitch breakaway: the proximal link holds, the distal link closes on alone.
-    r.breakaway[k] = true;
-    double phi = d[k];
-    bool distal_stopped = false;
-    auto hits_phi = [&](double p) {
-      DistalAngles dd = d;
-      dd[k] = p;
-      return m.link_hits(dist, X_OH, q, dd);
-    };
-    while (phi < DISTAL_MAX && !distal_stopped) {
-      const double next = std::min(phi + options_.angle_step, DISTAL_MAX);
-      if (!hits_phi(next)) {
-        phi = next;
-        continue;
+    if (proximal_blocked) {
+      // TorqueSwitch breakaway: the proximal link holds, the distal link closes on alone.
+      r.breakaway[k] = true;
+      double phi = d[k];
+      bool distal_stopped = false;
+      auto hits_phi = [&](double p) {
+        DistalAngles dd = d;
+        dd[k] = p;
+        return dist_hits(q, dd);
+      };
+      while (phi < DISTAL_MAX && !distal_stopped) {
+        const double next = std::min(phi + options_.angle_step, DISTAL_MAX);
+        if (!hits_phi(next)) {
+          phi = next;
+          continue;
+        }
+        double lo = phi, hi = next;
+        while (hi - lo > tol) {
+          const double mid = 0.5 * (lo + hi);
+          (hits_phi(mid) ? hi : lo) = mid;
+        }
+        phi = hi;
+        distal_stopped = true;
       }
-      double lo = phi, hi = next;
-      while (hi - lo > tol) {
-        const double mid = 0.5 * (lo + hi);
-        (hits_phi(mid) ? hi : lo) = mid;
-      }
-      phi = hi;
-      distal_stopped = true;
+      d[k] = phi;
     }
-    d[k] = phi;
+    if (stop != nullptr) {
+      append_link_contacts(prox, X_OH, q, d, options_.contact_distance, found);
+      append_link_contacts(dist, X_OH, q, d, options_.contact_distance, found);
+      if (stopped_here(N_LINKS - 1 - 2 * (k + 1))) return r;
+    }
   }
   r.joints = q;
   r.distal = d;
-  r.contacts = contacts(X_OH, q, d, options_.contact_distance);
+  r.contacts = stop != nullptr ? std::move(found) : contacts(X_OH, q, d, options_.contact_distance);
   r.status = r.contacts.empty() ? ClosingStatus::NoContact : ClosingStatus::Closed;
   if (!r.contacts.empty() && options_.evaluate_quality) {
     Vertices P(static_cast<Eigen::Index>(r.contacts.size()), 3), N(P.rows(), 3);

@@ -47,6 +47,7 @@ class SamplerOptions:
     """
     support_predict: bool
     support_wrist: bool
+    vote_stop: bool
     def __init__(self) -> None:
         ...
     @property

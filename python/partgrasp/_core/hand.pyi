@@ -136,11 +136,14 @@ class ClosingStatus:
       no_contact
     
       start_in_collision
+    
+      stopped
     """
     __members__: typing.ClassVar[dict[str, ClosingStatus]]
     closed: typing.ClassVar[ClosingStatus]
     no_contact: typing.ClassVar[ClosingStatus]
     start_in_collision: typing.ClassVar[ClosingStatus]
+    stopped: typing.ClassVar[ClosingStatus]
     @typing.overload
     def __eq__(self, other: ClosingStatus) -> bool:
         ...

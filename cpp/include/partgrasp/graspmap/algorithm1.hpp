@@ -28,7 +28,10 @@
 /// 4. Closed trials vote (eq. 1-2) over their contacts; only those on the intended part are
 ///    evaluated: rank, then the force and torque projections, then the 6-D hull (grasp::
 ///    wrench_hull_quality). Force-closure grasps are kept until `per_part` are found or the
-///    trial budget is spent.
+///    trial budget is spent. With `vote_stop` (a departure from the paper's Algorithm 1, which
+///    closes every trial fully) the closing ends early once the vote is lost whatever the
+///    fingers still to close add (at most ClosingOptions::max_contacts_per_link contacts per
+///    link): the same decision, and so the same kept grasps, for fewer collision queries.
 ///
 /// @par Supports (the robot's environment)
 /// A map is made for an object standing on something: the floor where it stands and, for an
@@ -174,6 +177,10 @@ struct SamplerOptions {
   /// neighbour, are drawn less); 0, or any support: uniform. The Python options set the palm's
   /// radius.
   double junction_radius = 0.0;
+  /// Stop a trial's closing once the eq. (1)-(2) vote is lost for the part whatever the fingers
+  /// still to close add (hand::ContactStop; counted in `stopped_off_part`): the same grasps
+  /// are kept, a closed-off-part trial costs less. Off: every trial closes all three fingers.
+  bool vote_stop = true;
 };
 
 /// @brief The part a map is built for: its vertices (centroid and PCA axes, Algorithm 1 lines
@@ -213,6 +220,9 @@ struct PartGraspStats {
   int rejected_support = 0;    ///< Closed, but the hand crosses a support (open or closed).
   int rejected_support_closed = 0;  ///< Of those, the closed hand crosses one.
   int closed_off_part = 0;     ///< Closed, but the contacts voted for another part.
+  /// Of those, stopped before the last finger closed: the vote was already lost (vote_stop;
+  /// with supports these may include trials the support test would have rejected first).
+  int stopped_off_part = 0;
   int rejected_rank = 0;       ///< On the part; wrench rank < 6.
   int rejected_projection = 0; ///< On the part; a 3-D projection excludes the origin.
   int rejected_hull = 0;       ///< On the part; the 6-D hull excludes the origin.

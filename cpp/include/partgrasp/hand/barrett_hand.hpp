@@ -142,6 +142,12 @@ std::vector<OrientedBox> collision_boxes(const Joints& q, const DistalAngles& di
 /// @brief The box of one link only (what the closing loop moves).
 OrientedBox link_box(Link link, const Joints& q, const DistalAngles& distal);
 
+/// @brief link_box() of finger k's proximal / distal link from its knuckle frame K =
+/// knuckle_frame(k, spread): the same values (link_box() is computed by these), without the
+/// knuckle's trigonometry, which a closing finger's steps share (the spread does not move).
+OrientedBox proximal_box(Link link, const Eigen::Isometry3d& K, double theta);
+OrientedBox distal_box(Link link, const Eigen::Isometry3d& K, double theta, double phi);
+
 /// @brief The hand's URDF (links as boxes, revolute joints with limits, the distal joints as
 /// mimic joints of the proximal ones). The package also ships it as data.
 std::string urdf();

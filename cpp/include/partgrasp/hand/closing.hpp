@@ -29,6 +29,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -89,7 +90,20 @@ enum class ClosingStatus : int {
   Closed = 0,            ///< The hand approached, closed and has contacts (maybe not closure).
   NoContact = 1,         ///< Nothing was touched on the way or while closing.
   StartInCollision = 2,  ///< The open hand at the start pose already penetrates the object.
+  /// A ContactStop ended the closing before the last finger: the contacts found so far (the
+  /// palm's and those of the fingers already closed, in ClosingResult::contacts) decided the
+  /// trial for its caller. Only with a stop rule.
+  Stopped = 3,
 };
+
+/// @brief A caller's early decision while the fingers close: called with the contacts found so
+/// far (exactly those contacts() gives for the links already final, in link order: the palm
+/// once the approach has ended, then each finger's two links once it has closed) and the
+/// number of links still to close; true stops the closing (ClosingStatus::Stopped). Each link
+/// adds at most ClosingOptions::max_contacts_per_link contacts, and a link's contacts depend on
+/// its own final box only, so a caller can bound what the rest can still add (Algorithm 1: the
+/// eq. (1)-(2) vote already lost by the intended part).
+using ContactStop = std::function<bool(const std::vector<ContactPoint>& contacts, int links_left)>;
 
 /// @brief The result of one trial.
 struct ClosingResult {
@@ -134,6 +148,11 @@ class GraspSimulator {
   ClosingResult simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
                          double offset, double max_approach,
                          const std::vector<HalfSpace>& walls) const;
+  /// @brief simulate() with walls and a stop rule (see ContactStop): the same closing, ended
+  /// before its last finger when `stop` says so. Without a stop (empty function), as above.
+  ClosingResult simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
+                         double offset, double max_approach, const std::vector<HalfSpace>& walls,
+                         const ContactStop& stop) const;
   /// @brief Close at a fixed hand pose (no approach) and evaluate.
   ClosingResult close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre) const;
   /// @brief close() with half-spaces the fingers stop at.
@@ -156,6 +175,10 @@ class GraspSimulator {
   const grasp::QualityOptions& quality_options() const { return quality_; }
 
  private:
+  // Appends the contacts of link l (within max_distance, thinned) to out: contacts() per link.
+  void append_link_contacts(Link l, const Eigen::Isometry3d& X_OH, const Joints& q,
+                            const DistalAngles& distal, double max_distance,
+                            std::vector<ContactPoint>& out) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   ClosingOptions options_;
