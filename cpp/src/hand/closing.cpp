@@ -399,6 +399,29 @@ struct GraspSimulator::Impl {
     return false;
   }
 
+  // Whether box `b` (in H, the hand at X_OH) swept along the unit direction `dir` (in O) over
+  // `length` may touch a wall or the object: the box grown to the box that holds all its
+  // translates (centre moved by length/2 along dir, half extents grown by length/2 times
+  // |dir| in the box's axes) plus kSweepPad for the round-off of the translated poses, tested
+  // exactly. A conservative test: false means no translate touches; true decides nothing.
+  bool sweep_hits(const Eigen::Isometry3d& X_OH, const OrientedBox& b, const Eigen::Vector3d& dir,
+                  double length) {
+    constexpr double kSweepPad = 1e-9;
+    const Eigen::Isometry3d X = X_OH * b.X_HB;
+    const Eigen::Matrix3d R = X.linear();
+    const Eigen::Vector3d c = X.translation() + 0.5 * length * dir;
+    const Eigen::Vector3d h = b.half_extents + (0.5 * length) * (R.transpose() * dir).cwiseAbs() +
+                              Eigen::Vector3d::Constant(kSweepPad);
+    if (walls != nullptr) {
+      for (const HalfSpace& w : *walls) {
+        const Eigen::Vector3d nl = R.transpose() * w.normal;
+        if (w.normal.dot(c) + nl.cwiseAbs().dot(h) >= w.offset) return true;
+      }
+    }
+    ++queries;
+    return tree.any_overlap(c, R, h);
+  }
+
   // hand_hits() with the links' boxes of (q, d) computed once: the approach moves the open
   // hand rigidly, so its boxes in H are the same at every step.
   bool hand_hits(const Eigen::Isometry3d& X_OH, const std::vector<OrientedBox>& boxes,
@@ -894,20 +917,63 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
   }
   double s = 0.0;
   bool touched = false;
-  while (s < max_approach) {
-    const double next = std::min(s + options_.approach_step, max_approach);
-    if (!m.hand_hits(at(next), open, joints_pre, d)) {
-      s = next;
-      continue;
+  // Steps in chunks of kApproachChunk steps. Each box of the open hand is first swept over the
+  // chunk (sweep_hits: grown to hold all its positions there, a conservative test); a box whose
+  // sweep is free cannot touch at any step or bisection point inside the chunk and is left out
+  // of the chunk's queries, which test the others in the same order (the palm first) except
+  // that the box that touched last is asked first (the answer is the same whichever box
+  // answers). A chunk with no box left is passed with s given the value its steps would have
+  // given it (the same additions). So the same first touching step and the same bisection: the
+  // same contact pose. The approach was half a trial's collision queries (SHREC'07 table 142's
+  // legs: 94 of 187 per trial closing on the top), most of them boxes far from the object.
+  constexpr int kApproachChunk = 4;
+  std::vector<OrientedBox> near;
+  near.reserve(open.size());
+  while (s < max_approach && !touched) {
+    double e = s;
+    int n = 0;
+    while (n < kApproachChunk && e < max_approach) {
+      e = std::min(e + options_.approach_step, max_approach);
+      ++n;
     }
-    double lo = s, hi = next;
-    while (hi - lo > options_.approach_tolerance) {
-      const double mid = 0.5 * (lo + hi);
-      (m.hand_hits(at(mid), open, joints_pre, d) ? hi : lo) = mid;
+    near.clear();
+    if (m.bullet_candidates) {
+      near = open;  // the reference path: every box, every step
+    } else {
+      const Eigen::Isometry3d Xs = at(s);
+      for (const OrientedBox& b : open) {
+        if (m.sweep_hits(Xs, b, z, e - s)) near.push_back(b);
+      }
+      if (near.empty()) {
+        s = e;
+        continue;
+      }
     }
-    s = lo;
-    touched = true;
-    break;
+    // The box that touched moves to the front: it is the likeliest to touch again.
+    auto hits = [&](const Eigen::Isometry3d& X) {
+      for (size_t i = 0; i < near.size(); ++i) {
+        if (m.box_hits(near[i], X, joints_pre, d)) {
+          if (i > 0) std::swap(near[0], near[i]);
+          return true;
+        }
+      }
+      return false;
+    };
+    for (int i = 0; i < n && s < max_approach; ++i) {
+      const double next = std::min(s + options_.approach_step, max_approach);
+      if (!hits(at(next))) {
+        s = next;
+        continue;
+      }
+      double lo = s, hi = next;
+      while (hi - lo > options_.approach_tolerance) {
+        const double mid = 0.5 * (lo + hi);
+        (hits(at(mid)) ? hi : lo) = mid;
+      }
+      s = lo;
+      touched = true;
+      break;
+    }
   }
   if (!touched) {
     r.status = ClosingStatus::NoContact;
