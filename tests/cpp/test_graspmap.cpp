@@ -327,3 +327,68 @@ TEST(Algorithm1, SupportMarginOfTheHand) {
   EXPECT_TRUE(std::isinf(support_margin(Eigen::Isometry3d::Identity(), q, hand::coupled_distal(q),
                                         place, true, true)));
 }
+
+// vote_stop ends a closing once the intended part has lost the eq. (1)-(2) vote; it must keep
+// exactly the grasps (and every other outcome) of the full closings. A bar whose lower half
+// votes for another part (a leg under a table top, in miniature): many trials close on both.
+TEST(Algorithm1, VoteStopKeepsTheGraspsOfTheFullClosing) {
+  Vertices V, P, N;
+  Faces F;
+  bar(0.015, -0.1, 0.1, 32, 20, V, F);
+  side_samples(0.015, -0.1, 0.1, 4000, P, N);
+  hand::GraspSimulator sim(V, F);
+  IndexVector L(P.rows());
+  for (Eigen::Index i = 0; i < P.rows(); ++i) L[i] = P(i, 2) < 0.03 ? 1 : 0;
+  const PartVoter voter(P, L);
+  std::vector<Eigen::Index> mine;
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    if (L[i] == 0) mine.push_back(i);
+  }
+  Vertices Pm(static_cast<Eigen::Index>(mine.size()), 3), Nm(Pm.rows(), 3);
+  for (size_t k = 0; k < mine.size(); ++k) {
+    Pm.row(static_cast<Eigen::Index>(k)) = P.row(mine[k]);
+    Nm.row(static_cast<Eigen::Index>(k)) = N.row(mine[k]);
+  }
+  const PartSurface s{V, Pm, Nm};
+  int stopped = 0;
+  for (const Index part : {Index(0), Index(1)}) {
+    SamplerOptions o;
+    o.per_part = 8;
+    o.max_trials = 600;
+    o.surface_probability = 0.5;
+    o.vote_stop = false;
+    const PartGraspResult full = sample_part_grasps(sim, voter, part, s, o, 31);
+    o.vote_stop = true;
+    const PartGraspResult fast = sample_part_grasps(sim, voter, part, s, o, 31);
+    const PartGraspStats &a = full.stats, &b = fast.stats;
+    std::printf("part %ld: trials %d, off part %d, of them stopped %d\n", long(part), b.trials,
+                b.closed_off_part, b.stopped_off_part);
+    EXPECT_EQ(a.stopped_off_part, 0);
+    stopped += b.stopped_off_part;
+    EXPECT_LE(b.stopped_off_part, b.closed_off_part);
+    EXPECT_EQ(a.draws, b.draws);
+    EXPECT_EQ(a.trials, b.trials);
+    EXPECT_EQ(a.start_in_collision, b.start_in_collision);
+    EXPECT_EQ(a.no_contact, b.no_contact);
+    EXPECT_EQ(a.closed_off_part, b.closed_off_part);
+    EXPECT_EQ(a.rejected_rank, b.rejected_rank);
+    EXPECT_EQ(a.rejected_projection, b.rejected_projection);
+    EXPECT_EQ(a.rejected_hull, b.rejected_hull);
+    EXPECT_EQ(a.force_closure, b.force_closure);
+    ASSERT_EQ(full.kept.size(), fast.kept.size());
+    for (size_t i = 0; i < full.kept.size(); ++i) {
+      const hand::ClosingResult &x = full.kept[i].result, &y = fast.kept[i].result;
+      EXPECT_TRUE(x.X_OH.matrix() == y.X_OH.matrix());
+      EXPECT_TRUE(x.joints == y.joints);
+      EXPECT_TRUE(x.distal == y.distal);
+      ASSERT_EQ(x.contacts.size(), y.contacts.size());
+      for (size_t k = 0; k < x.contacts.size(); ++k) {
+        EXPECT_TRUE(x.contacts[k].point == y.contacts[k].point);
+        EXPECT_EQ(x.contacts[k].face, y.contacts[k].face);
+      }
+      EXPECT_EQ(x.quality.epsilon, y.quality.epsilon);
+      EXPECT_EQ(full.kept[i].share, fast.kept[i].share);
+    }
+  }
+  EXPECT_GT(stopped, 0);
+}

@@ -93,6 +93,24 @@ void random_hand(std::mt19937& g, std::uniform_real_distribution<double>& u, dou
   q = Joints(0.5 * (1 + u(g)) * kPi, 1.2 * (1 + u(g)), 1.2 * (1 + u(g)), 1.2 * (1 + u(g)));
 }
 
+// A hand 0.2-0.3 m from a point near the bar and box (0, 0, 0.08), its palm normal z_H aimed at
+// it within ~15°, random roll and an open-ish preshape: an approach that mostly ends in contact.
+void aimed_hand(std::mt19937& g, std::uniform_real_distribution<double>& u, Eigen::Isometry3d& X,
+                Joints& q) {
+  const Eigen::Vector3d target(0.03 * u(g), 0.05 * u(g), 0.08 + 0.03 * u(g));
+  const Eigen::Vector3d from = Eigen::Vector3d(u(g), u(g), u(g) + 0.3).normalized();
+  Eigen::Vector3d z = (-from + 0.25 * Eigen::Vector3d(u(g), u(g), u(g))).normalized();
+  Eigen::Vector3d x = z.unitOrthogonal();
+  const double roll = kPi * u(g);
+  x = Eigen::AngleAxisd(roll, z) * x;
+  X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(1) = z.cross(x);
+  X.linear().col(2) = z;
+  X.translation() = target + (0.25 + 0.05 * u(g)) * from;
+  q = Joints(0.5 * (1 + u(g)) * kPi, 0.5 * (1 + u(g)), 0.5 * (1 + u(g)), 0.5 * (1 + u(g)));
+}
+
 }  // namespace
 
 TEST(BarrettKinematics, OpenHandGeometry) {
@@ -367,4 +385,95 @@ TEST(BarrettClosing, FingersStopAtAWallWithoutContact) {
   EXPECT_EQ(a.status, ClosingStatus::NoContact);
   const std::vector<HalfSpace> bad = {{Eigen::Vector3d(0, 0, 2), 0.3}};
   EXPECT_THROW(sim.close(Eigen::Isometry3d::Identity(), Joints::Zero(), bad), InvalidInputError);
+}
+
+TEST(BarrettClosing, ChunkedApproachEndsWhereEveryStepDoes) {
+  // The approach passes a chunk of steps whose swept boxes are free without testing each step;
+  // the reference path (Bullet's candidates) tests every box at every step. Random starts
+  // around the bar and box, with and without a wall: the same status, travel, pose, joints and
+  // contacts, to the bit.
+  const OwnTreeAndBullet sims;
+  GraspSimulator &fast = *sims.fast, &slow = *sims.slow;
+  std::mt19937 g(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::vector<HalfSpace> wall = {{-Eigen::Vector3d::UnitZ(), -0.015}};
+  int closed = 0;
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Isometry3d X;
+    Joints q;
+    aimed_hand(g, u, X, q);
+    const double offset = i % 3 == 0 ? 0.01 : 0.0;
+    const bool walled = i % 4 == 0;
+    const ClosingResult a = walled ? fast.simulate(X, q, offset, 0.4, wall)
+                                   : fast.simulate(X, q, offset, 0.4);
+    const ClosingResult b = walled ? slow.simulate(X, q, offset, 0.4, wall)
+                                   : slow.simulate(X, q, offset, 0.4);
+    ASSERT_EQ(a.status, b.status) << "start " << i;
+    EXPECT_EQ(a.standoff, b.standoff) << "start " << i;
+    EXPECT_TRUE(a.X_OH.matrix() == b.X_OH.matrix()) << "start " << i;
+    EXPECT_TRUE(a.joints == b.joints && a.distal == b.distal) << "start " << i;
+    ASSERT_EQ(a.contacts.size(), b.contacts.size()) << "start " << i;
+    for (size_t k = 0; k < a.contacts.size(); ++k) {
+      EXPECT_TRUE(a.contacts[k].point == b.contacts[k].point);
+      EXPECT_EQ(a.contacts[k].face, b.contacts[k].face);
+    }
+    closed += a.status == ClosingStatus::Closed;
+  }
+  EXPECT_GT(closed, 60);
+}
+
+TEST(BarrettClosing, ContactStopSeesTheFinalContactsLinkByLink) {
+  // A stop rule is called with the palm's contacts, then after each of the first two fingers,
+  // each time with a prefix of the contacts the full closing ends with (links still to close:
+  // 6, 4, 2); one that never stops changes nothing, one that stops after the first finger
+  // returns that prefix with status Stopped.
+  const OwnTreeAndBullet sims;
+  GraspSimulator& sim = *sims.fast;
+  std::mt19937 g(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::vector<HalfSpace> none;
+  int checked = 0;
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Isometry3d X;
+    Joints q;
+    aimed_hand(g, u, X, q);
+    const ClosingResult plain = sim.simulate(X, q, 0.0, 0.4);
+    std::vector<std::pair<std::vector<ContactPoint>, int>> calls;
+    const ContactStop watch = [&](const std::vector<ContactPoint>& cs, int left) {
+      calls.emplace_back(cs, left);
+      return false;
+    };
+    const ClosingResult seen = sim.simulate(X, q, 0.0, 0.4, none, watch);
+    ASSERT_EQ(seen.status, plain.status);
+    EXPECT_TRUE(seen.joints == plain.joints && seen.distal == plain.distal);
+    ASSERT_EQ(seen.contacts.size(), plain.contacts.size());
+    for (size_t k = 0; k < plain.contacts.size(); ++k) {
+      EXPECT_TRUE(seen.contacts[k].point == plain.contacts[k].point);
+      EXPECT_EQ(seen.contacts[k].face, plain.contacts[k].face);
+      EXPECT_EQ(seen.contacts[k].link, plain.contacts[k].link);
+    }
+    if (plain.status != ClosingStatus::Closed && plain.status != ClosingStatus::NoContact) continue;
+    if (plain.status == ClosingStatus::NoContact && calls.empty()) continue;  // no touch at all
+    ASSERT_EQ(calls.size(), 3u) << "start " << i;
+    const int lefts[3] = {6, 4, 2};
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(calls[c].second, lefts[c]);
+      const auto& cs = calls[c].first;
+      ASSERT_LE(cs.size(), plain.contacts.size());
+      for (size_t k = 0; k < cs.size(); ++k) {
+        EXPECT_TRUE(cs[k].point == plain.contacts[k].point);
+        EXPECT_LE(static_cast<int>(cs[k].link), 2 * c);  // palm, then finger c's links
+      }
+      // Exactly the contacts of the links already final.
+      size_t n_final = 0;
+      for (const auto& ct : plain.contacts) n_final += static_cast<int>(ct.link) <= 2 * c;
+      EXPECT_EQ(cs.size(), n_final);
+    }
+    const ContactStop after_f1 = [](const std::vector<ContactPoint>&, int left) { return left == 4; };
+    const ClosingResult cut = sim.simulate(X, q, 0.0, 0.4, none, after_f1);
+    EXPECT_EQ(cut.status, ClosingStatus::Stopped);
+    EXPECT_EQ(cut.contacts.size(), calls[1].first.size());
+    ++checked;
+  }
+  EXPECT_GT(checked, 60);
 }

@@ -442,3 +442,38 @@ def test_a_leg_the_hand_cannot_reach_on_the_floor_reports_fewer_grasps():
     assert tall["fits"] and tall["best_headroom"] >= HAND_TOP_MIN
     with pytest.raises(InvalidInputError, match="part 7"):
         hand_headroom(mesh, labels, 7)
+
+
+def _same_maps(a, b):
+    assert sorted(a.blocks) == sorted(b.blocks)
+    for pid in a.blocks:
+        for name in ("X_OH", "standoff", "joints_pre", "joints", "distal", "epsilon", "volume",
+                     "share", "n_contacts"):
+            assert np.array_equal(getattr(a.blocks[pid], name), getattr(b.blocks[pid], name)), \
+                (pid, name)
+
+
+@pytest.mark.parametrize("name,part", [("table", "leg"), ("cup", "handle")])
+def test_vote_stop_keeps_the_grasps_of_the_full_closing(name, part):
+    # Ending a closing once the intended part has lost the eq. (1)-(2) vote (vote_stop, the
+    # default) keeps exactly the grasps, trials and outcomes of closing every trial fully (the
+    # paper's reading); only the stopped trials are counted apart, within closed_off_part.
+    obj = make_object(name)
+    mesh = obj.to_mesh()
+    opts = PartBasedOptions(per_part=6, max_trials_per_part=1500)
+    full = compute_grasp_map(mesh, obj.face_parts, [part], part_tags=obj.part_tags, seed=3,
+                             options=dataclasses.replace(opts, vote_stop=False))
+    fast = compute_grasp_map(mesh, obj.face_parts, [part], part_tags=obj.part_tags, seed=3,
+                             options=opts)
+    _same_maps(full, fast)
+    stopped = 0
+    for pid, a in full.stats["per_part"].items():
+        b = fast.stats["per_part"][pid]
+        assert a["stopped_off_part"] == 0
+        assert b["stopped_off_part"] <= b["closed_off_part"]
+        stopped += b["stopped_off_part"]
+        for key in ("draws", "trials", "start_in_collision", "no_contact", "closed_off_part",
+                    "rejected_rank", "rejected_projection", "rejected_hull", "force_closure"):
+            assert a[key] == b[key], (pid, key)
+    if name == "cup":
+        assert stopped > 0

@@ -106,3 +106,25 @@ def test_the_legs_with_room_for_the_hand_on_the_floor():
     room = [pid for pid in ids if hand_headroom(mesh, labels, pid)["fits"]]
     assert len(room) >= 2, [hand_headroom(mesh, labels, pid) for pid in ids]
     _check_parts(mesh, labels, room, floor=True)
+
+
+@pytest.mark.slow
+def test_vote_stop_keeps_teacup_23s_grasps():
+    # Teacup 23's handle is where the early end of a closing saves most (31% of the trials that
+    # close on the body are decided after two fingers): the same 19-20 grasps as the full
+    # closings, to the bit, and the same trial outcomes.
+    import dataclasses
+
+    from partgrasp.graspmap import PartBasedOptions
+
+    _, mesh, labels, ids = _model("cup", 23)
+    full = compute_grasp_map(mesh, labels, ids, seed=0,
+                             options=dataclasses.replace(PartBasedOptions(), vote_stop=False))
+    fast = compute_grasp_map(mesh, labels, ids, seed=0)
+    for pid in ids:
+        a, b = full.block(pid), fast.block(pid)
+        for name in ("X_OH", "joints", "distal", "epsilon", "volume", "share"):
+            assert np.array_equal(getattr(a, name), getattr(b, name)), name
+        sa, sb = full.stats["per_part"][str(pid)], fast.stats["per_part"][str(pid)]
+        assert sa["trials"] == sb["trials"] and sa["closed_off_part"] == sb["closed_off_part"]
+        assert sb["stopped_off_part"] > 0.2 * sb["closed_off_part"]
