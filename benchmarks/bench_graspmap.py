@@ -134,6 +134,9 @@ def shrec_parts(mesh: Mesh, cls: str, cache: str | None = None) -> tuple[np.ndar
 _OUTCOMES = ("rejected_support_draw", "start_in_collision", "no_contact", "rejected_support",
              "closed_off_part", "rejected_rank", "rejected_projection", "rejected_hull",
              "force_closure")
+#: Of the trials closed on another part, those whose closing ended once the vote was lost
+#: (``PartBasedOptions.vote_stop``): a subset of ``closed_off_part``, reported beside it.
+_SUBSETS = ("stopped_off_part",)
 
 
 _OUTCOME_SECONDS = ("start_in_collision", "no_contact", "off_part", "rejected", "kept",
@@ -169,7 +172,7 @@ def _shrec_map(mesh: Mesh, labels: np.ndarray, tags: list[str], tag: str, floor:
             "min_contact_share": round(float(b.share.min()), 4) if len(b) else None,
             "mean_contact_share": round(float(b.share.mean()), 4) if len(b) else None,
             "cpu_seconds": round(ps["cpu_seconds"], 3),
-            "outcomes": {k: ps[k] for k in _OUTCOMES},
+            "outcomes": {k: ps[k] for k in _OUTCOMES + _SUBSETS},
             # Wall seconds of the sampler per outcome class (where the part's CPU goes).
             "outcome_seconds": {k: round(ps[f"seconds_{k}"], 4) for k in _OUTCOME_SECONDS},
         }
@@ -181,7 +184,8 @@ def _shrec_map(mesh: Mesh, labels: np.ndarray, tags: list[str], tag: str, floor:
         "met_target": all(v["kept"] >= options.per_part for v in parts.values()),
         "kept": s["kept"], "trials": s["trials"], "draws": s["draws"],
         "parts": parts,
-        "outcomes": {k: sum(v["outcomes"][k] for v in parts.values()) for k in _OUTCOMES},
+        "outcomes": {k: sum(v["outcomes"][k] for v in parts.values())
+                     for k in _OUTCOMES + _SUBSETS},
     }
 
 
@@ -351,7 +355,7 @@ def run(objects: Sequence[str], per_part: int, max_trials: int, caps: Sequence[i
                                    for k in ("rejected_support_draw", "start_in_collision",
                                              "no_contact", "rejected_support", "closed_off_part", "rejected_rank",
                                              "rejected_projection", "rejected_hull",
-                                             "force_closure")},
+                                             "force_closure", "stopped_off_part")},
                 "share_on_parts": _shares(pb, obj.part_tags),
                 "kept_per_part": {k: v["kept"] for k, v in s["per_part"].items()},
             },
