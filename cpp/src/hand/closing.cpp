@@ -178,29 +178,36 @@ class ObbQueryTree {
     }
   }
 
-  // Every triangle the box (centre c, axes R columns, half extents h) overlaps, appended to
-  // `out` in no particular order (the caller orders them).
-  void all_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
-                    std::vector<int>& out) const {
-    visit_overlaps(c, R, h, [&out](int tri) {
-      out.push_back(tri);
-      return false;
-    });
-  }
-
   // Whether the box (centre c, axes R columns, half extents h) overlaps any triangle.
   bool any_overlap(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
                    const Eigen::Vector3d& h) const {
     return visit_overlaps(c, R, h, [](int) { return true; });
   }
 
+  // Calls on_triangle(triangle, corners) for every triangle in the leaves the box (centre c,
+  // axes R columns, half extents h) is not culled from, without the exact test: a caller whose
+  // own test implies overlap (contacts(): a point of the triangle within the box) skips the
+  // separating-axis test, the most expensive step for a triangle that does overlap (all 13
+  // axes). The corners are the triangle's vertices in its face order.
+  template <class OnTriangle>
+  void visit_candidates(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                        const Eigen::Vector3d& h, OnTriangle&& on_triangle) const {
+    visit_leaves(c, R, h, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        on_triangle(tri_[static_cast<size_t>(i)], &corner_[3 * static_cast<size_t>(i)]);
+      }
+      return false;
+    });
+  }
+
  private:
-  // Calls on_hit(triangle) for every triangle the box overlaps, in the tree's depth-first order,
-  // until it returns true; returns whether it did. One traversal serves both queries, so the
-  // culling and the exact leaf test cannot drift apart.
-  template <class OnHit>
-  bool visit_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
-                      const Eigen::Vector3d& h, OnHit&& on_hit) const {
+  // Calls on_leaf(first, end) for the leaf ranges [first, end) of tri_/corner_ whose node
+  // boxes the box (centre c, axes R columns, half extents h) may overlap, in the tree's
+  // depth-first order, until it returns true; returns whether it did. The culling of every
+  // query, so no query can drift from another's.
+  template <class OnLeaf>
+  bool visit_leaves(const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
+                    OnLeaf&& on_leaf) const {
     if (nodes_.empty()) return false;
     const Eigen::Matrix3d A = R.cwiseAbs();
     const Eigen::Vector3d ext = A * h;  // the box's AABB half extents
@@ -215,13 +222,7 @@ class ObbQueryTree {
       const Eigen::Vector3d dl = (R.transpose() * d).cwiseAbs();
       if ((dl - h - A.transpose() * n.half).maxCoeff() > 0.0) continue;
       if (n.left < 0) {
-        for (int i = n.begin; i < n.end; ++i) {
-          const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
-          if (box_triangle_overlap(c, R, h, t[0], t[1], t[2]) &&
-              on_hit(tri_[static_cast<size_t>(i)])) {
-            return true;
-          }
-        }
+        if (on_leaf(n.begin, n.end)) return true;
         continue;
       }
       // Depth is about log2(m / 4) + 1: 128 levels cannot be reached by any index range.
@@ -230,6 +231,22 @@ class ObbQueryTree {
       stack[top++] = n.right;
     }
     return false;
+  }
+
+  // Calls on_hit(triangle) for every triangle the box overlaps (exact separating-axis test), in
+  // the tree's depth-first order, until it returns true; returns whether it did.
+  template <class OnHit>
+  bool visit_overlaps(const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                      const Eigen::Vector3d& h, OnHit&& on_hit) const {
+    return visit_leaves(c, R, h, [&](int begin, int end) {
+      for (int i = begin; i < end; ++i) {
+        const Eigen::Vector3d* t = &corner_[3 * static_cast<size_t>(i)];
+        if (box_triangle_overlap(c, R, h, t[0], t[1], t[2]) && on_hit(tri_[static_cast<size_t>(i)])) {
+          return true;
+        }
+      }
+      return false;
+    });
   }
 
   // A node's box as centre and half extents, the form both queries test (computed once here
@@ -303,6 +320,8 @@ struct GraspSimulator::Impl {
   mutable int queries = 0;
   // Half-spaces of the current simulate()/close() call (none outside one).
   const std::vector<HalfSpace>* walls = nullptr;
+  // Stop rule of the current simulate() call (none outside one).
+  const ContactStop* stop = nullptr;
 
   // Whether a link box at X_OH crosses or touches one of the walls: the box's support function
   // along the wall normal (centre plus Σ h_k |n·a_k|) against the offset.
@@ -378,6 +397,29 @@ struct GraspSimulator::Impl {
       if (link_hits(static_cast<Link>(i), X_OH, q, d)) return true;
     }
     return false;
+  }
+
+  // Whether box `b` (in H, the hand at X_OH) swept along the unit direction `dir` (in O) over
+  // `length` may touch a wall or the object: the box grown to the box that holds all its
+  // translates (centre moved by length/2 along dir, half extents grown by length/2 times
+  // |dir| in the box's axes) plus kSweepPad for the round-off of the translated poses, tested
+  // exactly. A conservative test: false means no translate touches; true decides nothing.
+  bool sweep_hits(const Eigen::Isometry3d& X_OH, const OrientedBox& b, const Eigen::Vector3d& dir,
+                  double length) {
+    constexpr double kSweepPad = 1e-9;
+    const Eigen::Isometry3d X = X_OH * b.X_HB;
+    const Eigen::Matrix3d R = X.linear();
+    const Eigen::Vector3d c = X.translation() + 0.5 * length * dir;
+    const Eigen::Vector3d h = b.half_extents + (0.5 * length) * (R.transpose() * dir).cwiseAbs() +
+                              Eigen::Vector3d::Constant(kSweepPad);
+    if (walls != nullptr) {
+      for (const HalfSpace& w : *walls) {
+        const Eigen::Vector3d nl = R.transpose() * w.normal;
+        if (w.normal.dot(c) + nl.cwiseAbs().dot(h) >= w.offset) return true;
+      }
+    }
+    ++queries;
+    return tree.any_overlap(c, R, h);
   }
 
   // hand_hits() with the links' boxes of (q, d) computed once: the approach moves the open
@@ -564,70 +606,88 @@ bool GraspSimulator::in_collision(const Eigen::Isometry3d& X_OH, const Joints& q
 std::vector<ContactPoint> GraspSimulator::contacts(const Eigen::Isometry3d& X_OH, const Joints& q,
                                                    const DistalAngles& distal,
                                                    double max_distance) const {
-  Impl& m = *impl_;
   std::vector<ContactPoint> out;
+  for (int i = 0; i < N_LINKS; ++i) {
+    append_link_contacts(static_cast<Link>(i), X_OH, q, distal, max_distance, out);
+  }
+  return out;
+}
+
+void GraspSimulator::append_link_contacts(Link l, const Eigen::Isometry3d& X_OH, const Joints& q,
+                                          const DistalAngles& distal, double max_distance,
+                                          std::vector<ContactPoint>& out) const {
+  Impl& m = *impl_;
   struct Candidate {
     Eigen::Vector3d point;
     int face;
     double distance;
   };
-  for (int i = 0; i < N_LINKS; ++i) {
-    const Link l = static_cast<Link>(i);
+  std::vector<Candidate> cand;
+  // The contact point of a triangle is its point nearest the box centre: on small triangles
+  // (the procedural and SHREC meshes) it lies in the contact patch; its depth is the
+  // box-frame distance to the box surface (negative inside). A triangle is a candidate when
+  // that point is within max_distance of the box.
+  auto candidate = [&](int f, const Eigen::Vector3d& centre, const Eigen::Matrix3d& R,
+                       const Eigen::Vector3d& h, const Eigen::Vector3d& a,
+                       const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    const Eigen::Vector3d p = closest_on_triangle(centre, a, b, c);
+    const Eigen::Vector3d local = (R.transpose() * (p - centre)).cwiseAbs() - h;
+    const double dist = local.maxCoeff() > 0 ? local.cwiseMax(0.0).norm() : local.maxCoeff();
+    if (dist <= max_distance) cand.push_back({p, f, dist});
+  };
+  if (m.bullet_candidates || m.bullet_rank.empty()) {
     // Triangles within max_distance of the box: the box inflated by it, exact SAT.
     BoxOverlap cb;
     cb.collect = true;
-    if (m.bullet_candidates || m.bullet_rank.empty()) {
-      m.overlap(l, X_OH, q, distal, max_distance, cb);
-    } else {
-      // The same triangles as Bullet's BVH gives (the exact SAT test decides both; Bullet's
-      // quantized AABB pre-test is conservative), from the tree that also culls by the box's
-      // own axes, put in Bullet's report order: the sort below is not stable, so equal depths
-      // (two triangles sharing the nearest vertex) keep the order, hence the contact, they had.
-      const OrientedBox box = link_box(l, q, distal);
-      const Eigen::Isometry3d X = X_OH * box.X_HB;
-      cb.c = X.translation();
-      cb.R = X.linear();
-      cb.h = box.half_extents + Eigen::Vector3d::Constant(max_distance);
-      ++m.queries;
-      m.tree.all_overlaps(cb.c, cb.R, cb.h, cb.triangles);
-      std::sort(cb.triangles.begin(), cb.triangles.end(), [&](int a, int b) {
-        return m.bullet_rank[static_cast<size_t>(a)] < m.bullet_rank[static_cast<size_t>(b)];
-      });
-    }
-    if (cb.triangles.empty()) continue;
+    m.overlap(l, X_OH, q, distal, max_distance, cb);
+    if (cb.triangles.empty()) return;
     const Eigen::Vector3d h = cb.h - Eigen::Vector3d::Constant(max_distance);
-    std::vector<Candidate> cand;
     cand.reserve(cb.triangles.size());
     for (const int f : cb.triangles) {
-      // The contact point of a triangle is its point nearest the box centre: on small
-      // triangles (the procedural and SHREC meshes) it lies in the contact patch; its depth
-      // is the box-frame distance to the box surface (negative inside).
-      const Eigen::Vector3d a = m.V.row(m.F(f, 0)).transpose(), b = m.V.row(m.F(f, 1)).transpose(),
-                            c = m.V.row(m.F(f, 2)).transpose();
-      const Eigen::Vector3d p = closest_on_triangle(cb.c, a, b, c);
-      const Eigen::Vector3d local = (cb.R.transpose() * (p - cb.c)).cwiseAbs() - h;
-      const double dist = local.maxCoeff() > 0 ? local.cwiseMax(0.0).norm() : local.maxCoeff();
-      if (dist > max_distance) continue;
-      cand.push_back({p, f, dist});
+      candidate(f, cb.c, cb.R, h, m.V.row(m.F(f, 0)).transpose(), m.V.row(m.F(f, 1)).transpose(),
+                m.V.row(m.F(f, 2)).transpose());
     }
-    // Deepest first, then greedy thinning: a box resting on a facet overlaps many triangles;
-    // nearby points add no new wrench direction, only hull cost.
-    std::sort(cand.begin(), cand.end(),
-              [](const Candidate& x, const Candidate& y) { return x.distance < y.distance; });
-    int kept = 0;
-    const size_t first = out.size();
-    for (const Candidate& cd : cand) {
-      if (kept >= options_.max_contacts_per_link) break;
-      bool near = false;
-      for (size_t j = first; j < out.size(); ++j) {
-        near = near || (out[j].point - cd.point).norm() < options_.contact_merge;
-      }
-      if (near) continue;
-      out.push_back({cd.point, -m.face_normals[cd.face], l, cd.face, cd.distance});
-      ++kept;
-    }
+  } else {
+    // The same candidates as through Bullet's BVH, in Bullet's report order: the sort below
+    // is not stable, so equal depths (two triangles sharing the nearest vertex) keep the
+    // order, hence the contact, they had. The tree also culls by the box's own axes, and no
+    // separating-axis test is needed: a candidate's point lies on the triangle and within
+    // max_distance of the box, so inside the box inflated by it, which the triangle then
+    // overlaps; the SAT test (all 13 axes for a triangle that overlaps) was most of a
+    // contact query's cost on a finely meshed cup (SHREC'07 teacup 23, 30K faces: ~270
+    // triangles per hand). Ordered by rank once filtered: the same sequence as filtering
+    // the rank-ordered overlaps.
+    const OrientedBox box = link_box(l, q, distal);
+    const Eigen::Isometry3d X = X_OH * box.X_HB;
+    const Eigen::Vector3d centre = X.translation();
+    const Eigen::Matrix3d R = X.linear();
+    const Eigen::Vector3d inflated = box.half_extents + Eigen::Vector3d::Constant(max_distance);
+    // The same expression as the Bullet path (inflated, then deflated): the same bits.
+    const Eigen::Vector3d h = inflated - Eigen::Vector3d::Constant(max_distance);
+    ++m.queries;
+    m.tree.visit_candidates(centre, R, inflated, [&](int f, const Eigen::Vector3d* t) {
+      candidate(f, centre, R, h, t[0], t[1], t[2]);
+    });
+    std::sort(cand.begin(), cand.end(), [&](const Candidate& x, const Candidate& y) {
+      return m.bullet_rank[static_cast<size_t>(x.face)] < m.bullet_rank[static_cast<size_t>(y.face)];
+    });
   }
-  return out;
+  // Deepest first, then greedy thinning: a box resting on a facet overlaps many triangles;
+  // nearby points add no new wrench direction, only hull cost.
+  std::sort(cand.begin(), cand.end(),
+            [](const Candidate& x, const Candidate& y) { return x.distance < y.distance; });
+  int kept = 0;
+  const size_t first = out.size();
+  for (const Candidate& cd : cand) {
+    if (kept >= options_.max_contacts_per_link) break;
+    bool near = false;
+    for (size_t j = first; j < out.size(); ++j) {
+      near = near || (out[j].point - cd.point).norm() < options_.contact_merge;
+    }
+    if (near) continue;
+    out.push_back({cd.point, -m.face_normals[cd.face], l, cd.face, cd.distance});
+    ++kept;
+  }
 }
 
 namespace {
@@ -651,6 +711,13 @@ struct WallScope {
   ~WallScope() { slot = nullptr; }
 };
 
+// Sets the simulator's stop rule for one call and clears it however the call ends.
+struct StopScope {
+  const ContactStop*& slot;
+  StopScope(const ContactStop*& s, const ContactStop* rule) : slot(s) { slot = rule; }
+  ~StopScope() { slot = nullptr; }
+};
+
 }  // namespace
 
 ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints& joints_pre,
@@ -665,6 +732,16 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
                                        const std::vector<HalfSpace>& walls) const {
   check_walls(walls);
   WallScope scope(impl_->walls, &walls);
+  return simulate(X_OH_start, joints_pre, offset, max_approach);
+}
+
+ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, const Joints& joints_pre,
+                                       double offset, double max_approach,
+                                       const std::vector<HalfSpace>& walls,
+                                       const ContactStop& stop) const {
+  check_walls(walls);
+  WallScope scope(impl_->walls, &walls);
+  StopScope stop_scope(impl_->stop, stop ? &stop : nullptr);
   return simulate(X_OH_start, joints_pre, offset, max_approach);
 }
 
@@ -685,8 +762,36 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
     return r;
   }
   const double tol = options_.angle_tolerance;
+  // With a stop rule the contacts are found link by link as each becomes final (the palm now,
+  // a finger once it has closed): each link's contacts depend on its own box only, so they are
+  // those contacts() finds on the closed hand, in the same (link) order.
+  const ContactStop* stop = m.stop;
+  std::vector<ContactPoint> found;
+  auto stopped_here = [&](int links_left) {
+    if (links_left <= 0 || !(*stop)(found, links_left)) return false;
+    r.status = ClosingStatus::Stopped;
+    r.joints = q;
+    r.distal = d;
+    r.contacts = std::move(found);
+    r.n_queries = m.queries - q0;
+    return true;
+  };
+  if (stop != nullptr) {
+    append_link_contacts(Link::Palm, X_OH, q, d, options_.contact_distance, found);
+    if (stopped_here(N_LINKS - 1)) return r;
+  }
   for (int k = 0; k < N_FINGERS; ++k) {
     const Link prox = static_cast<Link>(1 + 2 * k), dist = static_cast<Link>(2 + 2 * k);
+    // The knuckle does not move while the finger closes (the spread is fixed): its frame once
+    // per finger instead of in every link box (link_box() computes the same boxes from it;
+    // the kinematics were a sixth of a SHREC'07 table's closing instructions).
+    const Eigen::Isometry3d K = knuckle_frame(k, q[0]);
+    auto prox_hits = [&](const Joints& qq, const DistalAngles& dd) {
+      return m.box_hits(proximal_box(prox, K, qq[1 + k]), X_OH, qq, dd);
+    };
+    auto dist_hits = [&](const Joints& qq, const DistalAngles& dd) {
+      return m.box_hits(distal_box(dist, K, qq[1 + k], dd[k]), X_OH, qq, dd);
+    };
     // Coupled phase: both links move together (θ, θ/3 + 42°).
     auto pose_at = [&](double theta, Joints& qq, DistalAngles& dd) {
       qq = q;
@@ -701,8 +806,8 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
       Joints qq;
       DistalAngles dd;
       pose_at(next, qq, dd);
-      const bool hp = m.link_hits(prox, X_OH, qq, dd);
-      const bool hd = !hp && m.link_hits(dist, X_OH, qq, dd);
+      const bool hp = prox_hits(qq, dd);
+      const bool hd = !hp && dist_hits(qq, dd);
       if (!hp && !hd) {
         theta = next;
         continue;
@@ -713,8 +818,8 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
       while (hi - lo > tol) {
         const double mid = 0.5 * (lo + hi);
         pose_at(mid, qq, dd);
-        const bool mp = m.link_hits(prox, X_OH, qq, dd);
-        const bool md = !mp && m.link_hits(dist, X_OH, qq, dd);
+        const bool mp = prox_hits(qq, dd);
+        const bool md = !mp && dist_hits(qq, dd);
         if (mp || md) {
           hi = mid;
           hi_prox = mp;
@@ -729,35 +834,41 @@ ClosingResult GraspSimulator::close(const Eigen::Isometry3d& X_OH, const Joints&
     q[1 + k] = theta;
     d[k] = theta * DISTAL_RATIO + DISTAL_OFFSET;
     r.finger_contact[k] = stopped;
-    if (!proximal_blocked) continue;
-    // TorqueSwitch breakaway: the proximal link holds, the distal link closes on alone.
-    r.breakaway[k] = true;
-    double phi = d[k];
-    bool distal_stopped = false;
-    auto hits_phi = [&](double p) {
-      DistalAngles dd = d;
-      dd[k] = p;
-      return m.link_hits(dist, X_OH, q, dd);
-    };
-    while (phi < DISTAL_MAX && !distal_stopped) {
-      const double next = std::min(phi + options_.angle_step, DISTAL_MAX);
-      if (!hits_phi(next)) {
-        phi = next;
-        continue;
+    if (proximal_blocked) {
+      // TorqueSwitch breakaway: the proximal link holds, the distal link closes on alone.
+      r.breakaway[k] = true;
+      double phi = d[k];
+      bool distal_stopped = false;
+      auto hits_phi = [&](double p) {
+        DistalAngles dd = d;
+        dd[k] = p;
+        return dist_hits(q, dd);
+      };
+      while (phi < DISTAL_MAX && !distal_stopped) {
+        const double next = std::min(phi + options_.angle_step, DISTAL_MAX);
+        if (!hits_phi(next)) {
+          phi = next;
+          continue;
+        }
+        double lo = phi, hi = next;
+        while (hi - lo > tol) {
+          const double mid = 0.5 * (lo + hi);
+          (hits_phi(mid) ? hi : lo) = mid;
+        }
+        phi = hi;
+        distal_stopped = true;
       }
-      double lo = phi, hi = next;
-      while (hi - lo > tol) {
-        const double mid = 0.5 * (lo + hi);
-        (hits_phi(mid) ? hi : lo) = mid;
-      }
-      phi = hi;
-      distal_stopped = true;
+      d[k] = phi;
     }
-    d[k] = phi;
+    if (stop != nullptr) {
+      append_link_contacts(prox, X_OH, q, d, options_.contact_distance, found);
+      append_link_contacts(dist, X_OH, q, d, options_.contact_distance, found);
+      if (stopped_here(N_LINKS - 1 - 2 * (k + 1))) return r;
+    }
   }
   r.joints = q;
   r.distal = d;
-  r.contacts = contacts(X_OH, q, d, options_.contact_distance);
+  r.contacts = stop != nullptr ? std::move(found) : contacts(X_OH, q, d, options_.contact_distance);
   r.status = r.contacts.empty() ? ClosingStatus::NoContact : ClosingStatus::Closed;
   if (!r.contacts.empty() && options_.evaluate_quality) {
     Vertices P(static_cast<Eigen::Index>(r.contacts.size()), 3), N(P.rows(), 3);
@@ -806,20 +917,63 @@ ClosingResult GraspSimulator::simulate(const Eigen::Isometry3d& X_OH_start, cons
   }
   double s = 0.0;
   bool touched = false;
-  while (s < max_approach) {
-    const double next = std::min(s + options_.approach_step, max_approach);
-    if (!m.hand_hits(at(next), open, joints_pre, d)) {
-      s = next;
-      continue;
+  // Steps in chunks of kApproachChunk steps. Each box of the open hand is first swept over the
+  // chunk (sweep_hits: grown to hold all its positions there, a conservative test); a box whose
+  // sweep is free cannot touch at any step or bisection point inside the chunk and is left out
+  // of the chunk's queries, which test the others in the same order (the palm first) except
+  // that the box that touched last is asked first (the answer is the same whichever box
+  // answers). A chunk with no box left is passed with s given the value its steps would have
+  // given it (the same additions). So the same first touching step and the same bisection: the
+  // same contact pose. The approach was half a trial's collision queries (SHREC'07 table 142's
+  // legs: 94 of 187 per trial closing on the top), most of them boxes far from the object.
+  constexpr int kApproachChunk = 4;
+  std::vector<OrientedBox> near;
+  near.reserve(open.size());
+  while (s < max_approach && !touched) {
+    double e = s;
+    int n = 0;
+    while (n < kApproachChunk && e < max_approach) {
+      e = std::min(e + options_.approach_step, max_approach);
+      ++n;
     }
-    double lo = s, hi = next;
-    while (hi - lo > options_.approach_tolerance) {
-      const double mid = 0.5 * (lo + hi);
-      (m.hand_hits(at(mid), open, joints_pre, d) ? hi : lo) = mid;
+    near.clear();
+    if (m.bullet_candidates) {
+      near = open;  // the reference path: every box, every step
+    } else {
+      const Eigen::Isometry3d Xs = at(s);
+      for (const OrientedBox& b : open) {
+        if (m.sweep_hits(Xs, b, z, e - s)) near.push_back(b);
+      }
+      if (near.empty()) {
+        s = e;
+        continue;
+      }
     }
-    s = lo;
-    touched = true;
-    break;
+    // The box that touched moves to the front: it is the likeliest to touch again.
+    auto hits = [&](const Eigen::Isometry3d& X) {
+      for (size_t i = 0; i < near.size(); ++i) {
+        if (m.box_hits(near[i], X, joints_pre, d)) {
+          if (i > 0) std::swap(near[0], near[i]);
+          return true;
+        }
+      }
+      return false;
+    };
+    for (int i = 0; i < n && s < max_approach; ++i) {
+      const double next = std::min(s + options_.approach_step, max_approach);
+      if (!hits(at(next))) {
+        s = next;
+        continue;
+      }
+      double lo = s, hi = next;
+      while (hi - lo > options_.approach_tolerance) {
+        const double mid = 0.5 * (lo + hi);
+        (hits(at(mid)) ? hi : lo) = mid;
+      }
+      s = lo;
+      touched = true;
+      break;
+    }
   }
   if (!touched) {
     r.status = ClosingStatus::NoContact;
