@@ -58,6 +58,8 @@ _SMOOTH = 3
 #: of its length) has its flare three limb stubs or more beyond the boundary; 2 was as good on
 #: the SHREC'07 dev models a review checked, and 40 % cheaper, but misses those.
 _REACH = 4.0
+#: The first run of rings reaches this many times the boundary's far side from the tip.
+_FIRST_RUN = 2.5
 
 
 @dataclass(frozen=True)
@@ -204,6 +206,7 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
 
     total_area = float(area.sum())
     original_area = np.bincount(original, weights=area)
+    pieces_of: dict[int, int] = {}
     for leaf in sorted(neighbours()):
         nbrs = neighbours()
         if len(nbrs.get(leaf, ())) != 1:
@@ -243,11 +246,21 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         if n_levels < _SMOOTH:
             log.append(f"limb {leaf} of {parent}: kept (too few rings: edges long against it)")
             continue
-        levels = step * np.arange(1, n_levels + 1)
-        p = isoline_lengths(v, f[near], d, step, n_levels)
-        ps = np.convolve(p, np.ones(_SMOOTH) / _SMOOTH, mode="same")
-        slope = np.gradient(ps, step)
-        flares = np.flatnonzero((levels > s_lo) & (slope > flare * np.pi))
+        # Most limbs flare within a few boundary depths: the rings up to there first, and all of
+        # them only if no flare shows. A ring's smoothed slope reads its neighbours' lengths two
+        # rings on, so a flare counts in the short run only that far from its end, where the
+        # result is the full run's to the bit.
+        d_lo = np.where(near, d[f].min(axis=1), np.inf)
+        short = min(n_levels, int(_FIRST_RUN * float(d[boundary].max()) / step) + 1)
+        for k_run in ((short, n_levels) if short < n_levels else (n_levels,)):
+            p = isoline_lengths(v, f[d_lo <= k_run * step], d, step, k_run)
+            levels = step * np.arange(1, k_run + 1)
+            ps = np.convolve(p, np.ones(_SMOOTH) / _SMOOTH, mode="same")
+            slope = np.gradient(ps, step)
+            usable = np.arange(k_run) < (k_run if k_run == n_levels else k_run - _SMOOTH)
+            flares = np.flatnonzero((levels > s_lo) & (slope > flare * np.pi) & usable)
+            if len(flares):
+                break
         if len(flares) == 0:
             log.append(f"limb {leaf} of {parent}: kept (no flare within reach)")
             continue
@@ -265,10 +278,15 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         # What the parent must keep: half of what the merge filter gave it (over all its limbs
         # together, so no order of the leaves lets two limbs eat it away), and a part's worth.
         keep_area = max((1.0 - max_take) * original_area[parent], min_part_area * total_area)
-        pieces = n_components(labels == parent)
+        # The parent's pieces (the filter's parts need not be connected); a move never adds one,
+        # and the count after an accepted move is kept for the parent's next limb.
+        if parent not in pieces_of:
+            pieces_of[parent] = n_components(labels == parent)
+        pieces = pieces_of[parent]
 
         def trial_at(k: int) -> tuple[np.ndarray | None, str]:
-            """The labels with the limb grown to ring k, or None and why not."""
+            """The labels with the limb grown to ring k and the parent's pieces then, or None
+            and why not."""
             take = (labels == parent) & (face_d <= levels[k])
             trial = labels.copy()
             trial[take] = leaf
@@ -289,9 +307,10 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
                 (tr == leaf) & (tl != leaf) & (tl != parent))
             if touched.any():
                 return None, "would touch another part"
-            if n_components(trial == parent) > pieces:
+            after = n_components(trial == parent)
+            if after > pieces:
                 return None, "would split it"
-            return trial, ""
+            return trial, str(after)
 
         # The limb ends at the last ring before the flare or, where that ring's faces would
         # border a third part, split the parent or take too much of it (the part graph must not
@@ -306,20 +325,21 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
                        f"{float(area[whole].sum()) / original_area[parent]:.0%} of it)")
             continue
         best, why = trial_at(k_end)
-        k_best = k_end
+        k_best, best_pieces = k_end, why
         if best is None:
             lo, hi = k_lo, k_end - 1
             k_best = -1
             while lo <= hi:
                 mid = (lo + hi) // 2
-                t, _ = trial_at(mid)
+                t, count = trial_at(mid)
                 if t is None:
                     hi = mid - 1
                 else:
-                    best, k_best, lo = t, mid, mid + 1
+                    best, k_best, best_pieces, lo = t, mid, count, mid + 1
         if best is None:
             log.append(f"limb {leaf} of {parent}: kept ({why} at every ring to the flare)")
             continue
+        pieces_of[parent] = int(best_pieces)
         moved = int((best != labels).sum())
         share = float(area[(best == leaf) & (labels == parent)].sum()) / original_area[parent]
         labels = best
