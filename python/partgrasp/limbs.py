@@ -111,32 +111,34 @@ def isoline_lengths(vertices: np.ndarray, faces: np.ndarray, values: np.ndarray,
     if len(f) == 0 or n_levels <= 0:
         return out[1:]
     f = f[np.isfinite(d[f]).all(axis=1)]
+    f = f[d[f].min(axis=1) < n_levels * step]  # faces wholly above the last level cross none
     order = np.argsort(d[f], axis=1)
     fs = np.take_along_axis(f, order, axis=1)
     a, b, c = (d[fs[:, i]] for i in range(3))
-    pa, pb, pc = (v[fs[:, i]] for i in range(3))
     # A face crosses only the few levels between its smallest and largest value, so the sum runs
-    # over (face, crossed level) pairs, not over every level of every face.
+    # over (face, crossed level) pairs, not over every level of every face: face i takes levels
+    # k0[i] … k0[i] + count[i] - 1, then the exact test below drops the ends that miss.
     k0 = np.floor(a / step).astype(np.int64) + 1
-    span = int(np.ceil(float(((c - a) / step).max()))) + 1 if len(f) else 0
-    for j in range(span):
-        k = k0 + j
-        s = k * step
-        # Half-open (a, c]: a level running along a mesh edge counts once, in the face below it.
-        ok = (s > a) & (s <= c) & (k >= 1) & (k <= n_levels)
-        if not ok.any():
-            continue
-        s, a_, b_, c_ = s[ok], a[ok], b[ok], c[ok]
-        A, B, C = pa[ok], pb[ok], pc[ok]
-        # One end on the long edge a–c, the other on a–b below b's value, on b–c above it.
-        p1 = A + ((s - a_) / (c_ - a_))[:, None] * (C - A)
-        low = s < b_
-        t = np.where(low, (s - a_) / np.where(b_ > a_, b_ - a_, 1.0),
-                     (s - b_) / np.where(c_ > b_, c_ - b_, 1.0))
-        start = np.where(low[:, None], A, B)
-        end = np.where(low[:, None], B, C)
-        p2 = start + t[:, None] * (end - start)
-        np.add.at(out, k[ok], np.linalg.norm(p1 - p2, axis=1))
+    count = np.floor(c / step).astype(np.int64) - k0 + 2
+    count = np.clip(count, 0, None)
+    face = np.repeat(np.arange(len(fs)), count)
+    first = np.cumsum(count) - count
+    k = k0[face] + (np.arange(len(face)) - first[face])
+    s = k * step
+    a_, b_, c_ = a[face], b[face], c[face]
+    # Half-open (a, c]: a level running along a mesh edge counts once, in the face below it.
+    ok = (s > a_) & (s <= c_) & (k >= 1) & (k <= n_levels)
+    face, k, s, a_, b_, c_ = face[ok], k[ok], s[ok], a_[ok], b_[ok], c_[ok]
+    A, B, C = (v[fs[face, i]] for i in range(3))
+    # One end on the long edge a–c, the other on a–b below b's value, on b–c above it.
+    p1 = A + ((s - a_) / (c_ - a_))[:, None] * (C - A)
+    low = s < b_
+    t = np.where(low, (s - a_) / np.where(b_ > a_, b_ - a_, 1.0),
+                 (s - b_) / np.where(c_ > b_, c_ - b_, 1.0))
+    start = np.where(low[:, None], A, B)
+    end = np.where(low[:, None], B, C)
+    p2 = start + t[:, None] * (end - start)
+    np.add.at(out, k, np.linalg.norm(p1 - p2, axis=1))
     return out[1:]
 
 
