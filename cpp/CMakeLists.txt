@@ -5,7 +5,7 @@ add_library(partgrasp_core STATIC
   src/mesh/validation.cpp
   src/mesh/repair.cpp
   src/mesh/simplify.cpp
-  src/reeb/reeb_graph.cpp
+  src/reeb/reeb_graph.cpp src/reeb/boundaries.cpp
   src/geodesic/heat.cpp src/geodesic/dijkstra.cpp src/geodesic/integral_geodesic.cpp
   src/baselines/sdf_segmentation.cpp
 )
@@ -16,6 +16,9 @@ target_compile_definitions(partgrasp_core PRIVATE PARTGRASP_VERSION="${PARTGRASP
 target_link_libraries(partgrasp_core PUBLIC Eigen3::Eigen Threads::Threads)
 # CGAL is private: only the translation units that use it see its headers.
 target_link_libraries(partgrasp_core PRIVATE CGAL::CGAL)
+# The boundary refinement reproduces numpy's arithmetic bit for bit (the Python implementation is
+# its reference): no fused multiply-adds, which round once where numpy rounds twice.
+set_source_files_properties(src/reeb/boundaries.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # Eigen support for CGAL (Garland–Heckbert quadrics solve 4x4 systems with Eigen).
 target_compile_definitions(partgrasp_core PRIVATE CGAL_EIGEN3_ENABLED)
 

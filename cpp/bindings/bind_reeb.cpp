@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "partgrasp/reeb/boundaries.hpp"
 #include "partgrasp/reeb/reeb_graph.hpp"
 
 namespace partgrasp::bindings {
@@ -94,6 +95,31 @@ void bind_reeb(py::module_& m) {
   m.def("segment_parts", &segment_parts, py::arg("vertices"), py::arg("faces"), py::arg("graph"),
         py::arg("options"), py::call_guard<py::gil_scoped_release>(),
         "Merge filter from Reeb nodes to parts.");
+  py::class_<DualGraph>(m, "DualGraph", "Interior edges as arcs between their two faces.")
+      .def_readonly("face_a", &DualGraph::face_a)
+      .def_readonly("face_b", &DualGraph::face_b)
+      .def_readonly("edge_v", &DualGraph::edge_v)
+      .def_readonly("length", &DualGraph::length)
+      .def_readonly("centroid_dist", &DualGraph::centroid_dist)
+      .def_readonly("ang_dist", &DualGraph::ang_dist);
+
+  m.def("dual_graph", &dual_graph, py::arg("vertices"), py::arg("faces"),
+        py::arg("convex_eta") = 0.03, py::call_guard<py::gil_scoped_release>(),
+        "Dual graph with Katz & Tal angular distances; see partgrasp.boundaries.dual_graph.");
+  m.def("cut_capacities", &cut_capacities, py::arg("graph"),
+        py::call_guard<py::gil_scoped_release>(),
+        "Integer minimum-cut capacity of every dual arc; see partgrasp.boundaries.");
+
+  py::class_<BoundaryRefinement>(m, "BoundaryRefinement", "What refine_boundaries did.")
+      .def_readonly("face_labels", &BoundaryRefinement::face_labels)
+      .def_readonly("moved_faces", &BoundaryRefinement::moved_faces)
+      .def_readonly("log", &BoundaryRefinement::log);
+
+  m.def("refine_boundaries", &refine_boundaries, py::arg("vertices"), py::arg("faces"),
+        py::arg("face_labels"), py::arg("band_width") = 1.5, py::arg("convex_eta") = 0.03,
+        py::arg("max_band_share") = 0.5, py::call_guard<py::gil_scoped_release>(),
+        "Minimum-cut boundary refinement; see partgrasp.boundaries.refine_boundaries.");
+
 }
 
 }  // namespace partgrasp::bindings

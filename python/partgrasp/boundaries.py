@@ -38,6 +38,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra, maximum_flow
 
+from partgrasp._core import reeb as _core_reeb
+
 __all__ = ["BoundaryRefinement", "DualGraph", "dual_graph", "edge_faces", "refine_boundaries",
            "vertex_labels_from_faces"]
 
@@ -198,6 +200,57 @@ def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.n
                       band_width: float = 1.5, convex_eta: float = 0.03,
                       max_band_share: float = 0.5) -> BoundaryRefinement:
     """Move each boundary between two adjacent parts onto a minimum cut in a band around it.
+
+    The work is done in C++ (``partgrasp._core.reeb.refine_boundaries``, Dinic's maximum flow);
+    :func:`_refine_boundaries_py` is the reference it reproduces: the same labels, moved-face
+    counts and log lines (tests/python/test_boundaries.py).
+
+    Parameters
+    ----------
+    vertices : (n, 3) float
+    faces : (m, 3) int
+        A closed, oriented mesh.
+    face_labels : (m,) int
+        Part per face (0 .. P−1).
+    band_width : float
+        Geodesic half-width of the band on each side of the boundary, in units of the
+        boundary's radius (length / 2π per loop). 0 returns the labels unchanged.
+    convex_eta : float
+        η of convex edges in the angular distance (see :func:`dual_graph`).
+    max_band_share : float
+        The band reaches at most this share of a part's depth (largest distance from the
+        boundary), so that each side keeps faces outside the band, i.e. a terminal.
+
+    Returns
+    -------
+    BoundaryRefinement
+
+    Raises
+    ------
+    ValueError
+        On arrays of the wrong shape, labels not one per face or negative, indices out of range.
+    """
+    v = np.ascontiguousarray(vertices, dtype=np.float64)
+    f = np.ascontiguousarray(faces, dtype=np.int64)
+    labels = np.ascontiguousarray(face_labels, dtype=np.int64)
+    if v.ndim != 2 or v.shape[1] != 3:
+        raise ValueError(f"refine_boundaries: vertices must be (n, 3), got {v.shape}")
+    if f.ndim != 2 or f.shape[1] != 3:
+        raise ValueError(f"refine_boundaries: faces must be (m, 3), got {f.shape}")
+    if labels.ndim != 1:
+        raise ValueError(f"refine_boundaries: face_labels must be (m,), got {labels.shape}")
+    out = _core_reeb.refine_boundaries(v, f, labels, band_width=float(band_width),
+                                       convex_eta=float(convex_eta),
+                                       max_band_share=float(max_band_share))
+    return BoundaryRefinement(np.asarray(out.face_labels, dtype=np.int64).reshape(-1),
+                              int(out.moved_faces), list(out.log))
+
+
+def _refine_boundaries_py(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarray, *,
+                          band_width: float = 1.5, convex_eta: float = 0.03,
+                          max_band_share: float = 0.5) -> BoundaryRefinement:
+    """The Python (numpy + scipy ``maximum_flow``) implementation of :func:`refine_boundaries`,
+    kept as the reference the C++ one is tested against.
 
     Parameters
     ----------

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+/// @file
+/// Part boundaries refined by a minimum cut in a fuzzy band between two adjacent parts.
+///
+/// @par External documentation
+/// S. Katz, A. Tal, "Hierarchical mesh decomposition using fuzzy clustering and cuts", ACM
+/// SIGGRAPH 2003, §4 (the fuzzy region and its minimum cut on the dual graph, the angular
+/// distance η (1 − cos α)). The maximum flow is Dinic's algorithm (E. A. Dinic, "Algorithm for
+/// solution of a problem of maximum flow in networks with power estimation", Soviet Math.
+/// Doklady 11, 1970).
+///
+/// This is the C++ form of partgrasp.boundaries.refine_boundaries (its docstring describes the
+/// method); it returns the same labels, moved-face counts and log lines, because it takes the same
+/// cut: the source side is the set reachable from the source in the residual graph, the minimal
+/// minimum cut, which every maximum flow shares.
+
+#include <string>
+#include <vector>
+
+#include "partgrasp/common/types.hpp"
+
+namespace partgrasp::reeb {
+
+/// @brief Largest integer capacity of one arc (partgrasp.boundaries._CAP_SCALE).
+inline constexpr double kCapScale = 10000.0;
+
+/// @brief Interior edges of a closed mesh as arcs between their two faces, edges in order of
+/// their sorted vertex pair (partgrasp.boundaries.DualGraph).
+struct DualGraph {
+  IndexVector face_a;  ///< the face of the edge's first half-edge (lower face-corner index)
+  IndexVector face_b;  ///< the other face
+  Eigen::Matrix<Index, Eigen::Dynamic, 2, Eigen::RowMajor> edge_v;  ///< sorted vertex pair
+  VectorXd length;         ///< edge length
+  VectorXd centroid_dist;  ///< distance between the two face centroids
+  VectorXd ang_dist;       ///< Katz & Tal's angular distance η (1 − cos α)
+};
+
+/// @brief The dual graph of a closed, consistently oriented mesh with Katz & Tal's angular
+/// distances: η = 1 on concave edges, @p convex_eta on convex ones.
+/// @throws InvalidInputError on a vertex index out of range or a non-finite vertex.
+DualGraph dual_graph(VertexRef vertices, FaceRef faces, double convex_eta = 0.03);
+
+/// @brief Integer capacity of every dual arc of @p g for the minimum cut:
+/// max(rint(length / (1 + ang_dist / mean ang_dist) · kCapScale / max capacity), 1).
+IndexVector cut_capacities(const DualGraph& g);
+
+/// @brief What refine_boundaries did (partgrasp.boundaries.BoundaryRefinement).
+struct BoundaryRefinement {
+  IndexVector face_labels;        ///< the refined per-face labels
+  Index moved_faces = 0;          ///< faces whose label changed
+  std::vector<std::string> log;   ///< one line per adjacent pair
+};
+
+/// @brief Moves each boundary between two adjacent parts onto a minimum cut in a band around it
+/// (Katz & Tal 2003, §4); pairs in order of their part ids, each on the labels the previous left.
+/// @param band_width geodesic half-width of the band on each side, in boundary radii; 0 = off
+/// @param convex_eta η of convex edges
+/// @param max_band_share the band reaches at most this share of a part's depth
+/// @throws InvalidInputError on malformed input (shapes, indices, negative labels, options).
+BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
+                                     const Eigen::Ref<const IndexVector>& face_labels,
+                                     double band_width = 1.5, double convex_eta = 0.03,
+                                     double max_band_share = 0.5);
+
+}  // namespace partgrasp::reeb

@@ -1,0 +1,522 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Boundary refinement by a minimum cut (Katz & Tal 2003, §4), the C++ form of
+// partgrasp.boundaries.refine_boundaries. Every floating-point quantity that decides a label is
+// computed in the order numpy computes it (elementwise formulas as written there, sums as numpy's
+// pairwise summation), so that the integer capacities, the band and therefore the cut are the
+// Python's bit for bit. This file is compiled with -ffp-contract=off for the same reason: a fused
+// multiply-add rounds once where numpy rounds twice.
+#include "partgrasp/reeb/boundaries.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <queue>
+#include <utility>
+
+#include "partgrasp/common/errors.hpp"
+
+namespace partgrasp::reeb {
+
+using detail::cat;
+
+namespace {
+
+constexpr double kPi = 3.141592653589793;  // np.pi
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// numpy's pairwise summation of a contiguous float64 array (numpy/_core/src/umath/loops_utils.h,
+// pairwise_sum): blocks of at most 128 summed with 8 accumulators, halves split on a multiple
+// of 8. np.sum and np.mean of the Python go through it, so the radius and the mean angular
+// distance must too.
+double pairwise_sum(const double* a, std::size_t n) {
+  if (n < 8) {
+    double res = 0.0;
+    for (std::size_t i = 0; i < n; ++i) res += a[i];
+    return res;
+  }
+  if (n <= 128) {
+    double r[8];
+    for (int j = 0; j < 8; ++j) r[j] = a[j];
+    std::size_t i = 8;
+    for (; i < n - (n % 8); i += 8)
+      for (int j = 0; j < 8; ++j) r[j] += a[i + j];
+    double res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+    for (; i < n; ++i) res += a[i];
+    return res;
+  }
+  std::size_t n2 = n / 2;
+  n2 -= n2 % 8;
+  return pairwise_sum(a, n2) + pairwise_sum(a + n2, n - n2);
+}
+
+double pairwise_sum(const std::vector<double>& a) { return pairwise_sum(a.data(), a.size()); }
+
+// Union-find with path halving: loop and component counts below.
+struct DisjointSets {
+  std::vector<Index> parent_;
+  explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  Index find(Index x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  void unite(Index x, Index y) {
+    x = find(x);
+    y = find(y);
+    if (x != y) parent_[std::max(x, y)] = std::min(x, y);
+  }
+};
+
+// Dinic's maximum flow (Dinic 1970) on an undirected network: each arc is one pair of
+// half-arcs, both of capacity c, so the residual capacity of u→v is c − f and of v→u is c + f.
+// Only the flow value and the residual reachability from the source are used; both are the same
+// for every maximum flow, so the choice of algorithm cannot change the cut.
+class Dinic {
+ public:
+  explicit Dinic(Index n) : head_(n, -1), level_(n), next_arc_(n) {}
+
+  void add_undirected(Index u, Index v, std::int64_t c) {
+    push(u, v, c);
+    push(v, u, c);
+  }
+
+  std::int64_t max_flow(Index s, Index t) {
+    std::int64_t total = 0;
+    while (bfs(s, t)) {
+      for (std::size_t i = 0; i < head_.size(); ++i) next_arc_[i] = head_[i];
+      while (std::int64_t f = dfs(s, t, std::numeric_limits<std::int64_t>::max())) total += f;
+    }
+    return total;
+  }
+
+  /// Nodes reachable from s over arcs with residual capacity left (the minimal min cut's side).
+  std::vector<char> reachable(Index s) const {
+    std::vector<char> seen(head_.size(), 0);
+    std::vector<Index> stack{s};
+    seen[s] = 1;
+    while (!stack.empty()) {
+      const Index u = stack.back();
+      stack.pop_back();
+      for (Index e = head_[u]; e >= 0; e = next_[e])
+        if (cap_[e] > 0 && !seen[to_[e]]) {
+          seen[to_[e]] = 1;
+          stack.push_back(to_[e]);
+        }
+    }
+    return seen;
+  }
+
+ private:
+  void push(Index u, Index v, std::int64_t c) {
+    to_.push_back(v);
+    cap_.push_back(c);
+    next_.push_back(head_[u]);
+    head_[u] = static_cast<Index>(to_.size()) - 1;
+  }
+
+  bool bfs(Index s, Index t) {
+    std::fill(level_.begin(), level_.end(), -1);
+    std::queue<Index> q;
+    level_[s] = 0;
+    q.push(s);
+    while (!q.empty()) {
+      const Index u = q.front();
+      q.pop();
+      for (Index e = head_[u]; e >= 0; e = next_[e])
+        if (cap_[e] > 0 && level_[to_[e]] < 0) {
+          level_[to_[e]] = level_[u] + 1;
+          q.push(to_[e]);
+        }
+    }
+    return level_[t] >= 0;
+  }
+
+  // Blocking flow along the level graph; recursion depth is at most the s-t distance.
+  std::int64_t dfs(Index u, Index t, std::int64_t limit) {
+    if (u == t) return limit;
+    for (Index& e = next_arc_[u]; e >= 0; e = next_[e]) {
+      const Index v = to_[e];
+      if (cap_[e] <= 0 || level_[v] != level_[u] + 1) continue;
+      if (std::int64_t f = dfs(v, t, std::min(limit, cap_[e]))) {
+        cap_[e] -= f;
+        cap_[e ^ 1] += f;  // the pair's other half-arc: pushed right after it
+        return f;
+      }
+    }
+    return 0;
+  }
+
+  std::vector<Index> head_, level_, next_arc_;
+  std::vector<Index> to_, next_;
+  std::vector<std::int64_t> cap_;
+};
+
+using PairLoops = std::map<std::pair<Index, Index>, Index>;
+
+// Boundary loops (connected sets of boundary edges) of every pair touching part a or b, over the
+// edges `touch` (every edge with a face in a or b), with face labels `lab`.
+PairLoops pair_loops(const DualGraph& g, const std::vector<Index>& touch, const IndexVector& lab,
+                     Index a, Index b, DisjointSets& vsets) {
+  std::map<std::pair<Index, Index>, std::vector<Index>> by_pair;
+  for (const Index e : touch) {
+    const Index la = lab[g.face_a[e]], lb = lab[g.face_b[e]];
+    if (la == lb || !(la == a || la == b || lb == a || lb == b)) continue;
+    by_pair[{std::min(la, lb), std::max(la, lb)}].push_back(e);
+  }
+  PairLoops out;
+  for (const auto& [pq, edges] : by_pair) {
+    for (const Index e : edges) {  // reset only the vertices this pair uses
+      vsets.parent_[g.edge_v(e, 0)] = g.edge_v(e, 0);
+      vsets.parent_[g.edge_v(e, 1)] = g.edge_v(e, 1);
+    }
+    for (const Index e : edges) vsets.unite(g.edge_v(e, 0), g.edge_v(e, 1));
+    Index roots = 0;
+    std::vector<Index> used;
+    used.reserve(2 * edges.size());
+    for (const Index e : edges) {
+      used.push_back(g.edge_v(e, 0));
+      used.push_back(g.edge_v(e, 1));
+    }
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    for (const Index x : used) roots += vsets.find(x) == x;
+    out[pq] = roots;
+  }
+  return out;
+}
+
+// Connected components of parts a and b over the local dual arcs (ia, ib), local labels `lab`.
+std::pair<Index, Index> components(const std::vector<Index>& ia, const std::vector<Index>& ib,
+                                   const std::vector<Index>& lab, Index a, Index b) {
+  DisjointSets sets(lab.size());
+  for (std::size_t i = 0; i < ia.size(); ++i)
+    if (lab[ia[i]] == lab[ib[i]]) sets.unite(ia[i], ib[i]);
+  Index na = 0, nb = 0;
+  for (std::size_t x = 0; x < lab.size(); ++x) {
+    if (sets.find(static_cast<Index>(x)) != static_cast<Index>(x)) continue;
+    // A root stands for its component; the component's label is the root's (arcs join equals).
+    na += lab[x] == a;
+    nb += lab[x] == b;
+  }
+  return {na, nb};
+}
+
+}  // namespace
+
+namespace {
+void check_mesh(const char* who, VertexRef vertices, FaceRef faces) {
+  const Index n = vertices.rows(), m = faces.rows();
+  for (Index f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k)
+      if (faces(f, k) < 0 || faces(f, k) >= n)
+        throw InvalidInputError(cat(who, ": face ", f, " has vertex index ", faces(f, k),
+                                    " out of range [0, ", n, ")"));
+  if (!vertices.allFinite()) throw InvalidInputError(cat(who, ": vertices must be finite"));
+}
+}  // namespace
+
+DualGraph dual_graph(VertexRef vertices, FaceRef faces, double convex_eta) {
+  const Index m = faces.rows();
+  check_mesh("dual_graph", vertices, faces);
+  if (!std::isfinite(convex_eta)) throw InvalidInputError("dual_graph: convex_eta must be finite");
+
+  // Half-edges as sorted vertex pairs, ordered by pair and then by face corner (a stable order:
+  // numpy's argsort is not stable, so which of the two faces is face_a can differ from the
+  // Python; only the concavity test below reads that choice, see there).
+  std::vector<std::pair<std::pair<Index, Index>, Index>> half(3 * m);
+  for (Index f = 0; f < m; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Index u = faces(f, k), v = faces(f, (k + 1) % 3);
+      half[3 * f + k] = {{std::min(u, v), std::max(u, v)}, 3 * f + k};
+    }
+  std::sort(half.begin(), half.end());
+  // A closed 2-manifold lists every edge twice, consecutively once sorted.
+  std::vector<Index> first;
+  for (std::size_t i = 0; i + 1 < half.size(); ++i)
+    if (half[i].first == half[i + 1].first) first.push_back(static_cast<Index>(i));
+  const Index e_count = static_cast<Index>(first.size());
+
+  // Unit normals and centroids, each operation as numpy does it (np.cross, norm, / 3.0).
+  Vertices normal(m, 3), centroid(m, 3);
+  for (Index f = 0; f < m; ++f) {
+    const auto p0 = vertices.row(faces(f, 0)), p1 = vertices.row(faces(f, 1)),
+               p2 = vertices.row(faces(f, 2));
+    const double a0 = p1(0) - p0(0), a1 = p1(1) - p0(1), a2 = p1(2) - p0(2);
+    const double b0 = p2(0) - p0(0), b1 = p2(1) - p0(1), b2 = p2(2) - p0(2);
+    const double c0 = a1 * b2 - a2 * b1, c1 = a2 * b0 - a0 * b2, c2 = a0 * b1 - a1 * b0;
+    const double len = std::max(std::sqrt(c0 * c0 + c1 * c1 + c2 * c2), 1e-300);
+    normal(f, 0) = c0 / len;
+    normal(f, 1) = c1 / len;
+    normal(f, 2) = c2 / len;
+    for (int k = 0; k < 3; ++k) centroid(f, k) = (p0(k) + p1(k) + p2(k)) / 3.0;
+  }
+
+  DualGraph g;
+  g.face_a.resize(e_count);
+  g.face_b.resize(e_count);
+  g.edge_v.resize(e_count, 2);
+  g.length.resize(e_count);
+  g.centroid_dist.resize(e_count);
+  g.ang_dist.resize(e_count);
+  for (Index e = 0; e < e_count; ++e) {
+    const Index fa = half[first[e]].second / 3, fb = half[first[e] + 1].second / 3;
+    const auto [u, v] = half[first[e]].first;
+    g.face_a[e] = fa;
+    g.face_b[e] = fb;
+    g.edge_v(e, 0) = u;
+    g.edge_v(e, 1) = v;
+    // np.einsum("ij,ij->i") over 3 columns sums (x0 y0 + x2 y2) + x1 y1: its inner loop keeps
+    // two SIMD lanes, the third product joins lane 0 (numpy 2.4 on x86-64; checked bit for bit on
+    // 10⁵ random rows).
+    const double cos_raw = (normal(fa, 0) * normal(fb, 0) + normal(fa, 2) * normal(fb, 2)) +
+                           normal(fa, 1) * normal(fb, 1);
+    const double cos_a = std::clamp(cos_raw, -1.0, 1.0);
+    // Concave where face_b's centroid lies on the outer side of face_a's plane. On a consistently
+    // oriented mesh the test is symmetric in the two faces except where they are coplanar to
+    // rounding, where 1 − cos α is (nearly) zero and η hardly matters.
+    const double d0 = centroid(fb, 0) - centroid(fa, 0), d1 = centroid(fb, 1) - centroid(fa, 1),
+                 d2 = centroid(fb, 2) - centroid(fa, 2);
+    const bool concave = (d0 * normal(fa, 0) + d2 * normal(fa, 2)) + d1 * normal(fa, 1) > 0;
+    const double eta = concave ? 1.0 : convex_eta;
+    const double l0 = vertices(u, 0) - vertices(v, 0), l1 = vertices(u, 1) - vertices(v, 1),
+                 l2 = vertices(u, 2) - vertices(v, 2);
+    g.length[e] = std::sqrt(l0 * l0 + l1 * l1 + l2 * l2);
+    const double c0 = centroid(fa, 0) - centroid(fb, 0), c1 = centroid(fa, 1) - centroid(fb, 1),
+                 c2 = centroid(fa, 2) - centroid(fb, 2);
+    g.centroid_dist[e] = std::sqrt(c0 * c0 + c1 * c1 + c2 * c2);
+    g.ang_dist[e] = eta * (1.0 - cos_a);
+  }
+  return g;
+}
+
+namespace {
+// cap = length / (1 + ang / mean ang) as the Python writes it, and the scale 10⁴ / max cap.
+std::vector<double> real_capacities(const DualGraph& g, double& cap_scale) {
+  const std::size_t e_count = static_cast<std::size_t>(g.length.size());
+  const double mean_ang =
+      e_count ? pairwise_sum(g.ang_dist.data(), e_count) / static_cast<double>(e_count) : 0.0;
+  const double denom = std::max(mean_ang, 1e-300);
+  std::vector<double> cap(e_count);
+  double cap_max = -kInf;
+  for (std::size_t e = 0; e < e_count; ++e) {
+    cap[e] = g.length[e] / (1.0 + g.ang_dist[e] / denom);
+    cap_max = std::max(cap_max, cap[e]);
+  }
+  cap_scale = kCapScale / std::max(cap_max, 1e-300);
+  return cap;
+}
+
+// np.maximum(np.rint(cap * cap_scale), 1): rint rounds half to even, as nearbyint does in the
+// default rounding mode.
+std::int64_t integer_capacity(double cap, double cap_scale) {
+  return static_cast<std::int64_t>(std::max(std::nearbyint(cap * cap_scale), 1.0));
+}
+}  // namespace
+
+IndexVector cut_capacities(const DualGraph& g) {
+  double cap_scale = 0;
+  const std::vector<double> cap = real_capacities(g, cap_scale);
+  IndexVector out(static_cast<Index>(cap.size()));
+  for (std::size_t e = 0; e < cap.size(); ++e) out[e] = integer_capacity(cap[e], cap_scale);
+  return out;
+}
+
+BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
+                                     const Eigen::Ref<const IndexVector>& face_labels,
+                                     double band_width, double convex_eta, double max_band_share) {
+  const Index m = faces.rows();
+  if (face_labels.size() != m)
+    throw InvalidInputError(cat("refine_boundaries: face_labels has ", face_labels.size(),
+                                " entries for ", m, " faces"));
+  if (!std::isfinite(band_width) || !std::isfinite(convex_eta))
+    throw InvalidInputError("refine_boundaries: band_width and convex_eta must be finite");
+  if (!(max_band_share > 0) || !std::isfinite(max_band_share))
+    throw InvalidInputError(cat("refine_boundaries: max_band_share must be positive, got ",
+                                max_band_share));
+  check_mesh("refine_boundaries", vertices, faces);
+  BoundaryRefinement result;
+  result.face_labels = face_labels;
+  if (m > 0 && face_labels.minCoeff() < 0)
+    throw InvalidInputError("refine_boundaries: face labels must be non-negative");
+  if (band_width <= 0 || m == 0 || face_labels.maxCoeff() == face_labels.minCoeff())
+    return result;
+
+  const DualGraph g = dual_graph(vertices, faces, convex_eta);
+  double cap_scale = 0;
+  const std::vector<double> cap = real_capacities(g, cap_scale);
+  const Index e_count = g.face_a.size();
+  IndexVector& labels = result.face_labels;
+  const IndexVector start = labels;
+
+  std::vector<std::pair<Index, Index>> pairs;
+  for (Index e = 0; e < e_count; ++e) {
+    const Index la = start[g.face_a[e]], lb = start[g.face_b[e]];
+    if (la != lb) pairs.emplace_back(std::min(la, lb), std::max(la, lb));
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+
+  DisjointSets vsets(static_cast<std::size_t>(vertices.rows()));
+  std::vector<Index> local(m, -1);
+  std::vector<Index> touch, faces_ab, ia, ib, inner_edge;
+  for (const auto& [a, b] : pairs) {
+    const std::string tag = cat("parts ", a, "-", b, ": ");
+    // Everything below reads only the edges with a face in A or B.
+    auto in_ab = [&](Index f) { return labels[f] == a || labels[f] == b; };
+    touch.clear();
+    bool any_boundary = false;
+    for (Index e = 0; e < e_count; ++e) {
+      const bool ina = in_ab(g.face_a[e]), inb = in_ab(g.face_b[e]);
+      if (!ina && !inb) continue;
+      touch.push_back(e);
+      any_boundary |= ina && inb && labels[g.face_a[e]] != labels[g.face_b[e]];
+    }
+    if (!any_boundary) {
+      result.log.push_back(tag + "kept (no longer adjacent)");
+      continue;
+    }
+    const PairLoops before_loops = pair_loops(g, touch, labels, a, b, vsets);
+    const auto it = before_loops.find({a, b});
+    const Index n_loops = it == before_loops.end() ? 1 : it->second;
+    // The boundary's radius: its length (numpy's pairwise sum, in edge order) / 2π per loop.
+    std::vector<double> boundary_length;
+    ia.clear();
+    ib.clear();
+    inner_edge.clear();
+    faces_ab.clear();
+    for (Index f = 0; f < m; ++f) {
+      local[f] = -1;
+      if (in_ab(f)) {
+        local[f] = static_cast<Index>(faces_ab.size());
+        faces_ab.push_back(f);
+      }
+    }
+    for (const Index e : touch) {
+      const Index fa = g.face_a[e], fb = g.face_b[e];
+      if (local[fa] < 0 || local[fb] < 0) continue;
+      if (labels[fa] != labels[fb]) boundary_length.push_back(g.length[e]);
+      ia.push_back(local[fa]);
+      ib.push_back(local[fb]);
+      inner_edge.push_back(e);
+    }
+    const double radius =
+        pairwise_sum(boundary_length) / (2.0 * kPi * static_cast<double>(n_loops));
+    const double width = band_width * radius;
+    const double limit = width / max_band_share;
+    const Index n_ab = static_cast<Index>(faces_ab.size());
+    std::vector<Index> lab_ab(n_ab);
+    for (Index i = 0; i < n_ab; ++i) lab_ab[i] = labels[faces_ab[i]];
+
+    // Geodesic distance from the boundary within A ∪ B along the dual graph (centroid to
+    // centroid), Dijkstra from every boundary face at once, as scipy's dijkstra(min_only=True,
+    // limit=...): a face farther than the limit keeps an infinite distance. Parallel arcs (two
+    // faces sharing two edges) are summed, as scipy's sparse matrix sums duplicate entries.
+    std::vector<std::vector<std::pair<Index, double>>> adj(n_ab);
+    for (std::size_t i = 0; i < ia.size(); ++i) {
+      adj[ia[i]].emplace_back(ib[i], g.centroid_dist[inner_edge[i]]);
+      adj[ib[i]].emplace_back(ia[i], g.centroid_dist[inner_edge[i]]);
+    }
+    for (auto& row : adj) {
+      std::stable_sort(row.begin(), row.end(),
+                       [](const auto& x, const auto& y) { return x.first < y.first; });
+      std::size_t out = 0;
+      for (std::size_t j = 0; j < row.size(); ++j) {
+        if (out > 0 && row[out - 1].first == row[j].first)
+          row[out - 1].second += row[j].second;
+        else
+          row[out++] = row[j];
+      }
+      row.resize(out);
+    }
+    std::vector<double> dist(n_ab, kInf);
+    using Item = std::pair<double, Index>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+    for (std::size_t i = 0; i < ia.size(); ++i)
+      if (lab_ab[ia[i]] != lab_ab[ib[i]])
+        for (const Index s : {ia[i], ib[i]})
+          if (dist[s] != 0.0) {
+            dist[s] = 0.0;
+            heap.emplace(0.0, s);
+          }
+    std::vector<char> done(n_ab, 0);
+    while (!heap.empty()) {
+      const auto [d, u] = heap.top();
+      heap.pop();
+      if (done[u]) continue;
+      done[u] = 1;
+      for (const auto& [v, w] : adj[u]) {
+        const double nd = d + w;
+        if (nd <= limit && nd < dist[v]) {
+          dist[v] = nd;
+          heap.emplace(nd, v);
+        }
+      }
+    }
+    std::vector<char> band(n_ab, 0);
+    for (const Index part : {a, b}) {
+      double depth = -kInf;
+      for (Index i = 0; i < n_ab; ++i)
+        if (lab_ab[i] == part) depth = std::max(depth, dist[i]);  // inf if any is unreached
+      const double reach = std::min(width, max_band_share * depth);
+      for (Index i = 0; i < n_ab; ++i)
+        if (lab_ab[i] == part) band[i] = dist[i] <= reach;
+    }
+
+    // Nodes: band faces 0..k-1, source k, sink k+1. Arcs: dual edges with both ends in the band,
+    // and those from a band face to a face of A (B) outside it, onto the source (sink).
+    std::vector<Index> node(n_ab, -1);
+    Index k = 0;
+    for (Index i = 0; i < n_ab; ++i)
+      if (band[i]) node[i] = k++;
+    const Index src = k, snk = k + 1;
+    auto terminal = [&](Index i) { return band[i] ? node[i] : (lab_ab[i] == a ? src : snk); };
+    Dinic flow(k + 2);
+    bool has_src = false, has_snk = false;
+    std::int64_t old_cut = 0;
+    for (std::size_t i = 0; i < ia.size(); ++i) {
+      if (!band[ia[i]] && !band[ib[i]]) continue;
+      const Index na = terminal(ia[i]), nb = terminal(ib[i]);
+      const std::int64_t c = integer_capacity(cap[inner_edge[i]], cap_scale);
+      has_src |= na == src || nb == src;
+      has_snk |= na == snk || nb == snk;
+      if (lab_ab[ia[i]] != lab_ab[ib[i]]) old_cut += c;
+      flow.add_undirected(na, nb, c);
+    }
+    if (!has_snk || !has_src) {
+      result.log.push_back(tag + "kept (a side has no terminal)");
+      continue;
+    }
+    const std::int64_t flow_value = flow.max_flow(src, snk);
+    const std::vector<char> source_side = flow.reachable(src);
+    std::vector<Index> new_lab = lab_ab;
+    Index moved = 0;
+    for (Index i = 0; i < n_ab; ++i)
+      if (band[i]) {
+        new_lab[i] = source_side[node[i]] ? a : b;
+        moved += new_lab[i] != lab_ab[i];
+      }
+    if (moved == 0) {
+      result.log.push_back(cat(tag, "unchanged (cut ", old_cut, ")"));
+      continue;
+    }
+    const auto before = components(ia, ib, lab_ab, a, b);
+    const auto after = components(ia, ib, new_lab, a, b);
+    if (after.first > before.first || after.second > before.second) {
+      result.log.push_back(tag + "kept (the cut would disconnect a part)");
+      continue;
+    }
+    IndexVector trial = labels;
+    for (Index i = 0; i < n_ab; ++i) trial[faces_ab[i]] = new_lab[i];
+    if (pair_loops(g, touch, trial, a, b, vsets) != before_loops) {
+      result.log.push_back(tag + "kept (the cut would change the part graph)");
+      continue;
+    }
+    labels = std::move(trial);
+    result.log.push_back(cat(tag, moved, " faces moved, cut ", old_cut, " -> ", flow_value));
+  }
+  result.moved_faces = (labels.array() != start.array()).count();
+  return result;
+}
+
+}  // namespace partgrasp::reeb
