@@ -8,6 +8,7 @@ include(GoogleTest)
 add_executable(partgrasp_tests
   test_mesh.cpp
   test_reeb.cpp
+  test_boundaries.cpp
   test_geodesic.cpp
   test_baselines.cpp
 )

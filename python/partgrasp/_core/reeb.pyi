@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Part', 'PartEdge', 'PartOptions', 'PartSegmentation', 'ReebEdge', 'ReebGraph', 'ReebNode', 'build_reeb_graph', 'segment_parts']
+__all__: list[str] = ['BoundaryRefinement', 'DualGraph', 'Part', 'PartEdge', 'PartOptions', 'PartSegmentation', 'ReebEdge', 'ReebGraph', 'ReebNode', 'build_reeb_graph', 'cut_capacities', 'dual_graph', 'refine_boundaries', 'segment_parts']
 class ReebNode:
     """
     A connected component of one level band.
@@ -239,9 +239,56 @@ class PartSegmentation:
     @property
     def vertex_part(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
         ...
+class DualGraph:
+    """
+    Interior edges as arcs between their two faces.
+    """
+    @property
+    def ang_dist(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def centroid_dist(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def edge_v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 2]"]:
+        ...
+    @property
+    def face_a(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def face_b(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def length(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class BoundaryRefinement:
+    """
+    What refine_boundaries did.
+    """
+    @property
+    def face_labels(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+        ...
+    @property
+    def log(self) -> list[str]:
+        ...
+    @property
+    def moved_faces(self) -> int:
+        ...
 def build_reeb_graph(vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], f: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], levels: typing.SupportsInt | typing.SupportsIndex) -> ReebGraph:
     """
     Reeb graph of a per-vertex function; see partgrasp.segmentation.
+    """
+def cut_capacities(graph: DualGraph) -> typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"]:
+    """
+    Integer minimum-cut capacity of every dual arc; see partgrasp.boundaries.
+    """
+def dual_graph(vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], convex_eta: typing.SupportsFloat | typing.SupportsIndex = 0.03) -> DualGraph:
+    """
+    Dual graph with Katz & Tal angular distances; see partgrasp.boundaries.dual_graph.
+    """
+def refine_boundaries(vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], face_labels: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 1]"], band_width: typing.SupportsFloat | typing.SupportsIndex = 1.5, convex_eta: typing.SupportsFloat | typing.SupportsIndex = 0.03, max_band_share: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> BoundaryRefinement:
+    """
+    Minimum-cut boundary refinement; see partgrasp.boundaries.refine_boundaries.
     """
 def segment_parts(vertices: typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]", "flags.c_contiguous"], faces: typing.Annotated[numpy.typing.NDArray[numpy.int64], "[m, 3]", "flags.c_contiguous"], graph: ReebGraph, options: PartOptions) -> PartSegmentation:
     """
