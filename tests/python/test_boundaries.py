@@ -8,8 +8,18 @@ import pytest
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
-from partgrasp.boundaries import dual_graph, refine_boundaries, vertex_labels_from_faces
-from partgrasp.mesh import Mesh, validate
+from conftest import SHREC_DIR, shrec_path
+
+from partgrasp._core import reeb as _core_reeb
+from partgrasp.boundaries import (
+    _CAP_SCALE,
+    BoundaryRefinement,
+    _refine_boundaries_py,
+    dual_graph,
+    refine_boundaries,
+    vertex_labels_from_faces,
+)
+from partgrasp.mesh import Mesh, load_mesh, validate
 from partgrasp.objects import make_object
 from partgrasp.segmentation import segment
 
@@ -160,3 +170,110 @@ def test_refinement_keeps_parts_and_the_part_graph(name):
     g = dual_graph(mesh.vertices, f)
     assert sorted(_components(g, seg.face_labels)) == sorted(_components(g, plain.face_labels))
     assert "refine" in seg.timings and seg.params["refine_boundaries"] is True
+
+
+# --- The C++ implementation against the Python reference -------------------------------------
+
+
+def _dyadic_stepped_cylinder(n_around: int = 32, per_unit: int = 8) -> Mesh:
+    """:func:`_stepped_cylinder` with its circles rounded to multiples of 1/64, so that the
+    GoogleTest (tests/cpp/test_boundaries.cpp) builds the same bits: 1186 vertices, 2368 faces."""
+    corners = [(1.0, -2.0), (1.0, 0.0), (0.5, 0.0), (0.5, 2.0)]
+    profile = [corners[0]]
+    for (r0, z0), (r1, z1) in zip(corners[:-1], corners[1:]):
+        k = max(1, int(round(np.hypot(r1 - r0, z1 - z0) * per_unit)))
+        profile += [(r0 + (r1 - r0) * t, z0 + (z1 - z0) * t) for t in np.arange(1, k + 1) / k]
+    theta = 2 * np.pi * np.arange(n_around) / n_around
+    cx, cy = np.round(64 * np.cos(theta)) / 64, np.round(64 * np.sin(theta)) / 64
+    rings = [np.c_[r * cx, r * cy, np.full(n_around, z)] for r, z in profile]
+    vertices = np.vstack([[0.0, 0.0, -2.0], *rings, [0.0, 0.0, 2.0]])
+    top = len(vertices) - 1
+    idx = np.arange(n_around)
+    ring = lambda i: 1 + i * n_around + idx  # noqa: E731
+    nxt = lambda i: 1 + i * n_around + (idx + 1) % n_around  # noqa: E731
+    faces = [np.c_[np.zeros(n_around, int), nxt(0), ring(0)]]
+    for i in range(len(profile) - 1):
+        faces.append(np.c_[ring(i), nxt(i), nxt(i + 1)])
+        faces.append(np.c_[ring(i), nxt(i + 1), ring(i + 1)])
+    last = len(profile) - 1
+    faces.append(np.c_[ring(last), nxt(last), np.full(n_around, top)])
+    mesh = Mesh(vertices, np.vstack(faces))
+    assert validate(mesh).ok
+    return mesh
+
+
+def _assert_same(mesh: Mesh, labels: np.ndarray, **kw) -> BoundaryRefinement:
+    py = _refine_boundaries_py(mesh.vertices, mesh.faces, labels, **kw)
+    cpp = refine_boundaries(mesh.vertices, mesh.faces, labels, **kw)
+    np.testing.assert_array_equal(cpp.face_labels, py.face_labels)
+    assert cpp.moved_faces == py.moved_faces
+    assert cpp.log == py.log
+    return cpp
+
+
+@pytest.mark.parametrize(("band_width", "z2", "log"), [
+    (2.0, np.inf, ["parts 0-1: 416 faces moved, cut 88336 -> 304"]),
+    (0.2, np.inf, ["parts 0-1: 96 faces moved, cut 88336 -> 31280"]),
+    # Equal-cost rings on the straight cylinder: the minimal source side, as the Python takes it.
+    (1.5, 1.5, ["parts 0-1: 416 faces moved, cut 88336 -> 304",
+                "parts 1-2: 320 faces moved, cut 31280 -> 31280"]),
+])
+def test_cpp_matches_the_figures_the_googletest_pins(band_width, z2, log):
+    mesh = _dyadic_stepped_cylinder()
+    assert (mesh.n_vertices, len(mesh.faces)) == (1186, 2368)
+    z = mesh.vertices[mesh.faces].mean(axis=1)[:, 2]
+    labels = np.where(z > z2, 2, (z > 0.8).astype(np.int64))
+    assert _assert_same(mesh, labels, band_width=band_width).log == log
+
+
+def test_cpp_dual_graph_and_capacities_match_the_python():
+    mesh = make_object("chair").to_mesh()
+    g = dual_graph(mesh.vertices, mesh.faces)
+    gc = _core_reeb.dual_graph(mesh.vertices, mesh.faces)
+    for key in ("edge_v", "length", "centroid_dist"):
+        np.testing.assert_array_equal(np.asarray(getattr(gc, key)).reshape(getattr(g, key).shape),
+                                      getattr(g, key))
+    # numpy's argsort is not stable, so an edge's two faces may come in the other order; that
+    # changes only the concavity test of faces coplanar to rounding, where 1 − cos α ≈ 1e-16.
+    differs = g.ang_dist != gc.ang_dist
+    assert (g.face_a[differs] != gc.face_a[differs]).all()
+    assert np.abs(g.ang_dist - gc.ang_dist).max() < 1e-12
+    cap = g.length / (1.0 + g.ang_dist / max(float(g.ang_dist.mean()), 1e-300))
+    c = np.maximum(np.rint(cap * (_CAP_SCALE / cap.max())), 1).astype(np.int64)
+    np.testing.assert_array_equal(_core_reeb.cut_capacities(gc), c)
+
+
+_BUILTINS = [pytest.param(n, s, marks=[pytest.mark.slow] if s else [])
+             for n in ("cup", "table", "chair", "plier", "fourleg", "human") for s in range(10)]
+
+
+@pytest.mark.parametrize(("name", "seed"), _BUILTINS)
+def test_cpp_refinement_is_the_python_one_on_builtins(name, seed):
+    mesh = make_object(name, seed=seed).to_mesh()
+    labels = segment(mesh, refine_boundaries=False).face_labels
+    _assert_same(mesh, labels)
+
+
+_SHREC_IDS = sorted(int(p.stem) for p in (SHREC_DIR / "off").glob("*.off")) or [1]
+
+
+@pytest.mark.shrec
+@pytest.mark.slow
+@pytest.mark.parametrize("model_id", _SHREC_IDS)
+def test_cpp_refinement_is_the_python_one_on_shrec(model_id):
+    mesh = load_mesh(shrec_path(model_id))
+    labels = segment(mesh, refine_boundaries=False).face_labels
+    _assert_same(mesh, labels)
+
+
+@pytest.mark.parametrize(("args", "match"), [
+    ((np.zeros((4, 2)), np.zeros((1, 3), int), np.zeros(1, int)), "vertices must be"),
+    ((np.zeros((4, 3)), np.zeros((1, 4), int), np.zeros(1, int)), "faces must be"),
+    ((np.zeros((4, 3)), np.zeros((1, 3), int), np.zeros((1, 1), int)), "face_labels must be"),
+    ((np.zeros((4, 3)), np.zeros((1, 3), int), np.zeros(2, int)), "2 entries for 1 faces"),
+    ((np.zeros((4, 3)), np.array([[0, 1, 4]]), np.zeros(1, int)), "out of range"),
+    ((np.zeros((4, 3)), np.zeros((1, 3), int), np.array([-1])), "non-negative"),
+])
+def test_refine_boundaries_rejects_malformed_input(args, match):
+    with pytest.raises(ValueError, match=match):
+        refine_boundaries(*args)
