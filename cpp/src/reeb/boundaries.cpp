@@ -71,34 +71,38 @@ struct DisjointSets {
 // Dinic's maximum flow (Dinic 1970) on an undirected network: each arc is one pair of
 // half-arcs, both of capacity c, so the residual capacity of u→v is c − f and of v→u is c + f.
 // Only the flow value and the residual reachability from the source are used; both are the same
-// for every maximum flow, so the choice of algorithm cannot change the cut.
+// for every maximum flow, so the choice of algorithm cannot change the cut. Half-arcs are stored
+// by tail (CSR) for locality, and the blocking-flow search pushes as much as it can through a
+// node before it returns (one walk from the source per phase, not one per augmenting path).
 class Dinic {
  public:
-  explicit Dinic(Index n) : head_(n, -1), level_(n), next_arc_(n) {}
+  explicit Dinic(Index n) : n_(n) {}
 
   void add_undirected(Index u, Index v, std::int64_t c) {
-    push(u, v, c);
-    push(v, u, c);
+    tail_.push_back(u);
+    head_.push_back(v);
+    arc_cap_.push_back(c);
   }
 
   std::int64_t max_flow(Index s, Index t) {
+    build();
     std::int64_t total = 0;
     while (bfs(s, t)) {
-      for (std::size_t i = 0; i < head_.size(); ++i) next_arc_[i] = head_[i];
-      while (std::int64_t f = dfs(s, t, std::numeric_limits<std::int64_t>::max())) total += f;
+      std::copy(start_.begin(), start_.end() - 1, next_arc_.begin());
+      total += dfs(s, t, std::numeric_limits<std::int64_t>::max());
     }
     return total;
   }
 
   /// Nodes reachable from s over arcs with residual capacity left (the minimal min cut's side).
   std::vector<char> reachable(Index s) const {
-    std::vector<char> seen(head_.size(), 0);
+    std::vector<char> seen(n_, 0);
     std::vector<Index> stack{s};
     seen[s] = 1;
     while (!stack.empty()) {
       const Index u = stack.back();
       stack.pop_back();
-      for (Index e = head_[u]; e >= 0; e = next_[e])
+      for (Index e = start_[u]; e < start_[u + 1]; ++e)
         if (cap_[e] > 0 && !seen[to_[e]]) {
           seen[to_[e]] = 1;
           stack.push_back(to_[e]);
@@ -108,25 +112,42 @@ class Dinic {
   }
 
  private:
-  void push(Index u, Index v, std::int64_t c) {
-    to_.push_back(v);
-    cap_.push_back(c);
-    next_.push_back(head_[u]);
-    head_[u] = static_cast<Index>(to_.size()) - 1;
+  // Half-arc 2i is arc i forwards, 2i+1 backwards; slot_[h] is its place in the CSR arrays.
+  void build() {
+    const std::size_t arcs = tail_.size();
+    start_.assign(n_ + 1, 0);
+    for (std::size_t i = 0; i < arcs; ++i) {
+      ++start_[tail_[i] + 1];
+      ++start_[head_[i] + 1];
+    }
+    for (Index u = 0; u < n_; ++u) start_[u + 1] += start_[u];
+    std::vector<Index> fill(start_.begin(), start_.end() - 1), slot(2 * arcs);
+    to_.resize(2 * arcs);
+    cap_.resize(2 * arcs);
+    rev_.resize(2 * arcs);
+    for (std::size_t i = 0; i < arcs; ++i) {
+      slot[2 * i] = fill[tail_[i]]++;
+      slot[2 * i + 1] = fill[head_[i]]++;
+      to_[slot[2 * i]] = head_[i];
+      to_[slot[2 * i + 1]] = tail_[i];
+      cap_[slot[2 * i]] = cap_[slot[2 * i + 1]] = arc_cap_[i];
+    }
+    for (std::size_t h = 0; h < 2 * arcs; ++h) rev_[slot[h]] = slot[h ^ 1];
+    level_.resize(n_);
+    next_arc_.resize(n_);
   }
 
   bool bfs(Index s, Index t) {
     std::fill(level_.begin(), level_.end(), -1);
-    std::queue<Index> q;
+    std::vector<Index> queue{s};
+    queue.reserve(n_);
     level_[s] = 0;
-    q.push(s);
-    while (!q.empty()) {
-      const Index u = q.front();
-      q.pop();
-      for (Index e = head_[u]; e >= 0; e = next_[e])
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const Index u = queue[q];
+      for (Index e = start_[u]; e < start_[u + 1]; ++e)
         if (cap_[e] > 0 && level_[to_[e]] < 0) {
           level_[to_[e]] = level_[u] + 1;
-          q.push(to_[e]);
+          queue.push_back(to_[e]);
         }
     }
     return level_[t] >= 0;
@@ -135,20 +156,24 @@ class Dinic {
   // Blocking flow along the level graph; recursion depth is at most the s-t distance.
   std::int64_t dfs(Index u, Index t, std::int64_t limit) {
     if (u == t) return limit;
-    for (Index& e = next_arc_[u]; e >= 0; e = next_[e]) {
+    std::int64_t pushed = 0;
+    for (Index& e = next_arc_[u]; e < start_[u + 1]; ++e) {
       const Index v = to_[e];
       if (cap_[e] <= 0 || level_[v] != level_[u] + 1) continue;
-      if (std::int64_t f = dfs(v, t, std::min(limit, cap_[e]))) {
+      if (const std::int64_t f = dfs(v, t, std::min(limit - pushed, cap_[e]))) {
         cap_[e] -= f;
-        cap_[e ^ 1] += f;  // the pair's other half-arc: pushed right after it
-        return f;
+        cap_[rev_[e]] += f;
+        pushed += f;
+        if (pushed == limit) return pushed;  // the arc may have capacity left: keep it current
       }
     }
-    return 0;
+    return pushed;
   }
 
-  std::vector<Index> head_, level_, next_arc_;
-  std::vector<Index> to_, next_;
+  Index n_;
+  std::vector<Index> tail_, head_;
+  std::vector<std::int64_t> arc_cap_;
+  std::vector<Index> start_, to_, rev_, level_, next_arc_;
   std::vector<std::int64_t> cap_;
 };
 
@@ -219,22 +244,36 @@ void check_mesh(const char* who, VertexRef vertices, FaceRef faces) {
 DualGraph dual_graph(VertexRef vertices, FaceRef faces, double convex_eta) {
   const Index m = faces.rows();
   check_mesh("dual_graph", vertices, faces);
+  if (m == 0) return DualGraph{};
   if (!std::isfinite(convex_eta)) throw InvalidInputError("dual_graph: convex_eta must be finite");
 
   // Half-edges as sorted vertex pairs, ordered by pair and then by face corner (a stable order:
   // numpy's argsort is not stable, so which of the two faces is face_a can differ from the
   // Python; only the concavity test below reads that choice, see there).
-  std::vector<std::pair<std::pair<Index, Index>, Index>> half(3 * m);
-  for (Index f = 0; f < m; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const Index u = faces(f, k), v = faces(f, (k + 1) % 3);
-      half[3 * f + k] = {{std::min(u, v), std::max(u, v)}, 3 * f + k};
-    }
-  std::sort(half.begin(), half.end());
+  // A counting sort on the smaller vertex, then the (few) half-edges of each vertex sorted by the
+  // larger one; flat order breaks ties (the buckets are filled in it and the sort is stable).
+  const Index n = vertices.rows();
+  std::vector<Index> bucket(n + 1, 0), half(3 * m);
+  auto lo = [&](Index h) { return std::min(faces(h / 3, h % 3), faces(h / 3, (h % 3 + 1) % 3)); };
+  auto hi = [&](Index h) { return std::max(faces(h / 3, h % 3), faces(h / 3, (h % 3 + 1) % 3)); };
+  for (Index h = 0; h < 3 * m; ++h) ++bucket[lo(h) + 1];
+  for (Index v = 0; v < n; ++v) bucket[v + 1] += bucket[v];
+  {
+    std::vector<Index> fill(bucket.begin(), bucket.end() - 1);
+    for (Index h = 0; h < 3 * m; ++h) half[fill[lo(h)]++] = h;
+  }
+  std::vector<Index> half_hi(3 * m);
+  for (Index v = 0; v < n; ++v) {
+    for (Index i = bucket[v] + 1; i < bucket[v + 1]; ++i)  // insertion sort: stable, tiny runs
+      for (Index j = i; j > bucket[v] && hi(half[j - 1]) > hi(half[j]); --j)
+        std::swap(half[j - 1], half[j]);
+  }
+  for (Index i = 0; i < 3 * m; ++i) half_hi[i] = hi(half[i]);
   // A closed 2-manifold lists every edge twice, consecutively once sorted.
   std::vector<Index> first;
-  for (std::size_t i = 0; i + 1 < half.size(); ++i)
-    if (half[i].first == half[i + 1].first) first.push_back(static_cast<Index>(i));
+  first.reserve(3 * m / 2);
+  for (Index i = 0; i + 1 < 3 * m; ++i)
+    if (half_hi[i] == half_hi[i + 1] && lo(half[i]) == lo(half[i + 1])) first.push_back(i);
   const Index e_count = static_cast<Index>(first.size());
 
   // Unit normals and centroids, each operation as numpy does it (np.cross, norm, / 3.0).
@@ -260,8 +299,8 @@ DualGraph dual_graph(VertexRef vertices, FaceRef faces, double convex_eta) {
   g.centroid_dist.resize(e_count);
   g.ang_dist.resize(e_count);
   for (Index e = 0; e < e_count; ++e) {
-    const Index fa = half[first[e]].second / 3, fb = half[first[e] + 1].second / 3;
-    const auto [u, v] = half[first[e]].first;
+    const Index fa = half[first[e]] / 3, fb = half[first[e] + 1] / 3;
+    const Index u = lo(half[first[e]]), v = half_hi[first[e]];
     g.face_a[e] = fa;
     g.face_b[e] = fb;
     g.edge_v(e, 0) = u;
@@ -412,22 +451,33 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
     // centroid), Dijkstra from every boundary face at once, as scipy's dijkstra(min_only=True,
     // limit=...): a face farther than the limit keeps an infinite distance. Parallel arcs (two
     // faces sharing two edges) are summed, as scipy's sparse matrix sums duplicate entries.
-    std::vector<std::vector<std::pair<Index, double>>> adj(n_ab);
+    std::vector<Index> row_start(n_ab + 1, 0);
     for (std::size_t i = 0; i < ia.size(); ++i) {
-      adj[ia[i]].emplace_back(ib[i], g.centroid_dist[inner_edge[i]]);
-      adj[ib[i]].emplace_back(ia[i], g.centroid_dist[inner_edge[i]]);
+      ++row_start[ia[i] + 1];
+      ++row_start[ib[i] + 1];
     }
-    for (auto& row : adj) {
-      std::stable_sort(row.begin(), row.end(),
-                       [](const auto& x, const auto& y) { return x.first < y.first; });
-      std::size_t out = 0;
-      for (std::size_t j = 0; j < row.size(); ++j) {
-        if (out > 0 && row[out - 1].first == row[j].first)
-          row[out - 1].second += row[j].second;
-        else
-          row[out++] = row[j];
+    for (Index i = 0; i < n_ab; ++i) row_start[i + 1] += row_start[i];
+    std::vector<std::pair<Index, double>> adj(row_start[n_ab]);
+    {
+      std::vector<Index> fill(row_start.begin(), row_start.end() - 1);
+      for (std::size_t i = 0; i < ia.size(); ++i) {
+        adj[fill[ia[i]]++] = {ib[i], g.centroid_dist[inner_edge[i]]};
+        adj[fill[ib[i]]++] = {ia[i], g.centroid_dist[inner_edge[i]]};
       }
-      row.resize(out);
+    }
+    std::vector<Index> row_end(n_ab);
+    for (Index r = 0; r < n_ab; ++r) {  // rows hold ~3 arcs: insertion sort, merge duplicates
+      const Index b0 = row_start[r], b1 = row_start[r + 1];
+      for (Index i = b0 + 1; i < b1; ++i)
+        for (Index j = i; j > b0 && adj[j - 1].first > adj[j].first; --j) std::swap(adj[j - 1], adj[j]);
+      Index out = b0;
+      for (Index j = b0; j < b1; ++j) {
+        if (out > b0 && adj[out - 1].first == adj[j].first)
+          adj[out - 1].second += adj[j].second;
+        else
+          adj[out++] = adj[j];
+      }
+      row_end[r] = out;
     }
     std::vector<double> dist(n_ab, kInf);
     using Item = std::pair<double, Index>;
@@ -445,7 +495,8 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
       heap.pop();
       if (done[u]) continue;
       done[u] = 1;
-      for (const auto& [v, w] : adj[u]) {
+      for (Index j = row_start[u]; j < row_end[u]; ++j) {
+        const auto [v, w] = adj[j];
         const double nd = d + w;
         if (nd <= limit && nd < dist[v]) {
           dist[v] = nd;
