@@ -144,6 +144,8 @@ class Dinic {
     level_[s] = 0;
     for (std::size_t q = 0; q < queue.size(); ++q) {
       const Index u = queue[q];
+      // Nodes as far as t or farther cannot lie on a shortest augmenting path: stop there.
+      if (level_[t] >= 0 && level_[u] >= level_[t]) break;
       for (Index e = start_[u]; e < start_[u + 1]; ++e)
         if (cap_[e] > 0 && level_[to_[e]] < 0) {
           level_[to_[e]] = level_[u] + 1;
@@ -159,7 +161,8 @@ class Dinic {
     std::int64_t pushed = 0;
     for (Index& e = next_arc_[u]; e < start_[u + 1]; ++e) {
       const Index v = to_[e];
-      if (cap_[e] <= 0 || level_[v] != level_[u] + 1) continue;
+      if (cap_[e] <= 0 || level_[v] != level_[u] + 1 || (v != t && level_[v] >= level_[t]))
+        continue;
       if (const std::int64_t f = dfs(v, t, std::min(limit - pushed, cap_[e]))) {
         cap_[e] -= f;
         cap_[rev_[e]] += f;
