@@ -54,7 +54,9 @@ def compare(mesh: Mesh) -> dict:
         "moved_faces": int(cpp.moved_faces),
         "pairs": len(cpp.log),
         "ang_dist_differs": int((g.ang_dist != gc.ang_dist).sum()),
+        "ang_dist_max_abs_diff": float(np.abs(g.ang_dist - gc.ang_dist).max()),
         "face_order_swapped": int((g.face_a != gc.face_a).sum()),
+        "edges": len(g.length),
         "capacity_differs": int((c.astype(np.int64) != core_reeb.cut_capacities(gc)).sum()),
     }
 
@@ -77,6 +79,9 @@ def equivalence(data: Path) -> dict:
         "not_identical": [k for k in rows if k not in ok],
         "capacity_differs_total": sum(r.get("capacity_differs", 0) for r in rows.values()),
         "ang_dist_differs_total": sum(r.get("ang_dist_differs", 0) for r in rows.values()),
+        "ang_dist_max_abs_diff": max(r.get("ang_dist_max_abs_diff", 0.0) for r in rows.values()),
+        "edges_total": sum(r.get("edges", 0) for r in rows.values()),
+        "moved_faces_total": sum(r.get("moved_faces", 0) for r in rows.values()),
         "rows": rows,
     }
 

@@ -23,6 +23,12 @@ pair (A, B) of adjacent parts:
    number of loops (so the part graph, junctions included, is unchanged); otherwise the pair
    keeps its old boundary.
 
+The refinement runs in C++ (``partgrasp._core.reeb.refine_boundaries``, Boykov & Kolmogorov's
+maximum flow); :func:`_refine_boundaries_py`, the numpy + scipy original, is kept as its
+reference: the C++ computes every float the way numpy does, so the integer capacities, the band
+and the cut (the residual reachability from the source after a maximum flow: the minimal minimum
+cut, the same for every maximum flow) are the same, and so are the labels and the log.
+
 Labels move only inside a band and only between its two parts, so the number of parts and their
 identities never change. Pairs are refined one after the other (in order of their part ids), each
 on the labels the previous ones left. The default band, 1.5 boundary radii, was chosen on the
@@ -201,7 +207,8 @@ def refine_boundaries(vertices: np.ndarray, faces: np.ndarray, face_labels: np.n
                       max_band_share: float = 0.5) -> BoundaryRefinement:
     """Move each boundary between two adjacent parts onto a minimum cut in a band around it.
 
-    The work is done in C++ (``partgrasp._core.reeb.refine_boundaries``, Dinic's maximum flow);
+    The work is done in C++ (``partgrasp._core.reeb.refine_boundaries``, Boykov & Kolmogorov's
+    maximum flow);
     :func:`_refine_boundaries_py` is the reference it reproduces: the same labels, moved-face
     counts and log lines (tests/python/test_boundaries.py).
 

@@ -28,7 +28,8 @@ test::TestMesh dyadic_stepped_cylinder(int n_around = 32, int per_unit = 8) {
   for (int c = 0; c < 3; ++c) {
     const double r0 = corners[c][0], z0 = corners[c][1], r1 = corners[c + 1][0],
                  z1 = corners[c + 1][1];
-    const int k = std::max(1, static_cast<int>(std::lround(std::hypot(r1 - r0, z1 - z0) * per_unit)));
+    const int k =
+        std::max(1, static_cast<int>(std::lround(std::hypot(r1 - r0, z1 - z0) * per_unit)));
     for (int i = 1; i <= k; ++i) {
       const double t = static_cast<double>(i) / k;
       profile.emplace_back(r0 + (r1 - r0) * t, z0 + (z1 - z0) * t);
@@ -59,7 +60,8 @@ test::TestMesh dyadic_stepped_cylinder(int n_around = 32, int per_unit = 8) {
     for (int j = 0; j < n_around; ++j)
       ordered.push_back({ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)});
   }
-  for (int j = 0; j < n_around; ++j) ordered.push_back({ring(rings - 1, j), ring(rings - 1, j + 1), top});
+  for (int j = 0; j < n_around; ++j)
+    ordered.push_back({ring(rings - 1, j), ring(rings - 1, j + 1), top});
   m.f.resize(static_cast<Index>(ordered.size()), 3);
   for (Index r = 0; r < m.f.rows(); ++r) m.f.row(r) << ordered[r][0], ordered[r][1], ordered[r][2];
   return m;

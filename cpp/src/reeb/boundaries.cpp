@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -56,7 +57,9 @@ double pairwise_sum(const std::vector<double>& a) { return pairwise_sum(a.data()
 // Union-find with path halving: loop and component counts below.
 struct DisjointSets {
   std::vector<Index> parent_;
-  explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  explicit DisjointSets(std::size_t n) : parent_(n) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
   Index find(Index x) {
     while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
     return x;
@@ -68,15 +71,13 @@ struct DisjointSets {
   }
 };
 
-// Dinic's maximum flow (Dinic 1970) on an undirected network: each arc is one pair of
-// half-arcs, both of capacity c, so the residual capacity of u→v is c − f and of v→u is c + f.
-// Only the flow value and the residual reachability from the source are used; both are the same
-// for every maximum flow, so the choice of algorithm cannot change the cut. Half-arcs are stored
-// by tail (CSR) for locality, and the blocking-flow search pushes as much as it can through a
-// node before it returns (one walk from the source per phase, not one per augmenting path).
-class Dinic {
+// Maximum flow on an undirected network: each arc is one pair of half-arcs, both of capacity c,
+// so the residual capacity of u→v is c − f and of v→u is c + f. Only the flow value and the
+// residual reachability from the source are used; both are the same for every maximum flow, so
+// the choice of algorithm cannot change the cut. Half-arcs are stored by tail (CSR).
+class MaxFlow {
  public:
-  explicit Dinic(Index n) : n_(n) {}
+  explicit MaxFlow(Index n) : n_(n) {}
 
   void add_undirected(Index u, Index v, std::int64_t c) {
     tail_.push_back(u);
@@ -84,12 +85,119 @@ class Dinic {
     arc_cap_.push_back(c);
   }
 
+  // Boykov & Kolmogorov's augmenting-path search ("An experimental comparison of min-cut/
+  // max-flow algorithms for energy minimization in vision", IEEE PAMI 26(9), 2004): a search
+  // tree grows from each terminal and is repaired after each augmentation instead of being
+  // rebuilt, which on these band graphs (a few thousand faces, many short s-t paths) costs a
+  // fraction of Dinic's phase-by-phase breadth-first searches.
   std::int64_t max_flow(Index s, Index t) {
     build();
+    constexpr char kFree = 0, kS = 1, kT = 2;
+    constexpr Index kNone = -1;
+    tree_.assign(n_, kFree);
+    parent_.assign(n_, kNone);  // slot in the node's own row of the arc to its parent
+    std::vector<char> active(n_, 0);
+    std::deque<Index> queue;
+    std::vector<Index> orphans;
+    tree_[s] = kS;
+    tree_[t] = kT;
+    queue.push_back(s);
+    queue.push_back(t);
+    active[s] = active[t] = 1;
+    // Residual capacity of the arc towards a tree's node from its parent (S) or from the node to
+    // its parent (T), given the slot e in the node's row pointing to the parent.
+    auto tree_arc_cap = [&](Index e, char tr) -> std::int64_t& {
+      return tr == kS ? cap_[rev_[e]] : cap_[e];
+    };
+    auto rooted = [&](Index u) {
+      while (u != s && u != t) {
+        if (parent_[u] == kNone) return false;
+        u = to_[parent_[u]];
+      }
+      return true;
+    };
     std::int64_t total = 0;
-    while (bfs(s, t)) {
-      std::copy(start_.begin(), start_.end() - 1, next_arc_.begin());
-      total += dfs(s, t, std::numeric_limits<std::int64_t>::max());
+    while (!queue.empty()) {
+      const Index p = queue.front();
+      if (tree_[p] == kFree) {
+        queue.pop_front();
+        active[p] = 0;
+        continue;
+      }
+      // Grow: the first neighbour in the other tree gives an s-t path through the arc `mid`.
+      Index mid = kNone, x = kNone, y = kNone;
+      for (Index e = start_[p]; e < start_[p + 1] && mid == kNone; ++e) {
+        const Index q = to_[e];
+        const std::int64_t c = tree_[p] == kS ? cap_[e] : cap_[rev_[e]];
+        if (c <= 0) continue;
+        if (tree_[q] == kFree) {
+          tree_[q] = tree_[p];
+          parent_[q] = rev_[e];
+          if (!active[q]) {
+            active[q] = 1;
+            queue.push_back(q);
+          }
+        } else if (tree_[q] != tree_[p]) {
+          // The arc from the S side x to the T side y, as a slot in x's row.
+          if (tree_[p] == kS) {
+            mid = e, x = p, y = q;
+          } else {
+            mid = rev_[e], x = q, y = p;
+          }
+        }
+      }
+      if (mid == kNone) {
+        queue.pop_front();
+        active[p] = 0;
+        continue;
+      }
+      // Augment along s ~> x -> y ~> t by the bottleneck; saturated tree arcs orphan their child.
+      std::int64_t f = cap_[mid];
+      for (Index u = x; u != s; u = to_[parent_[u]]) f = std::min(f, tree_arc_cap(parent_[u], kS));
+      for (Index u = y; u != t; u = to_[parent_[u]]) f = std::min(f, tree_arc_cap(parent_[u], kT));
+      cap_[mid] -= f;
+      cap_[rev_[mid]] += f;
+      for (const auto& [start, tr] : {std::pair{x, kS}, std::pair{y, kT}}) {
+        for (Index u = start; u != (tr == kS ? s : t);) {
+          const Index e = parent_[u], up = to_[e];
+          tree_arc_cap(e, tr) -= f;
+          (tr == kS ? cap_[e] : cap_[rev_[e]]) += f;
+          if (tree_arc_cap(e, tr) == 0) {
+            parent_[u] = kNone;
+            orphans.push_back(u);
+          }
+          u = up;
+        }
+      }
+      total += f;
+      // Adopt: an orphan takes a neighbour of its tree still rooted at the terminal as parent,
+      // or leaves the tree, orphaning its children and re-activating its neighbours.
+      while (!orphans.empty()) {
+        const Index o = orphans.back();
+        orphans.pop_back();
+        const char tr = tree_[o];
+        bool adopted = false;
+        for (Index e = start_[o]; e < start_[o + 1] && !adopted; ++e) {
+          const Index q = to_[e];
+          if (tree_[q] != tr || tree_arc_cap(e, tr) <= 0 || !rooted(q)) continue;
+          parent_[o] = e;
+          adopted = true;
+        }
+        if (adopted) continue;
+        for (Index e = start_[o]; e < start_[o + 1]; ++e) {
+          const Index q = to_[e];
+          if (tree_[q] != tr) continue;
+          if (tree_arc_cap(e, tr) > 0 && !active[q]) {
+            active[q] = 1;
+            queue.push_back(q);
+          }
+          if (parent_[q] != kNone && to_[parent_[q]] == o) {
+            parent_[q] = kNone;
+            orphans.push_back(q);
+          }
+        }
+        tree_[o] = kFree;
+      }
     }
     return total;
   }
@@ -133,50 +241,13 @@ class Dinic {
       cap_[slot[2 * i]] = cap_[slot[2 * i + 1]] = arc_cap_[i];
     }
     for (std::size_t h = 0; h < 2 * arcs; ++h) rev_[slot[h]] = slot[h ^ 1];
-    level_.resize(n_);
-    next_arc_.resize(n_);
-  }
-
-  bool bfs(Index s, Index t) {
-    std::fill(level_.begin(), level_.end(), -1);
-    std::vector<Index> queue{s};
-    queue.reserve(n_);
-    level_[s] = 0;
-    for (std::size_t q = 0; q < queue.size(); ++q) {
-      const Index u = queue[q];
-      // Nodes as far as t or farther cannot lie on a shortest augmenting path: stop there.
-      if (level_[t] >= 0 && level_[u] >= level_[t]) break;
-      for (Index e = start_[u]; e < start_[u + 1]; ++e)
-        if (cap_[e] > 0 && level_[to_[e]] < 0) {
-          level_[to_[e]] = level_[u] + 1;
-          queue.push_back(to_[e]);
-        }
-    }
-    return level_[t] >= 0;
-  }
-
-  // Blocking flow along the level graph; recursion depth is at most the s-t distance.
-  std::int64_t dfs(Index u, Index t, std::int64_t limit) {
-    if (u == t) return limit;
-    std::int64_t pushed = 0;
-    for (Index& e = next_arc_[u]; e < start_[u + 1]; ++e) {
-      const Index v = to_[e];
-      if (cap_[e] <= 0 || level_[v] != level_[u] + 1 || (v != t && level_[v] >= level_[t]))
-        continue;
-      if (const std::int64_t f = dfs(v, t, std::min(limit - pushed, cap_[e]))) {
-        cap_[e] -= f;
-        cap_[rev_[e]] += f;
-        pushed += f;
-        if (pushed == limit) return pushed;  // the arc may have capacity left: keep it current
-      }
-    }
-    return pushed;
   }
 
   Index n_;
   std::vector<Index> tail_, head_;
   std::vector<std::int64_t> arc_cap_;
-  std::vector<Index> start_, to_, rev_, level_, next_arc_;
+  std::vector<Index> start_, to_, rev_, parent_;
+  std::vector<char> tree_;
   std::vector<std::int64_t> cap_;
 };
 
@@ -472,7 +543,8 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
     for (Index r = 0; r < n_ab; ++r) {  // rows hold ~3 arcs: insertion sort, merge duplicates
       const Index b0 = row_start[r], b1 = row_start[r + 1];
       for (Index i = b0 + 1; i < b1; ++i)
-        for (Index j = i; j > b0 && adj[j - 1].first > adj[j].first; --j) std::swap(adj[j - 1], adj[j]);
+        for (Index j = i; j > b0 && adj[j - 1].first > adj[j].first; --j)
+          std::swap(adj[j - 1], adj[j]);
       Index out = b0;
       for (Index j = b0; j < b1; ++j) {
         if (out > b0 && adj[out - 1].first == adj[j].first)
@@ -525,7 +597,7 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
       if (band[i]) node[i] = k++;
     const Index src = k, snk = k + 1;
     auto terminal = [&](Index i) { return band[i] ? node[i] : (lab_ab[i] == a ? src : snk); };
-    Dinic flow(k + 2);
+    MaxFlow flow(k + 2);
     bool has_src = false, has_snk = false;
     std::int64_t old_cut = 0;
     for (std::size_t i = 0; i < ia.size(); ++i) {

@@ -7,9 +7,9 @@
 /// @par External documentation
 /// S. Katz, A. Tal, "Hierarchical mesh decomposition using fuzzy clustering and cuts", ACM
 /// SIGGRAPH 2003, §4 (the fuzzy region and its minimum cut on the dual graph, the angular
-/// distance η (1 − cos α)). The maximum flow is Dinic's algorithm (E. A. Dinic, "Algorithm for
-/// solution of a problem of maximum flow in networks with power estimation", Soviet Math.
-/// Doklady 11, 1970).
+/// distance η (1 − cos α)). The maximum flow is Boykov & Kolmogorov's ("An experimental
+/// comparison of min-cut/max-flow algorithms for energy minimization in vision", IEEE PAMI
+/// 26(9), 2004).
 ///
 /// This is the C++ form of partgrasp.boundaries.refine_boundaries (its docstring describes the
 /// method); it returns the same labels, moved-face counts and log lines, because it takes the same
