@@ -257,28 +257,7 @@ def _refine_boundaries_py(vertices: np.ndarray, faces: np.ndarray, face_labels: 
                           band_width: float = 1.5, convex_eta: float = 0.03,
                           max_band_share: float = 0.5) -> BoundaryRefinement:
     """The Python (numpy + scipy ``maximum_flow``) implementation of :func:`refine_boundaries`,
-    kept as the reference the C++ one is tested against.
-
-    Parameters
-    ----------
-    vertices : (n, 3) float
-    faces : (m, 3) int
-        A closed, oriented mesh.
-    face_labels : (m,) int
-        Part per face (0 .. P−1).
-    band_width : float
-        Geodesic half-width of the band on each side of the boundary, in units of the
-        boundary's radius (length / 2π per loop). 0 returns the labels unchanged.
-    convex_eta : float
-        η of convex edges in the angular distance (see :func:`dual_graph`).
-    max_band_share : float
-        The band reaches at most this share of a part's depth (largest distance from the
-        boundary), so that each side keeps faces outside the band, i.e. a terminal.
-
-    Returns
-    -------
-    BoundaryRefinement
-    """
+    kept as the reference the C++ one is tested against; parameters and result as there."""
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     labels = np.array(face_labels, dtype=np.int64, copy=True)

@@ -24,11 +24,13 @@ from partgrasp.objects import make_object
 from partgrasp.segmentation import segment
 
 
-def _stepped_cylinder(n_around: int = 48, per_unit: int = 12) -> Mesh:
+def _stepped_cylinder(n_around: int = 48, per_unit: int = 12, dyadic: bool = False) -> Mesh:
     """A thick cylinder (radius 1, z in [-2, 0]) under a thin one (radius 0.5, z in [0, 2]).
 
     The thin one meets the step's annulus at a concave crease (z = 0, radius 0.5); the annulus
-    meets the thick one at a convex rim.
+    meets the thick one at a convex rim. ``dyadic`` rounds the circles to multiples of 1/64, so
+    that the GoogleTest (tests/cpp/test_boundaries.cpp) builds the same bits (32 around, 8 per
+    unit: 1186 vertices, 2368 faces).
     """
     corners = [(1.0, -2.0), (1.0, 0.0), (0.5, 0.0), (0.5, 2.0)]
     profile = [corners[0]]
@@ -36,11 +38,15 @@ def _stepped_cylinder(n_around: int = 48, per_unit: int = 12) -> Mesh:
         k = max(1, int(round(np.hypot(r1 - r0, z1 - z0) * per_unit)))
         profile += [(r0 + (r1 - r0) * t, z0 + (z1 - z0) * t) for t in np.arange(1, k + 1) / k]
     theta = 2 * np.pi * np.arange(n_around) / n_around
-    rings = [np.c_[r * np.cos(theta), r * np.sin(theta), np.full(n_around, z)] for r, z in profile]
+    cx, cy = np.cos(theta), np.sin(theta)
+    if dyadic:
+        cx, cy = np.round(64 * cx) / 64, np.round(64 * cy) / 64
+    rings = [np.c_[r * cx, r * cy, np.full(n_around, z)] for r, z in profile]
     vertices = np.vstack([[0.0, 0.0, -2.0], *rings, [0.0, 0.0, 2.0]])
     top = len(vertices) - 1
-    ring = lambda i: 1 + i * n_around + (np.arange(n_around) % n_around)  # noqa: E731
-    nxt = lambda i: 1 + i * n_around + ((np.arange(n_around) + 1) % n_around)  # noqa: E731
+    idx = np.arange(n_around)
+    ring = lambda i: 1 + i * n_around + idx  # noqa: E731
+    nxt = lambda i: 1 + i * n_around + (idx + 1) % n_around  # noqa: E731
     faces = [np.c_[np.zeros(n_around, int), nxt(0), ring(0)]]
     for i in range(len(profile) - 1):
         faces.append(np.c_[ring(i), nxt(i), nxt(i + 1)])
@@ -175,33 +181,6 @@ def test_refinement_keeps_parts_and_the_part_graph(name):
 # --- The C++ implementation against the Python reference -------------------------------------
 
 
-def _dyadic_stepped_cylinder(n_around: int = 32, per_unit: int = 8) -> Mesh:
-    """:func:`_stepped_cylinder` with its circles rounded to multiples of 1/64, so that the
-    GoogleTest (tests/cpp/test_boundaries.cpp) builds the same bits: 1186 vertices, 2368 faces."""
-    corners = [(1.0, -2.0), (1.0, 0.0), (0.5, 0.0), (0.5, 2.0)]
-    profile = [corners[0]]
-    for (r0, z0), (r1, z1) in zip(corners[:-1], corners[1:]):
-        k = max(1, int(round(np.hypot(r1 - r0, z1 - z0) * per_unit)))
-        profile += [(r0 + (r1 - r0) * t, z0 + (z1 - z0) * t) for t in np.arange(1, k + 1) / k]
-    theta = 2 * np.pi * np.arange(n_around) / n_around
-    cx, cy = np.round(64 * np.cos(theta)) / 64, np.round(64 * np.sin(theta)) / 64
-    rings = [np.c_[r * cx, r * cy, np.full(n_around, z)] for r, z in profile]
-    vertices = np.vstack([[0.0, 0.0, -2.0], *rings, [0.0, 0.0, 2.0]])
-    top = len(vertices) - 1
-    idx = np.arange(n_around)
-    ring = lambda i: 1 + i * n_around + idx  # noqa: E731
-    nxt = lambda i: 1 + i * n_around + (idx + 1) % n_around  # noqa: E731
-    faces = [np.c_[np.zeros(n_around, int), nxt(0), ring(0)]]
-    for i in range(len(profile) - 1):
-        faces.append(np.c_[ring(i), nxt(i), nxt(i + 1)])
-        faces.append(np.c_[ring(i), nxt(i + 1), ring(i + 1)])
-    last = len(profile) - 1
-    faces.append(np.c_[ring(last), nxt(last), np.full(n_around, top)])
-    mesh = Mesh(vertices, np.vstack(faces))
-    assert validate(mesh).ok
-    return mesh
-
-
 def _assert_same(mesh: Mesh, labels: np.ndarray, **kw) -> BoundaryRefinement:
     py = _refine_boundaries_py(mesh.vertices, mesh.faces, labels, **kw)
     cpp = refine_boundaries(mesh.vertices, mesh.faces, labels, **kw)
@@ -219,7 +198,7 @@ def _assert_same(mesh: Mesh, labels: np.ndarray, **kw) -> BoundaryRefinement:
                 "parts 1-2: 320 faces moved, cut 31280 -> 31280"]),
 ])
 def test_cpp_matches_the_figures_the_googletest_pins(band_width, z2, log):
-    mesh = _dyadic_stepped_cylinder()
+    mesh = _stepped_cylinder(32, 8, dyadic=True)
     assert (mesh.n_vertices, len(mesh.faces)) == (1186, 2368)
     z = mesh.vertices[mesh.faces].mean(axis=1)[:, 2]
     labels = np.where(z > z2, 2, (z > 0.8).astype(np.int64))
