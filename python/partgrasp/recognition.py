@@ -65,6 +65,7 @@ __all__ = [
     "recognize",
     "select_channels",
     "shape_descriptors",
+    "TWIN_TOLERANCE",
 ]
 
 ATTRIBUTE_SCALES: tuple[float, float, float] = (0.1, float(np.log(2.0)), 0.2)
