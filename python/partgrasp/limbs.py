@@ -46,7 +46,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from partgrasp.boundaries import edge_faces
+from partgrasp.boundaries import _pair_loops, edge_faces
 
 __all__ = ["LimbExtension", "extend_limbs", "isoline_lengths"]
 
@@ -200,11 +200,14 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
             out.setdefault(x, set()).add(y)
         return out
 
-    def n_components(mask: np.ndarray) -> int:
+    def face_components(mask: np.ndarray) -> np.ndarray:
+        """Component id per face of the faces in ``mask`` joined across their shared edges."""
         keep = mask[fa] & mask[fb]
         g = sp.coo_matrix((np.ones(int(keep.sum())), (fa[keep], fb[keep])), shape=(m, m))
-        _, comp = connected_components(g, directed=False)
-        return len(np.unique(comp[mask]))
+        return connected_components(g, directed=False)[1]
+
+    def n_components(mask: np.ndarray) -> int:
+        return len(np.unique(face_components(mask)[mask]))
 
     total_area = float(area.sum())
     original_area = np.bincount(original, weights=area)
@@ -224,11 +227,9 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
             continue
         on_cut = ((labels[fa] == leaf) & (labels[fb] == parent)) | (
             (labels[fa] == parent) & (labels[fb] == leaf))
-        ring = ev[on_cut]
-        g = sp.coo_matrix((np.ones(len(ring)), (ring[:, 0], ring[:, 1])), shape=(n, n))
-        _, comp = connected_components(g, directed=False)
-        boundary = np.unique(ring)
-        if len(np.unique(comp[boundary])) != 1:
+        boundary = np.unique(ev[on_cut])
+        loops = _pair_loops(labels[fa], labels[fb], ev, leaf, parent)
+        if loops[(min(leaf, parent), max(leaf, parent))] != 1:
             log.append(f"limb {leaf} of {parent}: kept (meets it in more than one loop)")
             continue
         # The tip: the limb's vertex farthest from its boundary (through the limb), so rings
@@ -286,33 +287,30 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
             pieces_of[parent] = n_components(labels == parent)
         pieces = pieces_of[parent]
 
-        def trial_at(k: int) -> tuple[np.ndarray | None, str]:
-            """The labels with the limb grown to ring k and the parent's pieces then, or None
-            and why not."""
+        def trial_at(k: int) -> tuple[np.ndarray | None, str, int]:
+            """The labels with the limb grown to ring k (or None), why not, and the parent's
+            pieces then."""
             take = (labels == parent) & (face_d <= levels[k])
             trial = labels.copy()
             trial[take] = leaf
             # Only faces the limb reaches through its own.
-            grown = trial == leaf
-            keep = grown[fa] & grown[fb]
-            gg = sp.coo_matrix((np.ones(int(keep.sum())), (fa[keep], fb[keep])), shape=(m, m))
-            _, comp = connected_components(gg, directed=False)
+            comp = face_components(trial == leaf)
             attached = np.isin(comp, np.unique(comp[labels == leaf]))
             trial[take & ~attached] = parent
             take &= attached
             if not take.any():
-                return None, "no face of it inside the ring"
+                return None, "no face of it inside the ring", pieces
             if float(area[trial == parent].sum()) < keep_area:
-                return None, "would take too much of it"
+                return None, "would take too much of it", pieces
             tl, tr = trial[fa], trial[fb]
             touched = ((tl == leaf) & (tr != leaf) & (tr != parent)) | (
                 (tr == leaf) & (tl != leaf) & (tl != parent))
             if touched.any():
-                return None, "would touch another part"
+                return None, "would touch another part", pieces
             after = n_components(trial == parent)
             if after > pieces:
-                return None, "would split it"
-            return trial, str(after)
+                return None, "would split it", pieces
+            return trial, "", after
 
         # The limb ends at the last ring before the flare or, where that ring's faces would
         # border a third part, split the parent or take too much of it (the part graph must not
@@ -326,14 +324,14 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
             log.append(f"limb {leaf} of {parent}: kept (its flare ring holds "
                        f"{float(area[whole].sum()) / original_area[parent]:.0%} of it)")
             continue
-        best, why = trial_at(k_end)
-        k_best, best_pieces = k_end, why
+        best, why, best_pieces = trial_at(k_end)
+        k_best = k_end
         if best is None:
             lo, hi = k_lo, k_end - 1
             k_best = -1
             while lo <= hi:
                 mid = (lo + hi) // 2
-                t, count = trial_at(mid)
+                t, _, count = trial_at(mid)
                 if t is None:
                     hi = mid - 1
                 else:
@@ -341,7 +339,7 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         if best is None:
             log.append(f"limb {leaf} of {parent}: kept ({why} at every ring to the flare)")
             continue
-        pieces_of[parent] = int(best_pieces)
+        pieces_of[parent] = best_pieces
         moved = int((best != labels).sum())
         share = float(area[(best == leaf) & (labels == parent)].sum()) / original_area[parent]
         labels = best

@@ -115,9 +115,10 @@ def test_a_limb_with_too_few_rings_is_left_alone():
     out = solid.to_mesh()
     mesh = Mesh(np.asarray(out.vert_properties[:, :3], dtype=np.float64),
                 np.asarray(out.tri_verts, dtype=np.int64))
-    labels = _labels(mesh, leg_top=-0.5)
+    labels = _labels(mesh, leg_top=-0.9)  # the legs' end caps: one ring of edges across
     res = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
-    assert res.face_labels.shape == labels.shape
+    assert res.moved_faces == 0 and np.array_equal(res.face_labels, labels)
+    assert len(res.log) == 2 and all("too few rings" in line for line in res.log), res.log
 
 
 def test_isoline_lengths_count_a_level_along_mesh_edges_once_and_no_level_below_zero():
