@@ -1183,9 +1183,12 @@ def compute_baseline_grasp_map(mesh: Mesh, face_parts: ArrayLike | None = None, 
 
 def render_grasp_map(mesh: Mesh, face_parts: ArrayLike, gmap: GraspMap,
                      path: str | os.PathLike[str], *, per_part: int = 2, max_panels: int = 6,
-                     elev: float = 25.0, azim: float = -60.0, dpi: int = 110) -> Path:
+                     elev: float = 25.0, azim: float | None = None, dpi: int = 110) -> Path:
     """Draw the hand at a few kept grasps (the best of each block) on the object coloured by
-    part; one panel per grasp, the hand in grey with its touching fingers darker."""
+    part; one panel per grasp, the hand in grey with its touching fingers darker.
+
+    ``azim`` (degrees) fixes the view; by default each panel looks at its grasp from the side of
+    the object the grasp is on (a cup's handle is not hidden behind its body)."""
     from partgrasp.hand import hand_mesh
     from partgrasp.viz import _pyplot, _save_png, draw_mesh, part_colors
 
@@ -1203,15 +1206,24 @@ def render_grasp_map(mesh: Mesh, face_parts: ArrayLike, gmap: GraspMap,
         ax.axis("off")
     obj_colors = part_colors(labels)
     if not picks:
-        draw_mesh(axes[0, 0], mesh, obj_colors, elev=elev, azim=azim)
+        draw_mesh(axes[0, 0], mesh, obj_colors, elev=elev, azim=-60.0 if azim is None else azim)
         axes[0, 0].set_title("no grasps kept")
+    centre = 0.5 * (mesh.vertices.min(axis=0) + mesh.vertices.max(axis=0))
     for ax, (pid, i) in zip(axes.ravel(), picks):
         b = gmap.blocks[pid]
         hm, links = hand_mesh(b.X_OH[i], b.joints[i], b.distal[i])
+        view = azim
+        if view is None:
+            # matplotlib's camera sits at azimuth atan2(y, x): 70 degrees round from the hand's
+            # side of the object (seen from its centre), so that neither the body nor the palm
+            # hides the part (-60 when the hand is above the centre).
+            d = b.X_OH[i][:2, 3] - centre[:2]
+            view = (float(np.degrees(np.arctan2(d[1], d[0]))) + 70.0 if np.hypot(*d) > 1e-9
+                    else -60.0)
         both = Mesh(np.vstack([mesh.vertices, hm.vertices]),
                     np.vstack([mesh.faces, hm.faces + mesh.n_vertices]))
         hand_col = np.where(links[:, None] == 0, 0.45, 0.62) * np.ones((len(links), 3))
-        draw_mesh(ax, both, np.vstack([obj_colors, hand_col]), elev=elev, azim=azim)
+        draw_mesh(ax, both, np.vstack([obj_colors, hand_col]), elev=elev, azim=view)
         tag = b.tag or f"part {pid}"
         ax.set_title(f"{tag}: ε={b.epsilon[i]:.3f}", fontsize=9)
     fig.suptitle(f"{gmap.method.replace('_', '-')} grasp map: {len(gmap)} grasps", fontsize=10)
@@ -1224,22 +1236,78 @@ def render_grasp_map(mesh: Mesh, face_parts: ArrayLike, gmap: GraspMap,
 # ---------------------------------------------------------------------------------------------
 
 
-def _object_with_parts(spec: str, seed: int) -> tuple[Mesh, np.ndarray, tuple[str, ...]]:
-    """A mesh with part labels: a built-in object's ground truth, or a file's segmentation
-    (untagged parts: give ids then)."""
+#: Longest extent (m) beyond which a mesh file is almost surely not in metres: the hand is
+#: 0.2 m long and the WAM reaches about 1 m, and SHREC'07's models come in units of 1-1000.
+_PLAUSIBLE_EXTENT = (0.01, 2.0)
+
+
+def _placed_mesh(mesh: Mesh, up: str | None, scale: float | None,
+                 height: float | None) -> Mesh:
+    """The mesh as the command line places it: ``up`` turned to +z, centred on its footprint on
+    z = 0 (``partgrasp run``'s rule for mesh files), scaled by ``scale`` or to ``height`` m.
+    Without any of the three the file's own frame and units (metres) are kept."""
+    if up is None and scale is None and height is None:
+        return mesh
+    from partgrasp.experiments.runner import upright_rotation
+
+    V = mesh.vertices @ upright_rotation(up or "+z").T
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    V = V - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
+    if height is not None:
+        if not (math.isfinite(height) and height > 0):
+            raise InvalidInputError(f"--height must be a positive length in metres, got {height}")
+        if not hi[2] > lo[2]:
+            raise InvalidInputError(f"{mesh.source}: the mesh has no height along {up or '+z'}")
+        scale = height / float(hi[2] - lo[2])
+    if scale is not None and not (math.isfinite(scale) and scale > 0):
+        raise InvalidInputError(f"--scale must be a positive factor, got {scale}")
+    return Mesh(V * (scale if scale is not None else 1.0), mesh.faces, source=mesh.source)
+
+
+def _check_standing(mesh: Mesh, args: Any) -> None:
+    """``--floor`` is the plane z = 0: refused (before any segmentation) unless the object
+    stands on it, which a mesh file placed by ``--up`` / ``--scale`` / ``--height`` does."""
+    if not args.floor:
+        return
+    lowest = float(mesh.vertices[:, 2].min())
+    # Relative to the object's size: a file's own frame may be in any unit.
+    if abs(lowest) > 1e-6 * max(1.0, float(np.ptp(mesh.vertices))):
+        raise InvalidInputError(
+            f"{args.file}: --floor needs the object standing on z = 0 (its lowest point is at "
+            f"z = {lowest:.4g}); give --up (and --scale or --height) to stand it there")
+
+
+def _object_with_parts(args: Any) -> tuple[Mesh, np.ndarray, tuple[str, ...], str | None]:
+    """A mesh with part labels and tags, and its class: a built-in object's ground truth, or a
+    mesh file segmented and recognised (paper §III: ``segment`` + ``recognize``, the class
+    forced by ``--class``), the way ``partgrasp run`` perceives a config's object."""
+    spec, seed = args.file, args.seed
     if spec.startswith("builtin:"):
         from partgrasp.objects import builtin_from_spec
 
+        if args.object_class or args.up or args.scale is not None or args.height is not None:
+            raise InvalidInputError(f"{spec}: --class, --up, --scale and --height are for mesh "
+                                    "files; a built-in object comes with its frame and tags")
         obj = builtin_from_spec(spec)
-        return Mesh(obj.vertices, obj.faces, source=spec), np.asarray(obj.face_parts), \
-            tuple(obj.part_tags)
+        mesh = Mesh(obj.vertices, obj.faces, source=spec)
+        _check_standing(mesh, args)
+        return mesh, np.asarray(obj.face_parts), tuple(obj.part_tags), obj.name
     from partgrasp.mesh import load_mesh
+    from partgrasp.recognition import recognize
     from partgrasp.segmentation import segment
 
-    mesh = load_mesh(spec)
+    mesh = _placed_mesh(load_mesh(spec), args.up, args.scale, args.height)
     mesh.check()
+    extent = float(np.max(mesh.vertices.max(axis=0) - mesh.vertices.min(axis=0)))
+    if not _PLAUSIBLE_EXTENT[0] <= extent <= _PLAUSIBLE_EXTENT[1]:
+        print(f"partgrasp: warning: {spec} is {extent:.3g} m across as placed; the hand is "
+              f"{_core.hand.PALM_DIAMETER:.3f} m wide (give --scale or --height in metres)",
+              file=sys.stderr)
+    _check_standing(mesh, args)
     seg = segment(mesh, seed=seed)
-    return mesh, np.asarray(seg.face_labels), ("",) * seg.n_parts
+    rec = recognize(seg, override={"class": args.object_class} if args.object_class else None)
+    tags = tuple(rec.tag(k) or "" for k in range(seg.n_parts))
+    return mesh, np.asarray(seg.face_labels), tags, rec.object_class
 
 
 def add_cli(subparsers: Any) -> Any:
@@ -1247,10 +1315,22 @@ def add_cli(subparsers: Any) -> Any:
     p = subparsers.add_parser(
         "graspmap", help="part-based grasp map (Algorithm 1) or the OpenRAVE-style baseline",
         description="Compute a BarrettHand grasp map for the parts of interest of an object "
-                    "(FILE: a mesh file, segmented on the fly, or builtin:NAME[?seed=N] with "
-                    "its ground-truth part tags).")
+                    "(FILE: a mesh file, segmented and recognised on the fly so that its "
+                    "parts can be named by tag, or builtin:NAME[?seed=N] with its ground-truth "
+                    "part tags). Lengths are metres.")
     p.add_argument("file")
-    p.add_argument("--parts", help="comma-separated part tags (builtin objects) or ids")
+    p.add_argument("--parts", help="comma-separated part tags (e.g. handle,leg) or part ids")
+    p.add_argument("--class", dest="object_class",
+                   help="mesh file: the object's class, instead of recognising it")
+    p.add_argument("--up", choices=("+x", "-x", "+y", "-y", "+z", "-z"),
+                   help="mesh file: its axis pointing up; the object is then stood on z = 0, "
+                        "centred on its footprint")
+    size = p.add_mutually_exclusive_group()
+    size.add_argument("--scale", type=float, help="mesh file: metres per mesh unit")
+    size.add_argument("--height", type=float, help="mesh file: scale it to this height (m)")
+    p.add_argument("--floor", action="store_true",
+                   help="the object stands on the floor z = 0: every grasp keeps the hand "
+                        "(and the WAM wrist) above it")
     p.add_argument("--per-part", type=int, default=20, help="force-closure grasps per part")
     p.add_argument("--max-trials", type=int, default=4000, help="trial budget per part")
     p.add_argument("--baseline", type=int, metavar="N",
@@ -1267,17 +1347,22 @@ def add_cli(subparsers: Any) -> Any:
 def _cmd_graspmap(args: Any) -> int:
     from partgrasp._io import atomic_write_json
 
-    mesh, labels, tags = _object_with_parts(args.file, args.seed)
+    mesh, labels, tags, cls = _object_with_parts(args)
+    supports = [Support.floor(np.eye(4))] if args.floor else None
+    if cls is not None:
+        named = ", ".join(f"{k}={t}" for k, t in enumerate(tags) if t) or "none"
+        print(f"{mesh.source}: {cls}, {len(tags)} parts (tagged: {named})")
     if args.baseline is not None:
         gmap = compute_baseline_grasp_map(
             mesh, labels, part_tags=tags, options=BaselineOptions(max_grasps=args.baseline),
-            seed=args.seed, progress=not args.quiet)
+            seed=args.seed, supports=supports, progress=not args.quiet)
     else:
         if not args.parts:
             raise InvalidInputError("--parts is required for a part-based map (or use --baseline)")
         parts = [p.strip() for p in args.parts.split(",") if p.strip()]
         gmap = compute_grasp_map(
-            mesh, labels, parts, part_tags=tags, seed=args.seed, progress=not args.quiet,
+            mesh, labels, parts, part_tags=tags, seed=args.seed, supports=supports,
+            progress=not args.quiet,
             options=PartBasedOptions(per_part=args.per_part, max_trials_per_part=args.max_trials))
     for pid, b in sorted(gmap.blocks.items()):
         eps = f", best ε {b.epsilon[0]:.3f}" if len(b) else ""

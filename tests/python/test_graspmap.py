@@ -214,6 +214,35 @@ def test_picture_and_cli(tmp_path, plier, plier_map):
     assert main(["graspmap", "builtin:plier", "--parts", "wheel", "-q"]) == 2
 
 
+def test_cli_tags_a_mesh_file_and_stands_it_on_the_floor(tmp_path, capsys):
+    # A mesh file in millimetres with +y up (as SHREC'07's cups come): placed by --up and
+    # --scale, segmented and recognised, so its handle can be named; on the floor every kept
+    # grasp keeps the hand above z = 0.
+    obj = make_object("cup")
+    R = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])  # z_O -> +y of the file
+    path = Mesh(obj.vertices @ R.T * 1000.0, obj.faces).save(tmp_path / "cup_mm.off")
+    out = tmp_path / "cup.npz"
+    assert main(["graspmap", str(path), "--up", "+y", "--scale", "0.001", "--floor",
+                 "--parts", "handle", "--per-part", "2", "--out", str(out), "-q"]) == 0
+    text = capsys.readouterr().out
+    assert ": cup, " in text and "handle" in text
+    from partgrasp.graspmap import support_margins
+
+    gmap = GraspMap.load(out)
+    (block,) = gmap.blocks.values()
+    assert len(block) == 2 and block.tag == "handle"
+    margins = support_margins(block.X_OH, block.joints, block.distal,
+                              [Support.floor(np.eye(4))])
+    assert np.all(margins >= 0)
+    # In its own frame the file is 85 m wide and lies across z = 0: the size is warned about
+    # and the floor refused, naming the file.
+    assert main(["graspmap", str(path), "--floor", "--parts", "handle", "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "m across as placed" in err and "cup_mm.off" in err and "--floor" in err
+    assert main(["graspmap", "builtin:cup", "--up", "+y", "--parts", "handle", "-q"]) == 2
+    assert main(["graspmap", str(path), "--height", "-1", "--parts", "handle", "-q"]) == 2
+
+
 def test_core_voter_agrees_with_part_sampler(plier):
     from partgrasp import _core
     from partgrasp.parts import PartSampler, sample_surface
