@@ -1323,8 +1323,8 @@ def add_cli(subparsers: Any) -> Any:
     p.add_argument("--class", dest="object_class",
                    help="mesh file: the object's class, instead of recognising it")
     p.add_argument("--up", choices=("+x", "-x", "+y", "-y", "+z", "-z"),
-                   help="mesh file: its axis pointing up; the object is then stood on z = 0, "
-                        "centred on its footprint")
+                   help="mesh file: its axis pointing up (a minus sign needs '=': --up=-z); "
+                        "the object is then stood on z = 0, centred on its footprint")
     size = p.add_mutually_exclusive_group()
     size.add_argument("--scale", type=float, help="mesh file: metres per mesh unit")
     size.add_argument("--height", type=float, help="mesh file: scale it to this height (m)")
