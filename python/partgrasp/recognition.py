@@ -348,6 +348,14 @@ match. The SHREC'07 dev fourlegs' leg pairs differ by 0.01-0.03 units; a leg and
 by 0.3 and more."""
 
 
+def _node_costs(xa: np.ndarray, xb: np.ndarray) -> np.ndarray:
+    """(n, m) cost of matching each row of attributes ``xa`` to each row of ``xb``: the mean over
+    the three attributes of their difference in the units of :data:`ATTRIBUTE_SCALES`, each
+    capped at :data:`_COST_CAP` (the node term of the labelled match, :func:`_match`)."""
+    a, b = _normalised(np.asarray(xa)), _normalised(np.asarray(xb))
+    return np.minimum(np.abs(a[:, None, :] - b[None, :, :]), _COST_CAP).mean(axis=2)
+
+
 def _match(obj: PartGraph, other: PartGraph | PrototypeGraph, alpha: float,
            extra: np.ndarray | None = None, fold_deletion: bool = True) -> _Match:
     """:func:`match_part_graphs`, with ``extra`` (n, m) added to the node costs PATH minimises
@@ -355,10 +363,8 @@ def _match(obj: PartGraph, other: PartGraph | PrototypeGraph, alpha: float,
     not ``fold_deletion``."""
     A = obj.adjacency
     B = other.adjacency
-    xa = _normalised(obj.attributes)
-    xb = _normalised(other.attributes)
     n, m = A.shape[0], B.shape[0]
-    C = np.minimum(np.abs(xa[:, None, :] - xb[None, :, :]), _COST_CAP).mean(axis=2)
+    C = _node_costs(obj.attributes, other.attributes)
     del_a = obj.attributes[:, 0] / DELETION_AREA
     del_b = other.attributes[:, 0] / DELETION_AREA
     # Only the larger graph's nodes can be left unmatched (the smaller is padded with dummies,
@@ -928,6 +934,85 @@ def _equivalence_outliers(graph: PartGraph, proto: PrototypeGraph,
     return out
 
 
+def _exchange_outliers(graph: PartGraph, proto: PrototypeGraph,
+                       perm: Sequence[str | None]) -> list[tuple[int, str]]:
+    """Object parts given a member of a repeated equivalence class that would rather exchange
+    tags with a part the match left out: a pairwise-swap (2-opt) test of the tagging.
+
+    PATH's dummy-node formulation (Zaslavskiy et al. 2009, :mod:`partgrasp.matching`) is
+    one-to-one: with more object parts than prototype parts, some are matched to dummies, and the
+    class match prices that as deleting them (their area over :data:`DELETION_AREA`), so the
+    parts it leaves out are small ones. In the tagging nothing is deleted: a part left out takes
+    a tag from a neighbour (:func:`_annotate`). Where the deletion cost alone decides which part
+    is left out, the tagging can end with a member of a repeated class that is unlike it while a
+    part like it, left out, inherits another tag. SHREC'07 horse 382 (body in three pieces, no
+    tail part: eight object parts for the prototype's seven) is the case: its head and neck
+    (20 % of the surface, elongation 1.6) was matched to a leg, a hind leg (6 %) left out
+    inherited "head" from the body piece it hangs from, because leaving a body piece out instead
+    costs 4.3 against 1.3 (PATH's match is the exact optimum of its objective there: no
+    exchange of the match's own costs improves it).
+
+    This test judges an exchange on the tags the two parts carry, not on deletion: the cost of
+    part p carrying tag t is the match's node cost (:func:`_node_costs`) against the nearest
+    prototype part tagged t. A member i of a repeated class L (tag t_i) and a part k left out of
+    the match (tag t_k, inherited, not of L) form a *blocking pair* when each would rather carry
+    the other's tag: cost(i, t_k) < cost(i, t_i) and cost(k, t_i) < cost(k, t_k). Both
+    inequalities, not only their sum (the exchange's gain): for two parts with equal attributes
+    the two preferences are exactly opposite, so a member is not displaced by a part like itself
+    (two legs) on a small difference of their costs unless both are all but indifferent between
+    the two tags. k must also be attached
+    as the members are (every neighbour of k is a part a member of L hangs from, and k has i's
+    degree), since equivalent prototype parts are attached alike. Each member and each candidate
+    enter one pair at most, the pairs taken by decreasing gain. A member in a blocking pair is an
+    outlier of L, like an area outlier (:func:`_equivalence_outliers`): the tagging match forbids
+    it L and is made again, and that match decides what it and the part left out become. No
+    threshold: on horse 382 the head prefers "head" by 0.93 units and the hind leg "leg" by
+    0.39; on the other SHREC'07 dev models of the tagged classes and the built-in objects
+    (seeds 0-9) no pair has both preferences positive.
+    """
+    ann = _annotate(proto, perm, graph)
+    cost = _node_costs(graph.attributes, proto.attributes)
+    tags = list(proto.part_tags)
+
+    def tag_cost(part: int, tag: str) -> float:
+        return float(min(cost[part, j] for j, t in enumerate(tags) if t == tag))
+
+    adj = graph.adjacency > 0
+    degree = adj.sum(axis=1)
+    out: list[tuple[int, str]] = []
+    for eq, ids in proto.equivalence.items():
+        if len(ids) < 2:
+            continue
+        members = [i for i, pid in enumerate(perm)
+                   if pid is not None and proto.equivalence_class(pid) == eq]
+        if not members:
+            continue
+        parents = adj[members].any(axis=0)
+        parents[members] = False
+        left_out = [k for k, a in enumerate(ann)
+                    if perm[k] is None and a.tag is not None and a.equivalence != eq
+                    and adj[k].any() and bool(parents[adj[k]].all())]
+        pairs = []
+        for i in members:
+            ti = ann[i].tag
+            assert ti is not None
+            for k in left_out:
+                tk = ann[k].tag
+                assert tk is not None
+                if degree[k] != degree[i]:
+                    continue
+                gain_i = tag_cost(i, ti) - tag_cost(i, tk)
+                gain_k = tag_cost(k, tk) - tag_cost(k, ti)
+                if gain_i > 0 and gain_k > 0:
+                    pairs.append((gain_i + gain_k, i, k))
+        used: set[int] = set()
+        for _, i, k in sorted(pairs, reverse=True):
+            if i not in used and k not in used:
+                used |= {i, k}
+                out.append((i, eq))
+    return out
+
+
 def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | None],
                    alpha: float) -> list[str | None]:
     """The tagging permutation, made again under two constraints the class match does not need.
@@ -946,7 +1031,10 @@ def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | Non
     again, up to :data:`_EQUIVALENCE_ROUNDS` times. On SHREC'07 table 142 (an oval top cut in two
     halves over eight legs) the second half, 36 % of the surface, was a "leg" beside legs of 1 %,
     and on fourleg 383 the front of the body and head (36 %) a leg beside legs of 3-4 %: their
-    grasp maps then searched a table top and a torso for leg grasps.
+    grasp maps then searched a table top and a torso for leg grasps. A member that would rather
+    exchange tags with a part the match left out (:func:`_exchange_outliers`) is forbidden its
+    class the same way: horse 382's head and neck, 3.6 times the legs' median area (inside the
+    ratio), was a leg while a hind leg inherited "head".
 
     When a constraint applies the match is made without the deletion costs (the ``perm`` given is
     replaced). Only this tagging match changes: class scores come from the unconstrained match.
@@ -964,6 +1052,7 @@ def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | Non
             perm = [proto.part_ids[j] if j >= 0 and not forbid[i, j] else None
                     for i, j in enumerate(mt.permutation)]
         bad = _equivalence_outliers(graph, proto, perm)
+        bad += [b for b in _exchange_outliers(graph, proto, perm) if b not in bad]
         if not bad or round_ == _EQUIVALENCE_ROUNDS:
             break
         for i, eq in bad:
