@@ -952,23 +952,32 @@ def _exchange_outliers(graph: PartGraph, proto: PrototypeGraph,
     costs 4.3 against 1.3 (PATH's match is the exact optimum of its objective there: no
     exchange of the match's own costs improves it).
 
-    This test judges an exchange on the tags the two parts carry, not on deletion: the cost of
-    part p carrying tag t is the match's node cost (:func:`_node_costs`) against the nearest
-    prototype part tagged t. A member i of a repeated class L (tag t_i) and a part k left out of
-    the match (tag t_k, inherited, not of L) form a *blocking pair* when each would rather carry
-    the other's tag: cost(i, t_k) < cost(i, t_i) and cost(k, t_i) < cost(k, t_k). Both
-    inequalities, not only their sum (the exchange's gain): for two parts with equal attributes
-    the two preferences are exactly opposite, so a member is not displaced by a part like itself
-    (two legs) on a small difference of their costs unless both are all but indifferent between
-    the two tags. k must also be attached
-    as the members are (every neighbour of k is a part a member of L hangs from, and k has i's
-    degree), since equivalent prototype parts are attached alike. Each member and each candidate
-    enter one pair at most, the pairs taken by decreasing gain. A member in a blocking pair is an
-    outlier of L, like an area outlier (:func:`_equivalence_outliers`): the tagging match forbids
-    it L and is made again, and that match decides what it and the part left out become. No
-    threshold: on horse 382 the head prefers "head" by 0.93 units and the hind leg "leg" by
-    0.39; on the other SHREC'07 dev models of the tagged classes and the built-in objects
-    (seeds 0-9) no pair has both preferences positive.
+    This test judges an exchange on the tags the two parts carry, not on deletion: the cost of part
+    p carrying tag t is the match's node cost (:func:`_node_costs`) against the nearest prototype
+    part tagged t. A member i of a repeated class L (tag t_i) and a part k left out of the match
+    (tag t_k: the one it inherited; if it was admitted as one more member of L, the one it carries
+    as a piece of the part it hangs from, what the match's leaving it out meant -- the admission's
+    likeness test spans the members, the odd one included) form a *blocking pair* when each would
+    rather carry the other's tag: cost(i, t_k) < cost(i, t_i) and cost(k, t_i) < cost(k, t_k). Both
+    inequalities, not only their sum (the exchange's gain): for two parts with equal attributes the
+    two preferences are exactly opposite, so a member is not displaced by a part like itself (two
+    legs) on a small difference of their costs unless both are all but indifferent between the two
+    tags. k must also be attached as the members are (every neighbour of k is a part a member of L
+    hangs from, and k has i's degree), since equivalent prototype parts are attached alike. Each
+    member and each candidate enter one pair at most, the pairs taken by decreasing gain. A member
+    in a blocking pair is an outlier of L, like an area outlier (:func:`_equivalence_outliers`): the
+    tagging match forbids it L and is made again, and that match decides what it and the part left
+    out become. No threshold: on horse 382 the head prefers "head" by 0.93 units and the hind leg
+    "leg" by 0.39; on the other SHREC'07 dev models of the tagged classes (cup, table, chair, plier,
+    fourleg, human) and the built-in objects (seeds 0-9) no pair has both preferences positive.
+
+    Not caught: a member that is no leaf of the part graph with a part of the class hanging from
+    it as its piece (no exchange partner). PATH's match on 382 sits among near-ties (the four
+    identical legs of the prototype are automorphisms): on 200 copies of its graph with the
+    attributes perturbed by a relative 1e-6, 1e-4, 1e-3 or 1e-2 (Gaussian, seed 0), 17-27 % of
+    the tagging matches give the hindquarters (21 %, 3.8 times the legs' median area, under
+    :data:`EQUIVALENT_AREA_RATIO`) a leg, the hind leg hanging from it inheriting "leg" as its
+    piece; the other 73-83 % end with the four legs (without this test 1-2 %).
     """
     ann = _annotate(proto, perm, graph)
     cost = _node_costs(graph.attributes, proto.attributes)
@@ -979,6 +988,7 @@ def _exchange_outliers(graph: PartGraph, proto: PrototypeGraph,
 
     adj = graph.adjacency > 0
     degree = adj.sum(axis=1)
+    area = graph.attributes[:, 0]
     out: list[tuple[int, str]] = []
     for eq, ids in proto.equivalence.items():
         if len(ids) < 2:
@@ -989,16 +999,27 @@ def _exchange_outliers(graph: PartGraph, proto: PrototypeGraph,
             continue
         parents = adj[members].any(axis=0)
         parents[members] = False
-        left_out = [k for k, a in enumerate(ann)
-                    if perm[k] is None and a.tag is not None and a.equivalence != eq
-                    and adj[k].any() and bool(parents[adj[k]].all())]
+        left_out: dict[int, str] = {}  # part left out of the match -> the tag it carries there
+        for k, a in enumerate(ann):
+            if perm[k] is not None or a.tag is None or not adj[k].any():
+                continue
+            if not parents[adj[k]].all():
+                continue
+            tk: str | None = a.tag
+            if a.equivalence == eq:
+                # Admitted as one more member by _annotate, whose likeness test spans the
+                # members, the odd one included: left out of the match, it is a piece of the
+                # part it hangs from (most junctions, then the largest: _annotate's rule).
+                j = max(np.flatnonzero(adj[k]),
+                        key=lambda j: (graph.adjacency[k, j], area[j], -j))
+                tk = ann[j].tag if ann[j].equivalence != eq else None
+            if tk is not None:
+                left_out[k] = tk
         pairs = []
         for i in members:
             ti = ann[i].tag
             assert ti is not None
-            for k in left_out:
-                tk = ann[k].tag
-                assert tk is not None
+            for k, tk in left_out.items():
                 if degree[k] != degree[i]:
                     continue
                 gain_i = tag_cost(i, ti) - tag_cost(i, tk)
