@@ -266,6 +266,102 @@ def test_twins_share_their_tag_and_the_odd_one_out_takes_the_single_part() -> No
     assert _twins_agree(PartGraph(graph.adjacency, apart, 0, "x"), proto, perm) == perm
 
 
+def _horse_like(head: tuple[float, float, float] = (0.16, 1.6, 0.43),
+                hind_leg: tuple[float, float, float] = (0.06, 3.4, 0.6),
+                edges: tuple[tuple[int, int], ...] = ((0, 3), (0, 4), (0, 5), (3, 2), (2, 1),
+                                                      (2, 6), (2, 7))) -> PartGraph:
+    # Horse 382's shape, in round numbers: the body in three pieces (0 hindquarters, 3 middle,
+    # 2 front), the head and neck 1 on the front, hind legs 4 and 5 on the hindquarters (5 higher
+    # in μ than every front leg, so no extra-member match for the others), front legs 6 and 7.
+    a = np.zeros((8, 8))
+    for i, j in edges:
+        a[i, j] = a[j, i] = 1
+    attrs = np.array([[0.2, 1.0, 0.2], head, [0.2, 1.5, 0.1], [0.2, 1.0, 0.03],
+                      [0.06, 3.5, 0.46], hind_leg, [0.05, 3.5, 0.4], [0.05, 3.5, 0.4]])
+    return PartGraph(a, attrs, 0, "horse-like")
+
+
+# The match horse 382 got as the grasp benchmark perceives it: the head and neck a leg, a hind
+# leg left out (it inherits "head" from the hindquarters, which hold the prototype's head).
+_HORSE_PERM = ["head", "leg1", "body", "tail", "leg2", None, "leg3", "leg4"]
+
+
+def test_a_member_and_a_left_out_part_that_would_exchange_tags_are_exchanged() -> None:
+    from partgrasp.recognition import _annotate, _exchange_outliers, _tagging_match
+
+    proto = default_ontology()["fourleg"]
+    graph = _horse_like()
+    before = [a.tag for a in _annotate(proto, _HORSE_PERM, graph)]
+    assert before[1] == "leg" and before[5] == "head"
+    # The head-like member and the leg-like hind leg form a blocking pair: the member is an
+    # outlier of the legs.
+    assert _exchange_outliers(graph, proto, _HORSE_PERM) == [(1, "leg")]
+    # The tagging match, made again with the legs forbidden to it, gives the legs to the four
+    # legs and the head to the head.
+    perm = _tagging_match(graph, proto, list(_HORSE_PERM), 0.5)
+    tags = [a.tag for a in _annotate(proto, perm, graph)]
+    assert [i for i, t in enumerate(tags) if t == "leg"] == [4, 5, 6, 7]
+    assert tags[1] == "head"
+
+
+@pytest.mark.parametrize("case", ["leg-like member", "squat left-out part",
+                                  "left-out part like the member", "hangs where no leg hangs"])
+def test_no_exchange_without_a_blocking_pair(case: str) -> None:
+    from partgrasp.recognition import _exchange_outliers, _tagging_match
+
+    proto = default_ontology()["fourleg"]
+    graph = {
+        # The member is a leg: it prefers "leg" to the left-out part's "head".
+        "leg-like member": lambda: _horse_like(head=(0.06, 3.5, 0.45)),
+        # The left-out part is a bump, small and round: it prefers "head" to "leg".
+        "squat left-out part": lambda: _horse_like(hind_leg=(0.01, 1.0, 0.2)),
+        # With equal attributes the two preferences are opposite: never both.
+        "left-out part like the member": lambda: _horse_like(hind_leg=(0.16, 1.6, 0.43)),
+        # Leg-like, but hanging from the middle piece, where no leg hangs.
+        "hangs where no leg hangs": lambda: _horse_like(
+            edges=((0, 3), (0, 4), (3, 5), (3, 2), (2, 1), (2, 6), (2, 7))),
+    }[case]()
+    assert _exchange_outliers(graph, proto, _HORSE_PERM) == []
+    # Nothing else constrains this match, so the tagging keeps it as it is.
+    assert _tagging_match(graph, proto, list(_HORSE_PERM), 0.5) == _HORSE_PERM
+
+
+def _bench_graspmap():
+    import importlib.util
+
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_graspmap.py"
+    spec = importlib.util.spec_from_file_location("bench_graspmap", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+_WOLF_384 = pytest.mark.xfail(strict=True, reason="wolf 384's bushy tail (9 % of the area, "
+                              "elongation 3.4, 11.5 cm above the floor) is as leg-like as its "
+                              "legs to the prototype and is tagged a fifth leg")
+
+
+@pytest.mark.parametrize("model", [381, 382, 383, pytest.param(384, marks=_WOLF_384), 385])
+def test_the_shrec_fourlegs_legs_are_the_parts_that_reach_the_floor(model: int) -> None:
+    # As the grasp benchmark perceives a fourleg (upright, 0.35 m long, segment + recognize
+    # with the class given). Checked independently of the tags: standing upright, the legs are
+    # the four parts that reach lowest (to 2.4 cm of the floor, wolf 384's lifted hind paws;
+    # every other part of these five models stops 5 cm or more above it). On horse 382 the
+    # head and neck (20 % of the surface) was a leg and a hind leg "head" until the exchange
+    # test of the tagging.
+    from conftest import shrec_path
+
+    bench = _bench_graspmap()
+    path = shrec_path(model)
+    mesh = bench.shrec_mesh(str(path), bench.SHREC_MODELS["fourleg"][2][model], "fourleg")
+    labels, tags = bench.shrec_parts(mesh, "fourleg")
+    v, f = mesh.vertices, mesh.faces
+    lowest = np.array([v[np.unique(f[labels == k])][:, 2].min() for k in range(len(tags))])
+    legs = sorted(np.argsort(lowest)[:4].tolist())
+    assert lowest[legs].max() < 0.03 and np.delete(lowest, legs).min() > 0.05
+    assert [k for k, t in enumerate(tags) if t == "leg"] == legs, (tags, lowest.round(3))
+
+
 def test_a_cup_without_a_loop_gets_no_handle() -> None:
     # A tumbler: wall, inside and bottom, a tree of parts. No part closes a loop, so none is the
     # handle, whatever its attributes; the result says the prototype's handle is missing.
