@@ -969,7 +969,10 @@ def _exchange_outliers(graph: PartGraph, proto: PrototypeGraph,
     tagging match forbids it L and is made again, and that match decides what it and the part left
     out become. No threshold: on horse 382 the head prefers "head" by 0.93 units and the hind leg
     "leg" by 0.39; on the other SHREC'07 dev models of the tagged classes (cup, table, chair, plier,
-    fourleg, human) and the built-in objects (seeds 0-9) no pair has both preferences positive.
+    fourleg, human; as the grasp benchmark perceives them) and the built-in objects (seeds 0-9) no
+    pair has both preferences positive. On the 25 dev tables, cups, chairs, pliers and fourlegs
+    as loaded (unscaled) it fires on fourleg 385 alone, whose head was matched to a leg there, and
+    the head is tagged "head".
 
     Not caught: a member that is no leaf of the part graph with a part of the class hanging from
     it as its piece (no exchange partner). PATH's match on 382 sits among near-ties (the four
