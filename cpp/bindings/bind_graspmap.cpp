@@ -129,6 +129,7 @@ void bind_graspmap(py::module_ m) {
       .def_readwrite("support_predict", &SamplerOptions::support_predict)
       .def_readwrite("max_draws", &SamplerOptions::max_draws)
       .def_readwrite("junction_radius", &SamplerOptions::junction_radius)
+      .def_readwrite("junction_reach", &SamplerOptions::junction_reach)
       .def_readwrite("vote_stop", &SamplerOptions::vote_stop);
 
   m.def(

@@ -625,6 +625,15 @@ class PartBasedOptions:
     the draw stays uniform: there a part also meets the support, and neither weighting tried
     (with or without the distance to the support) kept every dev model's floor coverage
     (fourleg 384 lost 15 of its 220 grasps over seeds 0-2, table 142 9 of 26).
+    ``junction_reach`` (m) makes that weight look at where the neighbour lies as the hand comes
+    in: with g the unit direction from the target to that nearest sample and n the target's
+    outward normal, the weight is also multiplied by 1 - a (1 - d / junction_reach) for d <
+    junction_reach, a = (1 - n·g) / 2 (1: the neighbour straight ahead of the palm, 0: straight
+    behind it; 0: off). Default: a finger's length (A2 + A3), how far ahead of the palm the
+    closing fingers sweep. On SHREC'07 teacup 23 (free, seed 0) no trial whose target had the
+    body ahead (n·g < 0, 2903 of 4001, the handle's outer face among them) kept a grasp; the
+    kept ones come from the sides of the handle's bar with the hand beside the body. Like the
+    junction weight, off with supports.
     ``vote_stop`` ends a trial's closing once the intended part has lost the eq. (1)-(2) vote
     whatever the fingers still to close could add (counted in ``stopped_off_part``, a subset of
     ``closed_off_part``): the kept grasps are the same, bit for bit, as with every trial closed
@@ -666,6 +675,7 @@ class PartBasedOptions:
     support_predict: bool = True
     max_draws_per_part: int = 0
     junction_radius: float = _core.hand.PALM_DIAMETER / 2
+    junction_reach: float = _core.hand.A2 + _core.hand.A3
     vote_stop: bool = True
 
     def _sampler(self, has_samples: bool, supports: tuple[Support, ...] = ()) -> Any:
@@ -678,6 +688,7 @@ class PartBasedOptions:
         o.support_predict = bool(self.support_predict)
         o.max_draws = int(self.max_draws_per_part or DRAWS_PER_TRIAL * self.max_trials_per_part)
         o.junction_radius = float(self.junction_radius)
+        o.junction_reach = float(self.junction_reach)
         o.vote_stop = bool(self.vote_stop)
         # A part too small to hold a surface sample is sampled along its axis only.
         o.surface_probability = self.surface_probability if has_samples else 0.0
@@ -779,6 +790,9 @@ def compute_grasp_map(mesh: Mesh, face_parts: ArrayLike, parts: Iterable[int | s
     if not (math.isfinite(options.junction_radius) and options.junction_radius >= 0):
         raise InvalidInputError("junction_radius must be finite and >= 0 (0: uniform draw), got "
                                 f"{options.junction_radius}")
+    if not (math.isfinite(options.junction_reach) and options.junction_reach >= 0):
+        raise InvalidInputError("junction_reach must be finite and >= 0 (0: off), got "
+                                f"{options.junction_reach}")
     t0, c0 = time.perf_counter(), time.process_time()
     closing = ClosingOptions()
     # The sampler votes first and evaluates only grasps on the intended part: the closing must

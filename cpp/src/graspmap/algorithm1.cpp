@@ -208,6 +208,11 @@ double PartVoter::distance_to_other(const Eigen::Vector3d& p, Index part) const 
   return i < 0 ? std::numeric_limits<double>::infinity() : std::sqrt(d2);
 }
 
+Index PartVoter::nearest_other(const Eigen::Vector3d& p, Index part) const {
+  double d2 = 0.0;
+  return nearest_if(p, [&](int j) { return labels_[j] != part; }, &d2);
+}
+
 PartVoter::Vote PartVoter::vote(const std::vector<Eigen::Vector3d>& contacts) const {
   Vote v;
   if (contacts.empty()) return v;
@@ -336,6 +341,9 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   if (!(o.junction_radius >= 0.0 && std::isfinite(o.junction_radius))) {
     throw InvalidInputError(cat("junction_radius must be finite and >= 0, got ", o.junction_radius));
   }
+  if (!(o.junction_reach >= 0.0 && std::isfinite(o.junction_reach))) {
+    throw InvalidInputError(cat("junction_reach must be finite and >= 0, got ", o.junction_reach));
+  }
   if (!(o.support_tilt_deg >= 0.0 && o.support_tilt_deg <= 90.0) || o.max_draws < 0) {
     throw InvalidInputError(cat("support_tilt_deg must be in [0, 90] and max_draws >= 0, got ",
                                 o.support_tilt_deg, " and ", o.max_draws));
@@ -395,13 +403,37 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   // supports: there the part also meets the support, and neither weighting measured (with or
   // without the distance to the support) kept every model's floor coverage (see the Python
   // option's docstring).
+  //
+  // With junction_reach the weight is also anisotropic (a departure from Algorithm 1, whose
+  // draw is uniform, like the junction weight itself): a neighbour that lies ahead of the palm
+  // as it comes in along -n, within a finger's length, is where the closing fingers go, and
+  // its contacts outvote a small part; one beside or behind the target is passed by the
+  // fingers. SHREC'07 teacup 23 (free, seed 0; the handle 15 mm out from a body as wide as the
+  // palm): of the 2903 trials whose target normal had n·g < 0 (the body ahead) none kept a
+  // grasp, the 1098 with n·g > 0 (a side of the handle's bar, the hand beside the body) kept
+  // all 19; the 1075 on the bar's outer face (n·g ≈ -0.9), the side "away from the body",
+  // closed the fingers around the bar onto the body every time. The factor only reweights
+  // targets: a kept grasp is still a force-closure grasp voted for the part.
   std::vector<double> cum;
-  if (o.junction_radius > 0.0 && n_samples > 0 && o.supports.empty()) {
+  if ((o.junction_radius > 0.0 || o.junction_reach > 0.0) && n_samples > 0 &&
+      o.supports.empty()) {
     cum.resize(static_cast<size_t>(n_samples));
     double total = 0.0;
     for (Eigen::Index i = 0; i < n_samples; ++i) {
-      const double d = voter.distance_to_other(surface.sample_points.row(i).transpose(), part);
-      total += std::min(1.0, d / o.junction_radius);
+      const Eigen::Vector3d p = surface.sample_points.row(i).transpose();
+      const Index j = voter.nearest_other(p, part);
+      double w = 1.0;
+      if (j >= 0) {
+        const Eigen::Vector3d v = voter.points().row(j).transpose() - p;
+        const double d = v.norm();
+        if (o.junction_radius > 0.0) w = std::min(1.0, d / o.junction_radius);
+        if (d < o.junction_reach && d > 0.0) {
+          const Eigen::Vector3d n = surface.sample_normals.row(i).transpose().normalized();
+          const double ahead = 0.5 * (1.0 - n.dot(v / d));
+          w *= 1.0 - ahead * (1.0 - d / o.junction_reach);
+        }
+      }
+      total += w;
       cum[static_cast<size_t>(i)] = total;
     }
     if (!(total > 0.0)) cum.clear();

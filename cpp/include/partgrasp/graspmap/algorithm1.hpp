@@ -87,6 +87,10 @@ class PartVoter {
   /// every sample has that label).
   double distance_to_other(const Eigen::Vector3d& p, Index part) const;
 
+  /// @brief Index of the sample nearest to p whose label is not `part` (-1 when every sample
+  /// has that label).
+  Index nearest_other(const Eigen::Vector3d& p, Index part) const;
+
   struct Vote {
     Index part = -1;     ///< Winner (-1 without contacts).
     double share = 0.0;  ///< Winner's share of the votes.
@@ -177,6 +181,16 @@ struct SamplerOptions {
   /// neighbour, are drawn less); 0, or any support: uniform. The Python options set the palm's
   /// radius.
   double junction_radius = 0.0;
+  /// Surface mode without supports: the junction weight also looks at where the neighbour lies
+  /// as the hand comes in. With d and g the distance and unit direction from the target to the
+  /// nearest voter sample of another part and n the target's outward normal (the approach comes
+  /// in along -n), the weight is multiplied by 1 - a (1 - d / junction_reach) for d <
+  /// junction_reach, a = (1 - n·g) / 2: 1 when the neighbour lies straight ahead of the palm,
+  /// 0 when straight behind it, m. A neighbour ahead of the palm within the fingers' length is
+  /// in the closing fingers' sweep and outvotes a small part (SHREC'07 teacup 23: no trial with
+  /// n·g < 0 kept a grasp, 2903 of 4001 at seed 0). 0: off. The Python options set the finger's
+  /// length (A2 + A3).
+  double junction_reach = 0.0;
   /// Stop a trial's closing once the eq. (1)-(2) vote is lost for the part whatever the fingers
   /// still to close add (hand::ContactStop; counted in `stopped_off_part`): the same grasps
   /// are kept, a closed-off-part trial costs less. Off: every trial closes all three fingers.
