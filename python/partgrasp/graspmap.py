@@ -675,7 +675,7 @@ class PartBasedOptions:
     support_predict: bool = True
     max_draws_per_part: int = 0
     junction_radius: float = _core.hand.PALM_DIAMETER / 2
-    junction_reach: float = _core.hand.A2 + _core.hand.A3
+    junction_reach: float = _core.hand.PALM_DIAMETER / 2
     vote_stop: bool = True
 
     def _sampler(self, has_samples: bool, supports: tuple[Support, ...] = ()) -> Any:

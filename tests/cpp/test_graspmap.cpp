@@ -203,6 +203,12 @@ TEST(Algorithm1, JunctionWeightsOfTheSurfaceDraw) {
   ASSERT_EQ(uniform.kept.size(), 10u);
   o.junction_radius = 0.05;
   EXPECT_TRUE(same(uniform, sample_part_grasps(sim, far, 0, s, o, 21)));
+  // A neighbour beyond junction_reach leaves the weights at 1 as well.
+  {
+    SamplerOptions r = o;
+    r.junction_reach = 0.05;
+    EXPECT_TRUE(same(uniform, sample_part_grasps(sim, far, 0, s, r, 21)));
+  }
   const PartVoter near = voter_with(0.102, 0.015);
   const PartGraspResult weighted = sample_part_grasps(sim, near, 0, s, o, 21);
   ASSERT_EQ(weighted.kept.size(), 10u);
@@ -238,6 +244,78 @@ TEST(Algorithm1, JunctionWeightsOfTheSurfaceDraw) {
   EXPECT_THROW(sample_part_grasps(sim, near, 0, s, o, 21), InvalidInputError);
   o.junction_radius = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(sample_part_grasps(sim, near, 0, s, o, 21), InvalidInputError);
+}
+
+// junction_reach: the weight of a target falls with how far its neighbour lies ahead of the
+// approaching palm (against the target's outward normal). A neighbour (voter samples only, not
+// in the mesh, too far for a contact on the bar to vote for it) runs along the bar 35 mm off its
+// +x side. With junction_reach 1 m a target on the -x side, the neighbour straight ahead 65 mm
+// away, has weight 0.065, one on the +y or -y side about 0.39, one on the +x side 1, so most
+// kept grasps have the hand on the +x side, against about half for the uniform draw.
+TEST(Algorithm1, JunctionReachDrawsLessWhereTheNeighbourIsAhead) {
+  Vertices V, P, N;
+  Faces F;
+  bar(0.015, -0.1, 0.1, 32, 20, V, F);
+  side_samples(0.015, -0.1, 0.1, 2000, P, N);
+  hand::GraspSimulator sim(V, F);
+  PartSurface s{V, P, N};
+  Vertices Q(P.rows() + 201, 3);
+  Q.topRows(P.rows()) = P;
+  IndexVector L = IndexVector::Zero(Q.rows());
+  for (int i = 0; i <= 200; ++i) {
+    Q.row(P.rows() + i) << 0.05, 0.0, -0.1 + 0.001 * i;
+    L[P.rows() + i] = 1;
+  }
+  const PartVoter voter(Q, L);
+  SamplerOptions o;
+  o.per_part = 40;
+  o.max_trials = 12000;
+  o.surface_probability = 1.0;
+  auto from_plus_x = [](const PartGraspResult& r) {
+    int n = 0;
+    for (const KeptGrasp& k : r.kept) n += k.result.X_OH.translation().x() > 0.0 ? 1 : 0;
+    return n;
+  };
+  const PartGraspResult uniform = sample_part_grasps(sim, voter, 0, s, o, 31);
+  o.junction_reach = 1.0;
+  const PartGraspResult ahead = sample_part_grasps(sim, voter, 0, s, o, 31);
+  ASSERT_EQ(uniform.kept.size(), 40u);
+  ASSERT_EQ(ahead.kept.size(), 40u);
+  std::printf("kept grasps with the hand on the +x side: uniform %d, junction_reach %d of 40\n",
+              from_plus_x(uniform), from_plus_x(ahead));
+  // About 4/5 of the weight lies on the +x half (1 down to 0.39 at the +-y sides, against 0.39
+  // down to 0.065): about 32 of 40 if both halves succeed alike.
+  EXPECT_GE(from_plus_x(ahead), 27);
+  EXPECT_GT(from_plus_x(ahead), from_plus_x(uniform) + 6);
+  o.junction_reach = -0.1;
+  EXPECT_THROW(sample_part_grasps(sim, voter, 0, s, o, 31), InvalidInputError);
+  o.junction_reach = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(sample_part_grasps(sim, voter, 0, s, o, 31), InvalidInputError);
+}
+
+TEST(PartVoter, NearestOtherIsExact) {
+  std::mt19937_64 g(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Vertices P(300, 3);
+  for (int i = 0; i < 300; ++i) P.row(i) << u(g), 0.2 * u(g), u(g);
+  IndexVector L(300);
+  for (int i = 0; i < 300; ++i) L[i] = P(i, 2) > 0.0 ? 1 : 0;
+  const PartVoter v(P, L);
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d q(1.5 * u(g), 1.5 * u(g), 1.5 * u(g));
+    const Index part = static_cast<Index>(k % 2);
+    Index best = -1;
+    double bd = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 300; ++i) {
+      const double d = (P.row(i).transpose() - q).norm();
+      if (L[i] != part && d < bd) {
+        bd = d;
+        best = i;
+      }
+    }
+    EXPECT_EQ(v.nearest_other(q, part), best);
+  }
+  EXPECT_EQ(PartVoter(P, IndexVector::Zero(300)).nearest_other(Eigen::Vector3d::Zero(), 0), -1);
 }
 
 TEST(Algorithm1, RejectsBadOptions) {

@@ -113,6 +113,9 @@ def test_bad_input(plier):
         with pytest.raises(InvalidInputError, match="junction_radius"):
             compute_grasp_map(mesh, obj.face_parts, ["handle"], part_tags=obj.part_tags,
                               options=dataclasses.replace(OPTS, junction_radius=bad))
+        with pytest.raises(InvalidInputError, match="junction_reach"):
+            compute_grasp_map(mesh, obj.face_parts, ["handle"], part_tags=obj.part_tags,
+                              options=dataclasses.replace(OPTS, junction_reach=bad))
     with pytest.raises(InvalidInputError, match="not finite"):
         pregrasp_pose([0.0] * 11 + [np.nan])
     with pytest.raises(InvalidInputError, match="12 entries"):

@@ -75,16 +75,13 @@ def test_twenty_grasps_per_part_on_a_shrec_model(cls, model):
     _check_parts(mesh, labels, ids, floor=bench.SHREC_MODELS[cls][1])
 
 
-# Session 9: with the minimum-cut boundary refinement (segment's default) teacup 23's handle
-# ends at its crease on the body instead of taking a ring of the body with it, and Algorithm 1
-# finds 19 of its 20 grasps within the 4,000-draw budget (strict xfail: a fix shows up).
-_CUP_23 = pytest.mark.xfail(strict=True, reason="session 9 boundary refinement: teacup 23's "
-                            "handle part ends at the crease; 19/20 grasps in 4,001 draws")
-
-
+# Session 9's boundary refinement left teacup 23's handle smaller (it ends at its crease on the
+# body), and Algorithm 1 found 19 of its 20 grasps in the 4,000-trial budget at seed 0 (a strict
+# xfail until session 11): the junction weight's look at where the body lies (PartBasedOptions.
+# junction_reach) draws the handle's outer face, with the body ahead of the palm, less and finds
+# the 20 in 2,532 trials.
 @pytest.mark.slow
-@pytest.mark.parametrize("cls,model", [("fourleg", 385),
-                                       pytest.param("cup", 23, marks=_CUP_23)])
+@pytest.mark.parametrize("cls,model", [("fourleg", 385), ("cup", 23)])
 def test_every_part_free_where_the_floor_leaves_it_short(cls, model):
     # The paper's setting, the object alone: all four legs of fourleg 385 and teacup 23's small
     # handle (0 on the floor) get 20 grasps each on the intended part.
@@ -109,8 +106,8 @@ def test_the_legs_with_room_for_the_hand_on_the_floor():
 @pytest.mark.slow
 def test_vote_stop_keeps_teacup_23s_grasps():
     # Teacup 23's handle is where the early end of a closing saves most (31% of the trials that
-    # close on the body are decided after two fingers): the same 19-20 grasps as the full
-    # closings, to the bit, and the same trial outcomes.
+    # close on the body are decided after two fingers, with the uniform draw): the same 20
+    # grasps as the full closings, to the bit, and the same trial outcomes.
     import dataclasses
 
     from partgrasp.graspmap import PartBasedOptions
