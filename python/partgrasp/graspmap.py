@@ -628,12 +628,14 @@ class PartBasedOptions:
     ``junction_reach`` (m) makes that weight look at where the neighbour lies as the hand comes
     in: with g the unit direction from the target to that nearest sample and n the target's
     outward normal, the weight is also multiplied by 1 - a (1 - d / junction_reach) for d <
-    junction_reach, a = (1 - n·g) / 2 (1: the neighbour straight ahead of the palm, 0: straight
-    behind it; 0: off). Default: a finger's length (A2 + A3), how far ahead of the palm the
-    closing fingers sweep. On SHREC'07 teacup 23 (free, seed 0) no trial whose target had the
-    body ahead (n·g < 0, 2903 of 4001, the handle's outer face among them) kept a grasp; the
-    kept ones come from the sides of the handle's bar with the hand beside the body. Like the
-    junction weight, off with supports.
+    junction_reach, a = (1 - n·g) / 2 (1: the neighbour straight ahead of the palm, beyond the
+    target; 0: straight behind it; 0: off, the weight of ``junction_radius`` alone, bit for bit).
+    On SHREC'07 teacup 23 (free, seed 0) no trial whose target had the body ahead (n·g < 0,
+    2903 of 4001, the handle's outer face among them) kept a grasp; the kept ones come from the
+    sides of the handle's bar, the hand beside the body. Default: the palm's radius, as for
+    ``junction_radius``; a finger's length (A2 + A3 = 0.12 m) helped teacup 23 more (4209
+    trials over seeds 0-2 against 5636) but cost tables 142 and 143 (seed 0: 10208 -> 12290 and
+    11551 -> 12966 trials). Like the junction weight, off with supports.
     ``vote_stop`` ends a trial's closing once the intended part has lost the eq. (1)-(2) vote
     whatever the fingers still to close could add (counted in ``stopped_off_part``, a subset of
     ``closed_off_part``): the kept grasps are the same, bit for bit, as with every trial closed

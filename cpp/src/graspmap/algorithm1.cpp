@@ -405,15 +405,16 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   // option's docstring).
   //
   // With junction_reach the weight is also anisotropic (a departure from Algorithm 1, whose
-  // draw is uniform, like the junction weight itself): a neighbour that lies ahead of the palm
-  // as it comes in along -n, within a finger's length, is where the closing fingers go, and
-  // its contacts outvote a small part; one beside or behind the target is passed by the
-  // fingers. SHREC'07 teacup 23 (free, seed 0; the handle 15 mm out from a body as wide as the
-  // palm): of the 2903 trials whose target normal had n·g < 0 (the body ahead) none kept a
-  // grasp, the 1098 with n·g > 0 (a side of the handle's bar, the hand beside the body) kept
-  // all 19; the 1075 on the bar's outer face (n·g ≈ -0.9), the side "away from the body",
-  // closed the fingers around the bar onto the body every time. The factor only reweights
-  // targets: a kept grasp is still a force-closure grasp voted for the part.
+  // draw is uniform, like the junction weight itself; SamplerOptions::junction_reach): a
+  // neighbour that lies ahead of the palm as it comes in along -n is where the approach ends and
+  // the fingers close, and its contacts outvote a small part; one beside or behind the target
+  // is passed by the fingers. SHREC'07 teacup 23 (free, seed 0; the handle sticks out 15 mm
+  // from a body 68 mm across, the palm 89 mm): of the 2903 trials whose target had n·g < 0 (the
+  // body ahead) none kept a grasp, the 1098 with n·g > 0 (the sides of the handle's bar, the
+  // hand beside the body, F1 and F2 closing across the bar in the handle's plane) kept all 19.
+  // The 1075 on the bar's outer face (n·g ~ -0.9), the side "away from the body", closed the
+  // fingers around the bar onto the body every time: the body is ahead of the hand there. The factor only reweights targets: a kept grasp is still a force-closure grasp
+  // voted for the part (eq. 1-2).
   std::vector<double> cum;
   if ((o.junction_radius > 0.0 || o.junction_reach > 0.0) && n_samples > 0 &&
       o.supports.empty()) {

@@ -185,11 +185,12 @@ struct SamplerOptions {
   /// as the hand comes in. With d and g the distance and unit direction from the target to the
   /// nearest voter sample of another part and n the target's outward normal (the approach comes
   /// in along -n), the weight is multiplied by 1 - a (1 - d / junction_reach) for d <
-  /// junction_reach, a = (1 - n·g) / 2: 1 when the neighbour lies straight ahead of the palm,
-  /// 0 when straight behind it, m. A neighbour ahead of the palm within the fingers' length is
-  /// in the closing fingers' sweep and outvotes a small part (SHREC'07 teacup 23: no trial with
-  /// n·g < 0 kept a grasp, 2903 of 4001 at seed 0). 0: off. The Python options set the finger's
-  /// length (A2 + A3).
+  /// junction_reach, a = (1 - n·g) / 2: 1 when the neighbour lies straight ahead of the palm
+  /// (beyond the target), 0 when straight behind it, m. A neighbour ahead is where the palm's
+  /// approach ends and the fingers close, and its contacts outvote a small part (SHREC'07 teacup
+  /// 23: no trial with n·g < 0 kept a grasp, 2903 of 4001 at seed 0). 0: off (the weight of
+  /// `junction_radius` alone, bit for bit). The Python options set the palm's radius, as for
+  /// `junction_radius`.
   double junction_reach = 0.0;
   /// Stop a trial's closing once the eq. (1)-(2) vote is lost for the part whatever the fingers
   /// still to close add (hand::ContactStop; counted in `stopped_off_part`): the same grasps
