@@ -413,8 +413,9 @@ PartGraspResult sample_part_grasps(const hand::GraspSimulator& sim, const PartVo
   // body ahead) none kept a grasp, the 1098 with n·g > 0 (the sides of the handle's bar, the
   // hand beside the body, F1 and F2 closing across the bar in the handle's plane) kept all 19.
   // The 1075 on the bar's outer face (n·g ~ -0.9), the side "away from the body", closed the
-  // fingers around the bar onto the body every time: the body is ahead of the hand there. The factor only reweights targets: a kept grasp is still a force-closure grasp
-  // voted for the part (eq. 1-2).
+  // fingers around the bar onto the body every time: the body is ahead of the hand there. The
+  // factor only reweights targets: a kept grasp is still a force-closure grasp voted for the
+  // part (eq. 1-2).
   std::vector<double> cum;
   if ((o.junction_radius > 0.0 || o.junction_reach > 0.0) && n_samples > 0 &&
       o.supports.empty()) {
