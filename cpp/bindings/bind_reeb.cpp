@@ -62,7 +62,11 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("narrowing_ratio", &PartOptions::narrowing_ratio)
       .def_readwrite("merge_one_level_parts", &PartOptions::merge_one_level_parts)
       .def_readwrite("thin_wall_bridge_thickness", &PartOptions::thin_wall_bridge_thickness)
-      .def_readwrite("resolve_loop_crossings", &PartOptions::resolve_loop_crossings);
+      .def_readwrite("resolve_loop_crossings", &PartOptions::resolve_loop_crossings)
+      .def_readwrite("junction_cut_band_width", &PartOptions::junction_cut_band_width)
+      .def_readwrite("junction_cut_convex_eta", &PartOptions::junction_cut_convex_eta)
+      .def_readwrite("junction_cut_attribute", &PartOptions::junction_cut_attribute)
+      .def_readwrite("junction_cut_sequential", &PartOptions::junction_cut_sequential);
 
   py::class_<Part>(m, "Part", "A part: Reeb nodes between critical nodes.")
       .def_readonly("nodes", &Part::nodes)

@@ -374,6 +374,9 @@ def segment(
     merge_one_level_parts: bool = True,
     thin_wall_bridge_thickness: float = 0.1,
     resolve_loop_crossings: bool = True,
+    junction_cut_band_width: float = 0.0,
+    junction_cut_attribute: bool = False,
+    junction_cut_sequential: bool = False,
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
@@ -660,6 +663,10 @@ def segment(
     opts.merge_one_level_parts = bool(merge_one_level_parts)
     opts.thin_wall_bridge_thickness = float(thin_wall_bridge_thickness)
     opts.resolve_loop_crossings = bool(resolve_loop_crossings)
+    opts.junction_cut_band_width = float(junction_cut_band_width)
+    opts.junction_cut_attribute = bool(junction_cut_attribute)
+    opts.junction_cut_sequential = bool(junction_cut_sequential)
+    opts.junction_cut_convex_eta = float(refine_convex_eta)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 
@@ -751,6 +758,7 @@ def segment(
         "merge_one_level_parts": bool(merge_one_level_parts),
         "thin_wall_bridge_thickness": float(thin_wall_bridge_thickness),
         "resolve_loop_crossings": bool(resolve_loop_crossings),
+        "junction_cut_band_width": float(junction_cut_band_width),
         "refine_boundaries": bool(refine_boundaries),
         "refine_band_width": float(refine_band_width),
         "refine_convex_eta": float(refine_convex_eta),

@@ -372,6 +372,7 @@ DualGraph dual_graph(VertexRef vertices, FaceRef faces, double convex_eta) {
   g.length.resize(e_count);
   g.centroid_dist.resize(e_count);
   g.ang_dist.resize(e_count);
+  g.concave_angle.resize(e_count);
   for (Index e = 0; e < e_count; ++e) {
     const Index fa = half[first[e]] / 3, fb = half[first[e] + 1] / 3;
     const Index u = lo(half[first[e]]), v = half_hi[first[e]];
@@ -399,6 +400,7 @@ DualGraph dual_graph(VertexRef vertices, FaceRef faces, double convex_eta) {
                  c2 = centroid(fa, 2) - centroid(fb, 2);
     g.centroid_dist[e] = std::sqrt(c0 * c0 + c1 * c1 + c2 * c2);
     g.ang_dist[e] = eta * (1.0 - cos_a);
+    g.concave_angle[e] = concave ? std::acos(cos_a) : 0.0;
   }
   return g;
 }
@@ -435,9 +437,14 @@ IndexVector cut_capacities(const DualGraph& g) {
   return out;
 }
 
-BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
-                                     const Eigen::Ref<const IndexVector>& face_labels,
-                                     double band_width, double convex_eta, double max_band_share) {
+namespace {
+// refine_boundaries, and with `creases` its scoring form: every pair's minimum cut is then taken
+// from the input labels, none is applied, and each pair's crease and length along its cut are
+// appended (see cut_creases).
+BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
+                               const Eigen::Ref<const IndexVector>& face_labels, double band_width,
+                               double convex_eta, double max_band_share,
+                               std::vector<PairCrease>* creases, bool narrow_first) {
   const Index m = faces.rows();
   if (face_labels.size() != m)
     throw InvalidInputError(cat("refine_boundaries: face_labels has ", face_labels.size(),
@@ -469,6 +476,19 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  if (narrow_first) {
+    // Shortest boundary first (ties by ids): a limb's narrow junction takes its cut onto its
+    // crease before a wide boundary beside it (two halves of a table top) moves the faces round
+    // the limb's base and the part-graph test refuses the limb's cut.
+    std::map<std::pair<Index, Index>, double> length;
+    for (Index e = 0; e < e_count; ++e) {
+      const Index la = start[g.face_a[e]], lb = start[g.face_b[e]];
+      if (la != lb) length[{std::min(la, lb), std::max(la, lb)}] += g.length[e];
+    }
+    std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& x, const auto& y) {
+      return length[x] < length[y];
+    });
+  }
 
   DisjointSets vsets(static_cast<std::size_t>(vertices.rows()));
   std::vector<Index> local(m, -1);
@@ -609,8 +629,26 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
       if (lab_ab[ia[i]] != lab_ab[ib[i]]) old_cut += c;
       flow.add_undirected(na, nb, c);
     }
+    // The crease (Σ dihedral × length over concave edges) and length of the edges between faces
+    // labelled a and b by `lab` (scoring form).
+    auto record = [&](const std::vector<Index>& lab) {
+      PairCrease pc{a, b, 0.0, 0.0};
+      for (std::size_t i = 0; i < ia.size(); ++i) {
+        if (lab[ia[i]] == lab[ib[i]]) continue;
+        const Index e = inner_edge[i];
+        pc.crease += g.concave_angle[e] * g.length[e];
+        pc.length += g.length[e];
+        const Index u = g.edge_v(e, 0), v = g.edge_v(e, 1);
+        pc.midpoints.push_back({0.5 * (vertices(u, 0) + vertices(v, 0)),
+                                0.5 * (vertices(u, 1) + vertices(v, 1)),
+                                0.5 * (vertices(u, 2) + vertices(v, 2))});
+        pc.lengths.push_back(g.length[e]);
+      }
+      creases->push_back(pc);
+    };
     if (!has_snk || !has_src) {
       result.log.push_back(tag + "kept (a side has no terminal)");
+      if (creases) record(lab_ab);
       continue;
     }
     const std::int64_t flow_value = flow.max_flow(src, snk);
@@ -622,6 +660,10 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
         new_lab[i] = source_side[node[i]] ? a : b;
         moved += new_lab[i] != lab_ab[i];
       }
+    if (creases) {  // the cut itself, whether or not refine_boundaries would take it
+      record(new_lab);
+      continue;
+    }
     if (moved == 0) {
       result.log.push_back(cat(tag, "unchanged (cut ", old_cut, ")"));
       continue;
@@ -643,6 +685,54 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
   }
   result.moved_faces = (labels.array() != start.array()).count();
   return result;
+}
+}  // namespace
+
+BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
+                                     const Eigen::Ref<const IndexVector>& face_labels,
+                                     double band_width, double convex_eta, double max_band_share) {
+  return refine_impl(vertices, faces, face_labels, band_width, convex_eta, max_band_share, nullptr,
+                     false);
+}
+
+std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
+                                    const Eigen::Ref<const IndexVector>& face_labels,
+                                    double band_width, double convex_eta, double max_band_share,
+                                    bool sequential) {
+  if (sequential)
+    return boundary_creases(vertices, faces,
+                            refine_impl(vertices, faces, face_labels, band_width, convex_eta,
+                                        max_band_share, nullptr, true).face_labels);
+  std::vector<PairCrease> out;
+  refine_impl(vertices, faces, face_labels, band_width, convex_eta, max_band_share, &out, false);
+  return out;
+}
+
+std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
+                                         const Eigen::Ref<const IndexVector>& face_labels) {
+  check_mesh("boundary_creases", vertices, faces);
+  if (face_labels.size() != faces.rows())
+    throw InvalidInputError(cat("boundary_creases: face_labels has ", face_labels.size(),
+                                " entries for ", faces.rows(), " faces"));
+  const DualGraph g = dual_graph(vertices, faces, 1.0);
+  std::map<std::pair<Index, Index>, PairCrease> per_pair;
+  for (Index e = 0; e < g.face_a.size(); ++e) {
+    const Index la = face_labels[g.face_a[e]], lb = face_labels[g.face_b[e]];
+    if (la == lb) continue;
+    auto& pc = per_pair[{std::min(la, lb), std::max(la, lb)}];
+    pc.a = std::min(la, lb);
+    pc.b = std::max(la, lb);
+    pc.crease += g.concave_angle[e] * g.length[e];
+    pc.length += g.length[e];
+    const Index u = g.edge_v(e, 0), v = g.edge_v(e, 1);
+    pc.midpoints.push_back({0.5 * (vertices(u, 0) + vertices(v, 0)),
+                            0.5 * (vertices(u, 1) + vertices(v, 1)),
+                            0.5 * (vertices(u, 2) + vertices(v, 2))});
+    pc.lengths.push_back(g.length[e]);
+  }
+  std::vector<PairCrease> out;
+  for (auto& [key, pc] : per_pair) out.push_back(std::move(pc));
+  return out;
 }
 
 }  // namespace partgrasp::reeb

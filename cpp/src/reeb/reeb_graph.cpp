@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "partgrasp/reeb/reeb_graph.hpp"
 
+#include "partgrasp/reeb/boundaries.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -513,6 +515,8 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   std::vector<Point> crease_mid;
   std::vector<double> crease_weight;
   double diag = 0.0;
+  // The junction test on minimum-cut boundaries (PartOptions::junction_cut_band_width).
+  const bool cut_test = options.concavity_threshold > 0 && options.junction_cut_band_width > 0;
   if (options.concavity_threshold > 0) {
     const auto tris = md::to_triangles(faces);
     const auto pts = md::to_points(vertices);
@@ -688,6 +692,73 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       if (arg >= 0) per_edge[static_cast<std::size_t>(graph.isoline_edge(arg))] += crease_weight[c];
     }
     return per_edge;
+  };
+
+  // Per-face part of node labels `lab`: the part holding the largest share of the face's pieces.
+  auto face_parts_of = [&](const std::vector<Index>& lab) {
+    IndexVector fp(faces.rows());
+    const Index np = graph.piece_face.size();
+    Index i = 0;
+    while (i < np) {
+      const Index t = graph.piece_face(i);
+      Index best = lab[graph.piece_node(i)];
+      double best_area = -1;
+      for (Index j = i; j < np && graph.piece_face(j) == t; ++j) {
+        // A face spans at most a few bands: sum each part's share by a rescan of its pieces.
+        double a = 0;
+        const Index pj = lab[graph.piece_node(j)];
+        for (Index k = i; k < np && graph.piece_face(k) == t; ++k)
+          if (lab[graph.piece_node(k)] == pj) a += graph.piece_area(k);
+        if (a > best_area || (a == best_area && pj < best)) {
+          best_area = a;
+          best = pj;
+        }
+      }
+      fp(t) = best;
+      while (i < np && graph.piece_face(i) == t) ++i;
+    }
+    return fp;
+  };
+  // Crease and length of each junction along its refined boundary (see
+  // PartOptions::junction_cut_band_width): the parts' faces, each boundary moved onto the minimum
+  // cut of refine_boundaries (Katz & Tal 2003, §4), then Σ dihedral × length over the concave mesh
+  // edges between the two parts and Σ length over all of them.
+  auto cut_concavity = [&](const std::vector<Index>& lab) {
+    std::map<std::pair<Index, Index>, std::pair<double, double>> per_pair;
+    const IndexVector fp = face_parts_of(lab);
+    const auto cuts = cut_creases(vertices, faces, fp, options.junction_cut_band_width,
+                                  options.junction_cut_convex_eta, 0.5,
+                                  options.junction_cut_sequential);
+    if (!options.junction_cut_attribute) {
+      for (const auto& pc : cuts) per_pair[{pc.a, pc.b}] = {pc.crease, pc.length};
+      return per_pair;
+    }
+    // Every concave edge within the radius to the cut point minimising d × girth (the girth the
+    // cut's length), as attributed_concavity does with isoline points.
+    const double radius = options.concavity_radius * diag;
+    std::vector<double> crease(cuts.size(), 0.0);
+    for (std::size_t c = 0; c < crease_mid.size(); ++c) {
+      const auto& p = crease_mid[c];
+      double best = INFINITY;
+      std::size_t arg = cuts.size();
+      for (std::size_t k = 0; k < cuts.size(); ++k) {
+        const double girth = std::pow(cuts[k].length, options.concavity_girth_exponent);
+        for (const auto& q : cuts[k].midpoints) {
+          const double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                            (q[2] - p[2]) * (q[2] - p[2]);
+          if (d2 >= radius * radius) continue;
+          const double key = std::sqrt(d2) * girth;
+          if (key < best) {
+            best = key;
+            arg = k;
+          }
+        }
+      }
+      if (arg < cuts.size()) crease[arg] += crease_weight[c];
+    }
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      per_pair[{cuts[k].a, cuts[k].b}] = {crease[k], cuts[k].length};
+    return per_pair;
   };
 
   for (;;) {
@@ -938,7 +1009,9 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       double blocked_score = INFINITY, kept_score = INFINITY;
       const ReebEdge* blocked = nullptr;
       const ReebEdge* kept = nullptr;
-      const auto per_edge = nearest ? attributed_concavity(label) : std::vector<double>{};
+      const auto per_edge = nearest && !cut_test ? attributed_concavity(label) : std::vector<double>{};
+      const auto per_pair = cut_test ? cut_concavity(label)
+                                     : std::map<std::pair<Index, Index>, std::pair<double, double>>{};
       // Tips per part: maxima of f (nodes with nothing above) that are still active, i.e. whose
       // part was not absorbed as too small (a table top's corner caps are); see
       // PartOptions::flat_merge_keeps_tips_apart.
@@ -968,12 +1041,22 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         const auto& e = graph.edges[ei];
         const Index a = resolve(e.lower), b = resolve(e.upper);
         if (label[a] == label[b] || e.boundary_length <= 0) continue;
-        double crease = crease_of(ei), length = e.boundary_length;
-        if (const auto it = partner.find(ei); it != partner.end()) {
-          crease += crease_of(it->second);
-          length += graph.edges[it->second].boundary_length;
+        double score = 0;
+        if (cut_test) {
+          // The pair's whole refined boundary (every loop between them, so a loop crossing's two
+          // edges count together). A pair whose refined boundary vanished (a part holding no
+          // face's majority) has no crease to keep it.
+          const auto it = per_pair.find({std::min(label[a], label[b]), std::max(label[a], label[b])});
+          score = it == per_pair.end() || it->second.second <= 0
+                      ? 0.0 : it->second.first / it->second.second;
+        } else {
+          double crease = crease_of(ei), length = e.boundary_length;
+          if (const auto it = partner.find(ei); it != partner.end()) {
+            crease += crease_of(it->second);
+            length += graph.edges[it->second].boundary_length;
+          }
+          score = crease / length;
         }
-        const double score = crease / length;
         if (tips[label[a]] > 0 && tips[label[b]] > 0) {
           if (score < blocked_score) {
             blocked_score = score;

@@ -16,6 +16,7 @@
 /// cut: the source side is the set reachable from the source in the residual graph, the minimal
 /// minimum cut, which every maximum flow shares.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,7 @@ struct DualGraph {
   VectorXd length;         ///< edge length
   VectorXd centroid_dist;  ///< distance between the two face centroids
   VectorXd ang_dist;       ///< Katz & Tal's angular distance η (1 − cos α)
+  VectorXd concave_angle;  ///< the dihedral angle α on concave edges, 0 on convex ones
 };
 
 /// @brief The dual graph of a closed, consistently oriented mesh with Katz & Tal's angular
@@ -63,5 +65,30 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
                                      const Eigen::Ref<const IndexVector>& face_labels,
                                      double band_width = 1.5, double convex_eta = 0.03,
                                      double max_band_share = 0.5);
+
+/// @brief The crease along one pair's minimum cut (cut_creases).
+struct PairCrease {
+  Index a = 0;            ///< the pair's part ids, a < b
+  Index b = 0;
+  double crease = 0.0;    ///< Σ dihedral angle × length over the cut's concave mesh edges
+  double length = 0.0;    ///< Σ length over the cut's mesh edges
+  std::vector<std::array<double, 3>> midpoints;  ///< the cut's mesh edges: midpoints
+  std::vector<double> lengths;                   ///< and lengths
+};
+
+/// @brief The minimum cut refine_boundaries would take between each pair of adjacent parts, each
+/// pair from @p face_labels as given (none applied to the next, none refused), and the concave
+/// crease along it: how sharply the surface folds where the cut, which seeks concave creases,
+/// separates the two parts. The merge filter's junction test (PartOptions::junction_cut_band_width).
+/// Pairs in order of their part ids; the parameters as refine_boundaries'.
+std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
+                                    const Eigen::Ref<const IndexVector>& face_labels,
+                                    double band_width = 1.5, double convex_eta = 0.03,
+                                    double max_band_share = 0.5, bool sequential = false);
+
+/// @brief The crease along each pair's boundary in @p face_labels as it is (Σ dihedral × length
+/// over its concave mesh edges, its length and its edges' midpoints), pairs in order of their ids.
+std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
+                                         const Eigen::Ref<const IndexVector>& face_labels);
 
 }  // namespace partgrasp::reeb

@@ -173,6 +173,25 @@ struct PartOptions {
   /// in the concavity criterion (crease and length summed over both). Fires only on a Reeb cycle,
   /// so genus-0 shapes are unaffected.
   bool resolve_loop_crossings = true;
+  /// When > 0: the concavity criterion judges each junction on its refined boundary instead of
+  /// μ's isoline: the parts' faces, every boundary moved onto the minimum cut of
+  /// refine_boundaries with this band width (boundary radii) and `junction_cut_convex_eta`
+  /// (Katz & Tal 2003, §4), and the score is the concave crease (Σ dihedral × length) over the
+  /// mesh edges of that boundary per unit of its length. The cut follows a concave crease where
+  /// the band holds one, so the score reads the crease where the limb meets the body wherever
+  /// μ's level boundary fell; the isoline score moves with the level boundary (a change of μ
+  /// under 0.01 of its range moved built-in chair 4's seat/back junction from 0.437 to 0.375,
+  /// across the 0.4 threshold). 0: the isoline score (`concavity_radius`, ...).
+  double junction_cut_band_width = 0.0;
+  /// Katz & Tal's η of convex edges for the cut of `junction_cut_band_width`.
+  double junction_cut_convex_eta = 0.03;
+  /// With `junction_cut_band_width`: the crease of a junction is every concave edge within
+  /// `concavity_radius` attributed to the nearest cut (d × girth^`concavity_girth_exponent`),
+  /// not only the cut's own edges.
+  bool junction_cut_attribute = false;
+  /// With `junction_cut_band_width`: the cuts as refine_boundaries takes them (each pair on the
+  /// labels the previous left, refusals kept), not each pair's own from the filter's labels.
+  bool junction_cut_sequential = false;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
