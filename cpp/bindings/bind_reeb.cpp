@@ -66,7 +66,8 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("junction_cut_band_width", &PartOptions::junction_cut_band_width)
       .def_readwrite("junction_cut_convex_eta", &PartOptions::junction_cut_convex_eta)
       .def_readwrite("junction_cut_attribute", &PartOptions::junction_cut_attribute)
-      .def_readwrite("junction_cut_sequential", &PartOptions::junction_cut_sequential);
+      .def_readwrite("junction_cut_sequential", &PartOptions::junction_cut_sequential)
+      .def_readwrite("junction_cut_own_part", &PartOptions::junction_cut_own_part);
 
   py::class_<Part>(m, "Part", "A part: Reeb nodes between critical nodes.")
       .def_readonly("nodes", &Part::nodes)

@@ -377,6 +377,7 @@ def segment(
     junction_cut_band_width: float = 0.0,
     junction_cut_attribute: bool = False,
     junction_cut_sequential: bool = False,
+    junction_cut_own_part: bool = False,
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
@@ -547,6 +548,29 @@ def segment(
         3: loops survive. Fires only on a Reeb cycle, so genus-0 shapes are unaffected. Built-in
         cups 4 and 9, whose handle was otherwise merged into the body (the handle's lower arm
         ends at a creaseless ring inside the handle), keep it with 24 levels as at 28.
+    junction_cut_band_width : float
+        When > 0, the concavity criterion (``concavity_threshold``) judges each junction on a
+        minimum-cut boundary instead of μ's isoline (session 11; off by default): the parts'
+        faces, each boundary moved onto the cut :func:`partgrasp.boundaries.refine_boundaries`
+        would take with this band width and ``refine_convex_eta``, and the score is the concave
+        crease along that cut (Σ dihedral × length) per unit of its length. The cut seeks the
+        crease wherever μ's level boundary fell, so the score no longer moves with μ by a
+        quarter band: built-in chair 4's seat/back junction scores 0.437 / 0.375 on the isoline
+        with fast-marching / iDT μ (threshold 0.4) and 1.571 / 1.571 on the cut. Not the default:
+        no variant kept every figure (README, "Session 11").
+    junction_cut_attribute : bool
+        With ``junction_cut_band_width``: every concave edge within ``concavity_radius`` counts
+        for the nearest cut (distance × cut length, as the isoline score attributes creases to
+        isolines), not only the cut's own edges. Without it the score is per mesh edge, and a
+        smooth crease spread over many faces (an armpit) scores near 0 on a fine mesh.
+    junction_cut_sequential : bool
+        With ``junction_cut_band_width``: the cuts taken one pair after another on the labels
+        the previous left, shortest boundary first, with refine_boundaries' refusals; otherwise
+        each pair's own cut from the filter's labels (two cuts may then lie on one crease).
+    junction_cut_own_part : bool
+        With ``junction_cut_attribute``: a concave edge between two parts (after the cuts)
+        counts for their junction only, one inside a part only for a junction of that part, so
+        a wide boundary's cut does not take the crease round a limb's base beside it.
     refine_boundaries : bool
         After the merge filter, move each boundary between two adjacent parts onto a minimum
         cut through a band around it (Katz & Tal 2003, §4; :func:`partgrasp.boundaries.
@@ -666,6 +690,7 @@ def segment(
     opts.junction_cut_band_width = float(junction_cut_band_width)
     opts.junction_cut_attribute = bool(junction_cut_attribute)
     opts.junction_cut_sequential = bool(junction_cut_sequential)
+    opts.junction_cut_own_part = bool(junction_cut_own_part)
     opts.junction_cut_convex_eta = float(refine_convex_eta)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
@@ -759,6 +784,9 @@ def segment(
         "thin_wall_bridge_thickness": float(thin_wall_bridge_thickness),
         "resolve_loop_crossings": bool(resolve_loop_crossings),
         "junction_cut_band_width": float(junction_cut_band_width),
+        "junction_cut_attribute": bool(junction_cut_attribute),
+        "junction_cut_sequential": bool(junction_cut_sequential),
+        "junction_cut_own_part": bool(junction_cut_own_part),
         "refine_boundaries": bool(refine_boundaries),
         "refine_band_width": float(refine_band_width),
         "refine_convex_eta": float(refine_convex_eta),

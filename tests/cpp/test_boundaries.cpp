@@ -133,6 +133,34 @@ TEST(Boundaries, ZeroBandWidthOrOnePartChangesNothing) {
   EXPECT_EQ(one.moved_faces, 0);
 }
 
+TEST(Boundaries, CutCreasesReadTheCreaseOnTheCutNotOnTheOffsetBoundary) {
+  // The boundary at z = 0.8 lies on the thin cylinder (no crease); the cut refine_boundaries
+  // takes runs round the 90° concave crease at z = 0 (radius 0.5), so its crease per unit length
+  // is π/2 and its length the crease ring's 32 edges.
+  const auto m = dyadic_stepped_cylinder();
+  const IndexVector lab = labels_above(m, 0.8);
+  const auto before = boundary_creases(m.v, m.f, lab);
+  ASSERT_EQ(before.size(), 1u);
+  EXPECT_EQ(before[0].a, 0);
+  EXPECT_EQ(before[0].b, 1);
+  // (The circles rounded to 1/64 leave dihedral angles of ~1e-8 rad along the cylinder.)
+  EXPECT_LT(before[0].crease / before[0].length, 1e-6);
+  EXPECT_EQ(before[0].midpoints.size(), before[0].lengths.size());
+  for (const bool sequential : {false, true}) {
+    IndexVector cut_labels;
+    const auto cut = cut_creases(m.v, m.f, lab, 2.0, 0.03, 0.5, sequential, &cut_labels);
+    ASSERT_EQ(cut.size(), 1u);
+    EXPECT_NEAR(cut[0].crease / cut[0].length, M_PI / 2, 1e-9) << sequential;
+    EXPECT_EQ(cut[0].lengths.size(), 32u);
+    for (const auto& p : cut[0].midpoints) EXPECT_NEAR(p[2], 0.0, 1e-12);
+    // The scoring form applies no cut; the sequential one returns the refined labels.
+    EXPECT_EQ(cut_labels.sum(), sequential ? 1056 : lab.sum());
+  }
+  // refine_boundaries itself is unchanged by its scoring form.
+  EXPECT_EQ(refine_boundaries(m.v, m.f, lab, 2.0).log[0],
+            "parts 0-1: 416 faces moved, cut 88336 -> 304");
+}
+
 TEST(Boundaries, DualGraphTellsConcaveFromConvexEdges) {
   const auto m = dyadic_stepped_cylinder();
   const auto g = dual_graph(m.v, m.f, 0.1);

@@ -154,6 +154,30 @@ def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatc
     assert _partition_agreement(idt.face_labels, exact.face_labels, area) > 0.9
 
 
+@pytest.mark.parametrize("geodesic", ["fast_marching", "fast_marching_idt"])
+def test_a_junction_judged_on_its_cut_does_not_move_with_mu(geodesic):
+    # Built-in chair 4's seat/back junction scores 0.437 (fast marching) and 0.375 (iDT) on μ's
+    # isoline against the 0.4 threshold, so only fast marching keeps the back (session 10). On the
+    # minimum cuts (taken in turn, shortest boundary first), which lie on the crease wherever the
+    # level boundary fell, every kept junction scores over 1 with either μ and every merged one
+    # under 0.1, and the back, the seat and the legs are distinct parts. (Each pair's own cut from
+    # the filter's labels keeps the seat's two halves with iDT μ at 0.50: two cuts on one crease.)
+    obj = make_object("chair", seed=4)
+    mesh = obj.to_mesh()
+    seg = segment(mesh, geodesic=geodesic, junction_cut_band_width=1.5,
+                  junction_cut_attribute=True, junction_cut_sequential=True)
+    area = mesh.face_areas()
+    labels = [_majority(seg.face_labels, obj.face_parts == gt, area)[0]
+              for gt, tag in enumerate(obj.part_tags) if tag in _EXPECTED["chair"]]
+    assert len(set(labels)) == len(labels)
+    kept = [float(line.rsplit(" ", 1)[1]) for line in seg.params["merge_log"]
+            if line.startswith("kept (crease)")]
+    assert kept and min(kept) > 1.0
+    flat = [float(line.rsplit(" ", 1)[1]) for line in seg.params["merge_log"]
+            if line.startswith("flat junction")]
+    assert all(score < 0.1 for score in flat)
+
+
 def _partition_agreement(a, b, area):
     """Share of the area on which two partitions match (each part mapped to its majority part
     in the other), the smaller of the two directions."""

@@ -698,11 +698,15 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
 std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                     const Eigen::Ref<const IndexVector>& face_labels,
                                     double band_width, double convex_eta, double max_band_share,
-                                    bool sequential) {
-  if (sequential)
-    return boundary_creases(vertices, faces,
-                            refine_impl(vertices, faces, face_labels, band_width, convex_eta,
-                                        max_band_share, nullptr, true).face_labels);
+                                    bool sequential, IndexVector* labels_out) {
+  if (sequential) {
+    IndexVector labels = refine_impl(vertices, faces, face_labels, band_width, convex_eta,
+                                     max_band_share, nullptr, true).face_labels;
+    auto out = boundary_creases(vertices, faces, labels);
+    if (labels_out) *labels_out = std::move(labels);
+    return out;
+  }
+  if (labels_out) *labels_out = face_labels;
   std::vector<PairCrease> out;
   refine_impl(vertices, faces, face_labels, band_width, convex_eta, max_band_share, &out, false);
   return out;

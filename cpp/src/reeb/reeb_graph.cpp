@@ -514,6 +514,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   std::vector<double> concavity(static_cast<std::size_t>(N), 0.0);
   std::vector<Point> crease_mid;
   std::vector<double> crease_weight;
+  std::vector<std::array<Index, 2>> crease_faces;
   double diag = 0.0;
   // The junction test on minimum-cut boundaries (PartOptions::junction_cut_band_width).
   const bool cut_test = options.concavity_threshold > 0 && options.junction_cut_band_width > 0;
@@ -582,6 +583,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       const auto& pb = pts[he[b].hi];
       crease_mid.push_back({0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
       crease_weight.push_back(w);
+      crease_faces.push_back({static_cast<Index>(f1), static_cast<Index>(f2)});
     });
     diag = md::bbox_diagonal(pts);
   }
@@ -726,9 +728,10 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   auto cut_concavity = [&](const std::vector<Index>& lab) {
     std::map<std::pair<Index, Index>, std::pair<double, double>> per_pair;
     const IndexVector fp = face_parts_of(lab);
+    IndexVector cut_labels;
     const auto cuts = cut_creases(vertices, faces, fp, options.junction_cut_band_width,
                                   options.junction_cut_convex_eta, 0.5,
-                                  options.junction_cut_sequential);
+                                  options.junction_cut_sequential, &cut_labels);
     if (!options.junction_cut_attribute) {
       for (const auto& pc : cuts) per_pair[{pc.a, pc.b}] = {pc.crease, pc.length};
       return per_pair;
@@ -741,7 +744,15 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       const auto& p = crease_mid[c];
       double best = INFINITY;
       std::size_t arg = cuts.size();
+      // With junction_cut_own_part: a crease between two parts counts for their junction only,
+      // one inside a part for a junction of that part only.
+      const Index pa = cut_labels(crease_faces[c][0]), pb = cut_labels(crease_faces[c][1]);
       for (std::size_t k = 0; k < cuts.size(); ++k) {
+        if (options.junction_cut_own_part) {
+          const bool eligible = pa != pb ? (std::min(pa, pb) == cuts[k].a && std::max(pa, pb) == cuts[k].b)
+                                         : (cuts[k].a == pa || cuts[k].b == pa);
+          if (!eligible) continue;
+        }
         const double girth = std::pow(cuts[k].length, options.concavity_girth_exponent);
         for (const auto& q : cuts[k].midpoints) {
           const double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +

@@ -156,8 +156,9 @@ def sdf_segmentation(mesh: Mesh, *, number_of_clusters: int = 5, smoothing_lambd
         number_of_rays=number_of_rays), dtype=np.int64).reshape(-1)
 
 
-def _partgrasp_method() -> Method | None:
-    """partgrasp's own segmentation, if :mod:`partgrasp.segmentation` offers ``segment``."""
+def _partgrasp_method(segment_options: Mapping[str, Any] | None = None) -> Method | None:
+    """partgrasp's own segmentation, if :mod:`partgrasp.segmentation` offers ``segment``
+    (called with ``segment_options``; default: every default)."""
     try:
         if importlib.util.find_spec("partgrasp.segmentation") is None:
             return None
@@ -168,14 +169,17 @@ def _partgrasp_method() -> Method | None:
     if not callable(segment):
         return None
 
+    options = dict(segment_options or {})
+
     def partgrasp_segmentation(mesh: Mesh) -> np.ndarray:
-        return np.asarray(segment(mesh).face_labels).reshape(-1)
+        return np.asarray(segment(mesh, **options).face_labels).reshape(-1)
 
     return partgrasp_segmentation
 
 
 def builtin_methods(names: Iterable[str] | None = None, *,
-                    sdf_options: Mapping[str, Any] | None = None) -> dict[str, Method]:
+                    sdf_options: Mapping[str, Any] | None = None,
+                    segment_options: Mapping[str, Any] | None = None) -> dict[str, Method]:
     """The built-in methods by name: ``one_segment``, ``per_face``, ``sdf``, ``partgrasp``.
 
     Parameters
@@ -185,6 +189,9 @@ def builtin_methods(names: Iterable[str] | None = None, *,
         :mod:`partgrasp.segmentation` provides ``segment``).
     sdf_options : mapping, optional
         Keyword arguments of :func:`sdf_segmentation` for the ``sdf`` method.
+    segment_options : mapping, optional
+        Keyword arguments of :func:`partgrasp.segmentation.segment` for the ``partgrasp``
+        method (default: none, its defaults).
 
     Returns
     -------
@@ -202,7 +209,7 @@ def builtin_methods(names: Iterable[str] | None = None, *,
         return sdf_segmentation(mesh, **options)
 
     available: dict[str, Method] = {"one_segment": one_segment, "per_face": per_face, "sdf": sdf}
-    own = _partgrasp_method()
+    own = _partgrasp_method(segment_options)
     if own is not None:
         available["partgrasp"] = own
     if names is None:
@@ -556,6 +563,9 @@ def add_arguments(p: argparse.ArgumentParser, *, data_default: str | None = None
                    help="face weights of RI/GCE/LCE (default area)")
     p.add_argument("--empty-cut", choices=("nan", "zero"), default="nan",
                    help="CD when one segmentation has no cut: undefined (nan, default) or 0")
+    p.add_argument("--geodesic", default=None,
+                   choices=("fast_marching", "fast_marching_idt", "heat", "dijkstra"),
+                   help="partgrasp: the geodesic method of segment (default: its own default)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -590,11 +600,14 @@ def run_from_args(args: argparse.Namespace) -> dict[str, Any]:
 
     wanted = [m.strip() for m in args.methods.split(",") if m.strip()]
     sdf_options = {"number_of_clusters": args.sdf_clusters, "smoothing_lambda": args.sdf_lambda}
-    methods = builtin_methods(None if wanted == ["all"] else wanted, sdf_options=sdf_options)
+    segment_options = {} if getattr(args, "geodesic", None) is None else {"geodesic": args.geodesic}
+    methods = builtin_methods(None if wanted == ["all"] else wanted, sdf_options=sdf_options,
+                              segment_options=segment_options)
     ids = parse_ids(args.ids) if args.ids else None
     result = run_segmentation_benchmark(args.data, methods, ids=ids, progress=not args.quiet,
                                         weighting=args.weighting, empty_cut=args.empty_cut)
     result["settings"]["sdf"] = sdf_options if "sdf" in methods else None
+    result["settings"]["segment"] = segment_options if "partgrasp" in methods else None
     if args.json:
         atomic_write_json(args.json, result)
     if args.markdown:

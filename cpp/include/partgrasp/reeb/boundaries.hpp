@@ -84,7 +84,8 @@ struct PairCrease {
 std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                     const Eigen::Ref<const IndexVector>& face_labels,
                                     double band_width = 1.5, double convex_eta = 0.03,
-                                    double max_band_share = 0.5, bool sequential = false);
+                                    double max_band_share = 0.5, bool sequential = false,
+                                    IndexVector* labels_out = nullptr);
 
 /// @brief The crease along each pair's boundary in @p face_labels as it is (Σ dihedral × length
 /// over its concave mesh edges, its length and its edges' midpoints), pairs in order of their ids.

@@ -192,6 +192,9 @@ struct PartOptions {
   /// With `junction_cut_band_width`: the cuts as refine_boundaries takes them (each pair on the
   /// labels the previous left, refusals kept), not each pair's own from the filter's labels.
   bool junction_cut_sequential = false;
+  /// With `junction_cut_attribute`: a concave edge between two parts (after the cuts) counts for
+  /// their junction only, one inside a part only for a junction of that part.
+  bool junction_cut_own_part = false;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
