@@ -378,6 +378,8 @@ def segment(
     junction_cut_attribute: bool = False,
     junction_cut_sequential: bool = False,
     junction_cut_own_part: bool = False,
+    junction_cut_curve_length: bool = False,
+    junction_cut_small_parts: bool = False,
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
@@ -571,6 +573,14 @@ def segment(
         With ``junction_cut_attribute``: a concave edge between two parts (after the cuts)
         counts for their junction only, one inside a part only for a junction of that part, so
         a wide boundary's cut does not take the crease round a limb's base beside it.
+    junction_cut_curve_length : bool
+        With ``junction_cut_attribute``: the crease per unit of the length of the curve through
+        the cut edges' midpoints, not of the edges' zigzag length (a cut across a triangulation's
+        rows is up to 15 % longer than the curve it follows, which an isoline's length is not).
+    junction_cut_small_parts : bool
+        With ``junction_cut_band_width``: a part the cuts leave under ``min_part_area`` (a
+        sliver between a limb's crease and its isoline) is absorbed by the neighbour it shares
+        the longest cut with before any junction is judged.
     refine_boundaries : bool
         After the merge filter, move each boundary between two adjacent parts onto a minimum
         cut through a band around it (Katz & Tal 2003, §4; :func:`partgrasp.boundaries.
@@ -691,6 +701,8 @@ def segment(
     opts.junction_cut_attribute = bool(junction_cut_attribute)
     opts.junction_cut_sequential = bool(junction_cut_sequential)
     opts.junction_cut_own_part = bool(junction_cut_own_part)
+    opts.junction_cut_curve_length = bool(junction_cut_curve_length)
+    opts.junction_cut_small_parts = bool(junction_cut_small_parts)
     opts.junction_cut_convex_eta = float(refine_convex_eta)
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
@@ -787,6 +799,8 @@ def segment(
         "junction_cut_attribute": bool(junction_cut_attribute),
         "junction_cut_sequential": bool(junction_cut_sequential),
         "junction_cut_own_part": bool(junction_cut_own_part),
+        "junction_cut_curve_length": bool(junction_cut_curve_length),
+        "junction_cut_small_parts": bool(junction_cut_small_parts),
         "refine_boundaries": bool(refine_boundaries),
         "refine_band_width": float(refine_band_width),
         "refine_convex_eta": float(refine_convex_eta),

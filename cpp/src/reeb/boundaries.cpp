@@ -438,6 +438,31 @@ IndexVector cut_capacities(const DualGraph& g) {
 }
 
 namespace {
+// The length of the curve through the midpoints of a cut's mesh edges: at a vertex where two of
+// them meet, the distance between their midpoints; elsewhere (a loop's end, several loops) half of
+// each edge. Along a straight run of edges it is their length; across a zigzag, which a cut along
+// mesh edges makes wherever it leaves the edges' directions, it is the curve the zigzag follows
+// (a zigzag of edges at ±30° is 1/cos 30° = 15 % longer than its curve).
+double curve_length(const PairCrease& pc) {
+  std::map<Index, std::vector<std::size_t>> at;
+  for (std::size_t i = 0; i < pc.ends.size(); ++i) {
+    at[pc.ends[i][0]].push_back(i);
+    at[pc.ends[i][1]].push_back(i);
+  }
+  double total = 0;
+  for (const auto& [v, edges] : at) {
+    if (edges.size() == 2) {
+      const auto& p = pc.midpoints[edges[0]];
+      const auto& q = pc.midpoints[edges[1]];
+      total += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                         (p[2] - q[2]) * (p[2] - q[2]));
+    } else {
+      for (const std::size_t i : edges) total += 0.5 * pc.lengths[i];
+    }
+  }
+  return total;
+}
+
 // refine_boundaries, and with `creases` its scoring form: every pair's minimum cut is then taken
 // from the input labels, none is applied, and each pair's crease and length along its cut are
 // appended (see cut_creases).
@@ -643,7 +668,9 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
                                 0.5 * (vertices(u, 1) + vertices(v, 1)),
                                 0.5 * (vertices(u, 2) + vertices(v, 2))});
         pc.lengths.push_back(g.length[e]);
+        pc.ends.push_back({u, v});
       }
+      pc.curve_length = curve_length(pc);
       creases->push_back(pc);
     };
     if (!has_snk || !has_src) {
@@ -733,9 +760,13 @@ std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
                             0.5 * (vertices(u, 1) + vertices(v, 1)),
                             0.5 * (vertices(u, 2) + vertices(v, 2))});
     pc.lengths.push_back(g.length[e]);
+    pc.ends.push_back({u, v});
   }
   std::vector<PairCrease> out;
-  for (auto& [key, pc] : per_pair) out.push_back(std::move(pc));
+  for (auto& [key, pc] : per_pair) {
+    pc.curve_length = curve_length(pc);
+    out.push_back(std::move(pc));
+  }
   return out;
 }
 

@@ -518,6 +518,12 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   double diag = 0.0;
   // The junction test on minimum-cut boundaries (PartOptions::junction_cut_band_width).
   const bool cut_test = options.concavity_threshold > 0 && options.junction_cut_band_width > 0;
+  std::vector<double> face_area;
+  if (cut_test) {
+    const auto tris = md::to_triangles(faces);
+    const auto pts = md::to_points(vertices);
+    for (const auto& t : tris) face_area.push_back(md::face_area(pts, t));
+  }
   if (options.concavity_threshold > 0) {
     const auto tris = md::to_triangles(faces);
     const auto pts = md::to_points(vertices);
@@ -725,10 +731,10 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   // PartOptions::junction_cut_band_width): the parts' faces, each boundary moved onto the minimum
   // cut of refine_boundaries (Katz & Tal 2003, §4), then Σ dihedral × length over the concave mesh
   // edges between the two parts and Σ length over all of them.
+  IndexVector cut_labels;  // the faces' parts after the cuts of the last cut_concavity
   auto cut_concavity = [&](const std::vector<Index>& lab) {
     std::map<std::pair<Index, Index>, std::pair<double, double>> per_pair;
     const IndexVector fp = face_parts_of(lab);
-    IndexVector cut_labels;
     const auto cuts = cut_creases(vertices, faces, fp, options.junction_cut_band_width,
                                   options.junction_cut_convex_eta, 0.5,
                                   options.junction_cut_sequential, &cut_labels);
@@ -768,7 +774,8 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       if (arg < cuts.size()) crease[arg] += crease_weight[c];
     }
     for (std::size_t k = 0; k < cuts.size(); ++k)
-      per_pair[{cuts[k].a, cuts[k].b}] = {crease[k], cuts[k].length};
+      per_pair[{cuts[k].a, cuts[k].b}] = {
+          crease[k], options.junction_cut_curve_length ? cuts[k].curve_length : cuts[k].length};
     return per_pair;
   };
 
@@ -1023,6 +1030,37 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       const auto per_edge = nearest && !cut_test ? attributed_concavity(label) : std::vector<double>{};
       const auto per_pair = cut_test ? cut_concavity(label)
                                      : std::map<std::pair<Index, Index>, std::pair<double, double>>{};
+      if (cut_test && options.junction_cut_small_parts) {
+        // A part that the cuts leave under min_part_area (a sliver between a limb's crease and
+        // its isoline) is absorbed as the small-part rule does, by the neighbour it shares the
+        // longest cut with (see PartOptions::junction_cut_small_parts).
+        std::vector<double> cut_area(static_cast<std::size_t>(P), 0.0);
+        for (Index f = 0; f < cut_labels.size(); ++f) cut_area[cut_labels[f]] += face_area[f];
+        Index small = -1;
+        for (Index p = 0; p < P; ++p)
+          if (cut_area[p] < options.min_part_area * total_area &&
+              (small < 0 || cut_area[p] < cut_area[small]))
+            small = p;
+        Index into = -1;
+        double shared = 0;
+        if (small >= 0)
+          for (const auto& [pair, cl] : per_pair)
+            if ((pair.first == small || pair.second == small) && cl.second > shared) {
+              shared = cl.second;
+              into = pair.first == small ? pair.second : pair.first;
+            }
+        if (into >= 0) {
+          std::vector<Index> node_of(static_cast<std::size_t>(P), -1);
+          for (Index nd = 0; nd < N; ++nd)
+            if (active(nd) && node_of[label[nd]] < 0) node_of[label[nd]] = nd;
+          const long permille = std::lround(1000 * cut_area[small] / total_area);
+          out.merge_log.push_back(cat("small part on its cuts (", permille / 10, ".", permille % 10,
+                                      "%): ", describe(small), " into ", describe(into)));
+          forced.emplace_back(node_of[small], node_of[into]);
+          ++out.merged_small_parts;
+          continue;
+        }
+      }
       // Tips per part: maxima of f (nodes with nothing above) that are still active, i.e. whose
       // part was not absorbed as too small (a table top's corner caps are); see
       // PartOptions::flat_merge_keeps_tips_apart.

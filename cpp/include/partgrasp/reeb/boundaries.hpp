@@ -74,6 +74,9 @@ struct PairCrease {
   double length = 0.0;    ///< Σ length over the cut's mesh edges
   std::vector<std::array<double, 3>> midpoints;  ///< the cut's mesh edges: midpoints
   std::vector<double> lengths;                   ///< and lengths
+  std::vector<std::array<Index, 2>> ends;        ///< and end vertices
+  /// Length of the curve through the edges' midpoints (the zigzag's curve; see boundaries.cpp).
+  double curve_length = 0.0;
 };
 
 /// @brief The minimum cut refine_boundaries would take between each pair of adjacent parts, each

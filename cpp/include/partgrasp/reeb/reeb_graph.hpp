@@ -195,6 +195,13 @@ struct PartOptions {
   /// With `junction_cut_attribute`: a concave edge between two parts (after the cuts) counts for
   /// their junction only, one inside a part only for a junction of that part.
   bool junction_cut_own_part = false;
+  /// With `junction_cut_attribute`: per unit of the length of the curve through the cut edges'
+  /// midpoints instead of the edges' own (zigzag) length.
+  bool junction_cut_curve_length = false;
+  /// With `junction_cut_band_width`: before the junctions are judged, a part whose area after
+  /// the cuts is under `min_part_area` is absorbed by the neighbour it shares the longest cut
+  /// with, as the small-part rule absorbs one by its Reeb area.
+  bool junction_cut_small_parts = false;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
