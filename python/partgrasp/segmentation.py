@@ -374,12 +374,7 @@ def segment(
     merge_one_level_parts: bool = True,
     thin_wall_bridge_thickness: float = 0.1,
     resolve_loop_crossings: bool = True,
-    junction_cut_band_width: float = 0.0,
-    junction_cut_attribute: bool = False,
-    junction_cut_sequential: bool = False,
-    junction_cut_own_part: bool = False,
-    junction_cut_curve_length: bool = False,
-    junction_cut_small_parts: bool = False,
+    junction_test: str = "isoline",
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
@@ -550,37 +545,24 @@ def segment(
         3: loops survive. Fires only on a Reeb cycle, so genus-0 shapes are unaffected. Built-in
         cups 4 and 9, whose handle was otherwise merged into the body (the handle's lower arm
         ends at a creaseless ring inside the handle), keep it with 24 levels as at 28.
-    junction_cut_band_width : float
-        When > 0, the concavity criterion (``concavity_threshold``) judges each junction on a
-        minimum-cut boundary instead of μ's isoline (session 11; off by default): the parts'
-        faces, each boundary moved onto the cut :func:`partgrasp.boundaries.refine_boundaries`
-        would take with this band width and ``refine_convex_eta``, and the score is the concave
-        crease along that cut (Σ dihedral × length) per unit of its length. The cut seeks the
-        crease wherever μ's level boundary fell, so the score no longer moves with μ by a
-        quarter band: built-in chair 4's seat/back junction scores 0.437 / 0.375 on the isoline
-        with fast-marching / iDT μ (threshold 0.4) and 1.571 / 1.571 on the cut. Not the default:
-        no variant kept every figure (README, "Session 11").
-    junction_cut_attribute : bool
-        With ``junction_cut_band_width``: every concave edge within ``concavity_radius`` counts
-        for the nearest cut (distance × cut length, as the isoline score attributes creases to
-        isolines), not only the cut's own edges. Without it the score is per mesh edge, and a
-        smooth crease spread over many faces (an armpit) scores near 0 on a fine mesh.
-    junction_cut_sequential : bool
-        With ``junction_cut_band_width``: the cuts taken one pair after another on the labels
-        the previous left, shortest boundary first, with refine_boundaries' refusals; otherwise
-        each pair's own cut from the filter's labels (two cuts may then lie on one crease).
-    junction_cut_own_part : bool
-        With ``junction_cut_attribute``: a concave edge between two parts (after the cuts)
-        counts for their junction only, one inside a part only for a junction of that part, so
-        a wide boundary's cut does not take the crease round a limb's base beside it.
-    junction_cut_curve_length : bool
-        With ``junction_cut_attribute``: the crease per unit of the length of the curve through
-        the cut edges' midpoints, not of the edges' zigzag length (a cut across a triangulation's
-        rows is up to 15 % longer than the curve it follows, which an isoline's length is not).
-    junction_cut_small_parts : bool
-        With ``junction_cut_band_width``: a part the cuts leave under ``min_part_area`` (a
-        sliver between a limb's crease and its isoline) is absorbed by the neighbour it shares
-        the longest cut with before any junction is judged.
+    junction_test : {"isoline", "cut"}
+        Where the concavity criterion (``concavity_threshold``) reads a junction's crease.
+        ``"isoline"`` (the default): the concave edges within ``concavity_radius`` of μ's
+        isoline, attributed to the nearest junction by distance × girth, per unit of the
+        isoline's length. ``"cut"`` (session 11, an option): on the minimum cuts
+        :func:`partgrasp.boundaries.refine_boundaries` would take from the filter's labels
+        (``refine_band_width``, ``refine_convex_eta``; pairs in turn, shortest boundary first),
+        each concave edge within the radius counting for the nearest cut of a pair holding its
+        faces' parts, per unit of the length of the curve through the cut edges' midpoints (a
+        cut along mesh edges zigzags), and a part the cuts leave under ``min_part_area`` is
+        absorbed first. The cut lies on the crease wherever μ's level boundary fell, so the
+        score does not move with μ by a quarter band: built-in chair 4's seat/back junction
+        scores 0.437 / 0.375 on the isoline with fast-marching / iDT μ (threshold 0.4), 1.571 /
+        1.571 on the cut. With ``geodesic="fast_marching_idt"`` it keeps 59 of the 60 built-ins
+        (fast marching on the isoline: 58), passes 20 of 25 in the per-class check (20) and
+        scores dev 1−RI 0.1327 (0.1363), but costs 0.1-0.2 s more at 10K vertices (table 141:
+        about 0.6 s in all, over the 0.5 s target), so it is not the default (README,
+        "Session 11").
     refine_boundaries : bool
         After the merge filter, move each boundary between two adjacent parts onto a minimum
         cut through a band around it (Katz & Tal 2003, §4; :func:`partgrasp.boundaries.
@@ -641,6 +623,9 @@ def segment(
             raise InvalidInputError(f"segment: {name} must be an integer >= {lo}, got {value!r}")
     if 0 < analysis_vertices < 4:
         raise InvalidInputError("segment: analysis_vertices must be 0 or at least 4")
+    if junction_test not in ("isoline", "cut"):
+        raise InvalidInputError(
+            f"segment: junction_test must be 'isoline' or 'cut', got {junction_test!r}")
     say = progress or (lambda _msg: None)
     clock = _Clock()
 
@@ -697,13 +682,17 @@ def segment(
     opts.merge_one_level_parts = bool(merge_one_level_parts)
     opts.thin_wall_bridge_thickness = float(thin_wall_bridge_thickness)
     opts.resolve_loop_crossings = bool(resolve_loop_crossings)
-    opts.junction_cut_band_width = float(junction_cut_band_width)
-    opts.junction_cut_attribute = bool(junction_cut_attribute)
-    opts.junction_cut_sequential = bool(junction_cut_sequential)
-    opts.junction_cut_own_part = bool(junction_cut_own_part)
-    opts.junction_cut_curve_length = bool(junction_cut_curve_length)
-    opts.junction_cut_small_parts = bool(junction_cut_small_parts)
-    opts.junction_cut_convex_eta = float(refine_convex_eta)
+    if junction_test == "cut":
+        # The cut variant of session 11 (README): the cuts in turn, shortest first, creases to
+        # the nearest cut within their own parts, per unit of the cut's curve length, and parts
+        # the cuts leave under min_part_area absorbed.
+        opts.junction_cut_band_width = float(refine_band_width)
+        opts.junction_cut_convex_eta = float(refine_convex_eta)
+        opts.junction_cut_attribute = True
+        opts.junction_cut_sequential = True
+        opts.junction_cut_own_part = True
+        opts.junction_cut_curve_length = True
+        opts.junction_cut_small_parts = True
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 
@@ -795,12 +784,7 @@ def segment(
         "merge_one_level_parts": bool(merge_one_level_parts),
         "thin_wall_bridge_thickness": float(thin_wall_bridge_thickness),
         "resolve_loop_crossings": bool(resolve_loop_crossings),
-        "junction_cut_band_width": float(junction_cut_band_width),
-        "junction_cut_attribute": bool(junction_cut_attribute),
-        "junction_cut_sequential": bool(junction_cut_sequential),
-        "junction_cut_own_part": bool(junction_cut_own_part),
-        "junction_cut_curve_length": bool(junction_cut_curve_length),
-        "junction_cut_small_parts": bool(junction_cut_small_parts),
+        "junction_test": junction_test,
         "refine_boundaries": bool(refine_boundaries),
         "refine_band_width": float(refine_band_width),
         "refine_convex_eta": float(refine_convex_eta),

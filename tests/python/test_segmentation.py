@@ -158,14 +158,14 @@ def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatc
 def test_a_junction_judged_on_its_cut_does_not_move_with_mu(geodesic):
     # Built-in chair 4's seat/back junction scores 0.437 (fast marching) and 0.375 (iDT) on μ's
     # isoline against the 0.4 threshold, so only fast marching keeps the back (session 10). On the
-    # minimum cuts (taken in turn, shortest boundary first), which lie on the crease wherever the
-    # level boundary fell, every kept junction scores over 1 with either μ and every merged one
-    # under 0.1, and the back, the seat and the legs are distinct parts. (Each pair's own cut from
-    # the filter's labels keeps the seat's two halves with iDT μ at 0.50: two cuts on one crease.)
+    # minimum cuts (junction_test="cut"), which lie on the crease wherever the level boundary
+    # fell, every kept junction scores over 1 with either μ and every merged one under 0.1, and
+    # the back, the seat and the legs are distinct parts. (Each pair's own cut from the filter's
+    # labels, tried in session 11, kept the seat's two halves with iDT μ at 0.50: two cuts on one
+    # crease.)
     obj = make_object("chair", seed=4)
     mesh = obj.to_mesh()
-    seg = segment(mesh, geodesic=geodesic, junction_cut_band_width=1.5,
-                  junction_cut_attribute=True, junction_cut_sequential=True)
+    seg = segment(mesh, geodesic=geodesic, junction_test="cut")
     area = mesh.face_areas()
     labels = [_majority(seg.face_labels, obj.face_parts == gt, area)[0]
               for gt, tag in enumerate(obj.part_tags) if tag in _EXPECTED["chair"]]
@@ -486,6 +486,7 @@ def test_two_components_are_a_clear_error():
         ({"thin_wall_share": 2.0}, "thin_wall_share"),
         ({"thin_wall_bridge_thickness": -0.1}, "thin_wall_bridge_thickness"),
         ({"tip_persistence": -0.1}, "tip_persistence"),
+        ({"junction_test": "both"}, "junction_test must be 'isoline' or 'cut'"),
     ],
 )
 def test_bad_parameters(kwargs, match):

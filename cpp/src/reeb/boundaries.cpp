@@ -469,7 +469,8 @@ double curve_length(const PairCrease& pc) {
 BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
                                const Eigen::Ref<const IndexVector>& face_labels, double band_width,
                                double convex_eta, double max_band_share,
-                               std::vector<PairCrease>* creases, bool narrow_first) {
+                               std::vector<PairCrease>* creases, bool narrow_first,
+                               const DualGraph* prebuilt = nullptr) {
   const Index m = faces.rows();
   if (face_labels.size() != m)
     throw InvalidInputError(cat("refine_boundaries: face_labels has ", face_labels.size(),
@@ -479,7 +480,7 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
   if (!(max_band_share > 0) || !std::isfinite(max_band_share))
     throw InvalidInputError(cat("refine_boundaries: max_band_share must be positive, got ",
                                 max_band_share));
-  check_mesh("refine_boundaries", vertices, faces);
+  if (!prebuilt) check_mesh("refine_boundaries", vertices, faces);  // else checked when built
   BoundaryRefinement result;
   result.face_labels = face_labels;
   if (m > 0 && face_labels.minCoeff() < 0)
@@ -487,7 +488,9 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
   if (band_width <= 0 || m == 0 || face_labels.maxCoeff() == face_labels.minCoeff())
     return result;
 
-  const DualGraph g = dual_graph(vertices, faces, convex_eta);
+  DualGraph own;
+  if (!prebuilt) own = dual_graph(vertices, faces, convex_eta);
+  const DualGraph& g = prebuilt ? *prebuilt : own;
   double cap_scale = 0;
   const std::vector<double> cap = real_capacities(g, cap_scale);
   const Index e_count = g.face_a.size();
@@ -725,27 +728,34 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
 std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                     const Eigen::Ref<const IndexVector>& face_labels,
                                     double band_width, double convex_eta, double max_band_share,
-                                    bool sequential, IndexVector* labels_out) {
+                                    bool sequential, IndexVector* labels_out,
+                                    const DualGraph* graph) {
+  if (graph && graph->face_a.size() != 3 * faces.rows() / 2)
+    throw InvalidInputError("cut_creases: the dual graph was built from another mesh");
   if (sequential) {
     IndexVector labels = refine_impl(vertices, faces, face_labels, band_width, convex_eta,
-                                     max_band_share, nullptr, true).face_labels;
-    auto out = boundary_creases(vertices, faces, labels);
+                                     max_band_share, nullptr, true, graph).face_labels;
+    auto out = boundary_creases(vertices, faces, labels, graph);
     if (labels_out) *labels_out = std::move(labels);
     return out;
   }
   if (labels_out) *labels_out = face_labels;
   std::vector<PairCrease> out;
-  refine_impl(vertices, faces, face_labels, band_width, convex_eta, max_band_share, &out, false);
+  refine_impl(vertices, faces, face_labels, band_width, convex_eta, max_band_share, &out, false,
+              graph);
   return out;
 }
 
 std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
-                                         const Eigen::Ref<const IndexVector>& face_labels) {
-  check_mesh("boundary_creases", vertices, faces);
+                                         const Eigen::Ref<const IndexVector>& face_labels,
+                                         const DualGraph* graph) {
+  if (!graph) check_mesh("boundary_creases", vertices, faces);
   if (face_labels.size() != faces.rows())
     throw InvalidInputError(cat("boundary_creases: face_labels has ", face_labels.size(),
                                 " entries for ", faces.rows(), " faces"));
-  const DualGraph g = dual_graph(vertices, faces, 1.0);
+  DualGraph own;
+  if (!graph) own = dual_graph(vertices, faces, 1.0);
+  const DualGraph& g = graph ? *graph : own;
   std::map<std::pair<Index, Index>, PairCrease> per_pair;
   for (Index e = 0; e < g.face_a.size(); ++e) {
     const Index la = face_labels[g.face_a[e]], lb = face_labels[g.face_b[e]];

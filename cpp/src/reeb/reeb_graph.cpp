@@ -519,7 +519,9 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   // The junction test on minimum-cut boundaries (PartOptions::junction_cut_band_width).
   const bool cut_test = options.concavity_threshold > 0 && options.junction_cut_band_width > 0;
   std::vector<double> face_area;
+  DualGraph cut_graph;  // built once for every cut the junction test takes
   if (cut_test) {
+    cut_graph = dual_graph(vertices, faces, options.junction_cut_convex_eta);
     const auto tris = md::to_triangles(faces);
     const auto pts = md::to_points(vertices);
     for (const auto& t : tris) face_area.push_back(md::face_area(pts, t));
@@ -737,7 +739,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     const IndexVector fp = face_parts_of(lab);
     const auto cuts = cut_creases(vertices, faces, fp, options.junction_cut_band_width,
                                   options.junction_cut_convex_eta, 0.5,
-                                  options.junction_cut_sequential, &cut_labels);
+                                  options.junction_cut_sequential, &cut_labels, &cut_graph);
     if (!options.junction_cut_attribute) {
       for (const auto& pc : cuts) per_pair[{pc.a, pc.b}] = {pc.crease, pc.length};
       return per_pair;
@@ -746,6 +748,26 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     // cut's length), as attributed_concavity does with isoline points.
     const double radius = options.concavity_radius * diag;
     std::vector<double> crease(cuts.size(), 0.0);
+    if (!(radius > 0)) return per_pair;
+    // Cut points hashed by cells of the radius, so each crease edge reads the 27 cells around it.
+    struct KeyHash {
+      std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
+        return static_cast<std::size_t>(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+      }
+    };
+    auto cell = [&](const std::array<double, 3>& x) {
+      return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(x[0] / radius)),
+                                         static_cast<std::int64_t>(std::floor(x[1] / radius)),
+                                         static_cast<std::int64_t>(std::floor(x[2] / radius))};
+    };
+    std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::pair<std::size_t, std::size_t>>,
+                       KeyHash> grid;
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      for (std::size_t i = 0; i < cuts[k].midpoints.size(); ++i)
+        grid[cell(cuts[k].midpoints[i])].emplace_back(k, i);
+    std::vector<double> girth(cuts.size());
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      girth[k] = std::pow(cuts[k].length, options.concavity_girth_exponent);
     for (std::size_t c = 0; c < crease_mid.size(); ++c) {
       const auto& p = crease_mid[c];
       double best = INFINITY;
@@ -753,24 +775,31 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       // With junction_cut_own_part: a crease between two parts counts for their junction only,
       // one inside a part for a junction of that part only.
       const Index pa = cut_labels(crease_faces[c][0]), pb = cut_labels(crease_faces[c][1]);
-      for (std::size_t k = 0; k < cuts.size(); ++k) {
-        if (options.junction_cut_own_part) {
-          const bool eligible = pa != pb ? (std::min(pa, pb) == cuts[k].a && std::max(pa, pb) == cuts[k].b)
-                                         : (cuts[k].a == pa || cuts[k].b == pa);
-          if (!eligible) continue;
-        }
-        const double girth = std::pow(cuts[k].length, options.concavity_girth_exponent);
-        for (const auto& q : cuts[k].midpoints) {
-          const double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
-                            (q[2] - p[2]) * (q[2] - p[2]);
-          if (d2 >= radius * radius) continue;
-          const double key = std::sqrt(d2) * girth;
-          if (key < best) {
-            best = key;
-            arg = k;
+      const auto key0 = cell(p);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find({key0[0] + dx, key0[1] + dy, key0[2] + dz});
+            if (it == grid.end()) continue;
+            for (const auto& [k, i] : it->second) {
+              if (options.junction_cut_own_part) {
+                const bool eligible =
+                    pa != pb ? (std::min(pa, pb) == cuts[k].a && std::max(pa, pb) == cuts[k].b)
+                             : (cuts[k].a == pa || cuts[k].b == pa);
+                if (!eligible) continue;
+              }
+              const auto& q = cuts[k].midpoints[i];
+              const double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                                (q[2] - p[2]) * (q[2] - p[2]);
+              if (d2 >= radius * radius) continue;
+              const double key = std::sqrt(d2) * girth[k];
+              // Ties to the lowest pair, whatever the cells' order.
+              if (key < best || (key == best && k < arg)) {
+                best = key;
+                arg = k;
+              }
+            }
           }
-        }
-      }
       if (arg < cuts.size()) crease[arg] += crease_weight[c];
     }
     for (std::size_t k = 0; k < cuts.size(); ++k)

@@ -566,6 +566,8 @@ def add_arguments(p: argparse.ArgumentParser, *, data_default: str | None = None
     p.add_argument("--geodesic", default=None,
                    choices=("fast_marching", "fast_marching_idt", "heat", "dijkstra"),
                    help="partgrasp: the geodesic method of segment (default: its own default)")
+    p.add_argument("--junction-test", default=None, choices=("isoline", "cut"),
+                   help="partgrasp: segment's junction_test (default: its own default)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -600,7 +602,9 @@ def run_from_args(args: argparse.Namespace) -> dict[str, Any]:
 
     wanted = [m.strip() for m in args.methods.split(",") if m.strip()]
     sdf_options = {"number_of_clusters": args.sdf_clusters, "smoothing_lambda": args.sdf_lambda}
-    segment_options = {} if getattr(args, "geodesic", None) is None else {"geodesic": args.geodesic}
+    segment_options = {key: value for key, value in (
+        ("geodesic", getattr(args, "geodesic", None)),
+        ("junction_test", getattr(args, "junction_test", None))) if value is not None}
     methods = builtin_methods(None if wanted == ["all"] else wanted, sdf_options=sdf_options,
                               segment_options=segment_options)
     ids = parse_ids(args.ids) if args.ids else None

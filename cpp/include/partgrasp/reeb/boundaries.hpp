@@ -83,16 +83,23 @@ struct PairCrease {
 /// pair from @p face_labels as given (none applied to the next, none refused), and the concave
 /// crease along it: how sharply the surface folds where the cut, which seeks concave creases,
 /// separates the two parts. The merge filter's junction test (PartOptions::junction_cut_band_width).
-/// Pairs in order of their part ids; the parameters as refine_boundaries'.
+/// Pairs in order of their part ids; the parameters as refine_boundaries'. With @p sequential the
+/// cuts are taken in turn, shortest boundary first, as refine_boundaries takes and refuses them,
+/// and @p labels_out receives the labels they leave (else the input labels). @p graph, when
+/// given, is dual_graph(vertices, faces, convex_eta) built once by the caller (the mesh is then
+/// not checked again).
 std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                     const Eigen::Ref<const IndexVector>& face_labels,
                                     double band_width = 1.5, double convex_eta = 0.03,
                                     double max_band_share = 0.5, bool sequential = false,
-                                    IndexVector* labels_out = nullptr);
+                                    IndexVector* labels_out = nullptr,
+                                    const DualGraph* graph = nullptr);
 
 /// @brief The crease along each pair's boundary in @p face_labels as it is (Σ dihedral × length
 /// over its concave mesh edges, its length and its edges' midpoints), pairs in order of their ids.
+/// @p graph: the mesh's dual graph, if the caller has it (any η: only lengths and angles are read).
 std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
-                                         const Eigen::Ref<const IndexVector>& face_labels);
+                                         const Eigen::Ref<const IndexVector>& face_labels,
+                                         const DualGraph* graph = nullptr);
 
 }  // namespace partgrasp::reeb
