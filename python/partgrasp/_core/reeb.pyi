@@ -88,6 +88,11 @@ class PartOptions:
     concavity_along_levels: bool
     concavity_to_narrowest: bool
     flat_merge_keeps_tips_apart: bool
+    junction_cut_attribute: bool
+    junction_cut_curve_length: bool
+    junction_cut_own_part: bool
+    junction_cut_sequential: bool
+    junction_cut_small_parts: bool
     merge_follows_continuations: bool
     merge_one_level_parts: bool
     merge_starts_part: bool
@@ -124,6 +129,18 @@ class PartOptions:
         ...
     @dominance_ratio.setter
     def dominance_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def junction_cut_band_width(self) -> float:
+        ...
+    @junction_cut_band_width.setter
+    def junction_cut_band_width(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def junction_cut_convex_eta(self) -> float:
+        ...
+    @junction_cut_convex_eta.setter
+    def junction_cut_convex_eta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_part_area(self) -> float:
