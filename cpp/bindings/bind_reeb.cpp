@@ -69,7 +69,8 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("junction_cut_sequential", &PartOptions::junction_cut_sequential)
       .def_readwrite("junction_cut_own_part", &PartOptions::junction_cut_own_part)
       .def_readwrite("junction_cut_curve_length", &PartOptions::junction_cut_curve_length)
-      .def_readwrite("junction_cut_small_parts", &PartOptions::junction_cut_small_parts);
+      .def_readwrite("junction_cut_small_parts", &PartOptions::junction_cut_small_parts)
+      .def_readwrite("junction_cut_once", &PartOptions::junction_cut_once);
 
   py::class_<Part>(m, "Part", "A part: Reeb nodes between critical nodes.")
       .def_readonly("nodes", &Part::nodes)

@@ -135,9 +135,10 @@ def _cmd_segment(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"[{time.perf_counter() - t0:6.2f} s] {msg}", file=sys.stderr, flush=True)
 
+    options = {} if args.geodesic is None else {"geodesic": args.geodesic}
     seg = segment(mesh, levels=args.levels, n_bases=args.bases,
-                  analysis_vertices=args.analysis_vertices, geodesic=args.geodesic,
-                  min_part_area=args.min_part_area, seed=args.seed, progress=progress)
+                  analysis_vertices=args.analysis_vertices, min_part_area=args.min_part_area,
+                  seed=args.seed, progress=progress, **options)
     print(f"{mesh.source}: {seg.n_parts} parts, {seg.cycle_rank} loop(s), "
           f"{seg.reeb.n_nodes} Reeb nodes at {seg.reeb.levels} levels, "
           f"{seg.timings['total']:.2f} s")
@@ -365,7 +366,7 @@ def _parser() -> argparse.ArgumentParser:
                      help="decimate larger meshes to this size for μ (0: never)")
     seg.add_argument("--geodesic", choices=("fast_marching", "fast_marching_idt", "heat",
                                             "dijkstra"),
-                     default="fast_marching")
+                     default=None, help="geodesic method of μ (default: segment's own)")
     seg.add_argument("--min-part-area", type=float, default=0.01)
     seg.add_argument("--seed", type=int, default=0)
     seg.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")

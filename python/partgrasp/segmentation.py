@@ -352,7 +352,7 @@ def segment(
     levels: int = 24,
     n_bases: int = 32,
     analysis_vertices: int = 30000,
-    geodesic: str = "fast_marching",
+    geodesic: str = "fast_marching_idt",
     heat_max_edge_ratio: float = 0.0,
     sampling: str = "farthest_point",
     min_part_area: float = 0.01,
@@ -374,7 +374,7 @@ def segment(
     merge_one_level_parts: bool = True,
     thin_wall_bridge_thickness: float = 0.1,
     resolve_loop_crossings: bool = True,
-    junction_test: str = "isoline",
+    junction_test: str = "cut",
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
@@ -398,21 +398,19 @@ def segment(
         Decimation costs accuracy and exact pose invariance of μ (measured: mean |Δμ| 3.5–5 %
         between two poses of a built-in object decimated to 3,000 vertices, against 0.15–0.3 %
         undecimated), so the default decimates only large meshes.
-    geodesic : {"fast_marching", "fast_marching_idt", "heat", "dijkstra"}
-        Geodesic distance method; fast marching by default (session 8): its μ is within 2% of
-        the μ of exact polyhedral geodesics on 99 of the 100 SHREC'07 dev models as shipped
-        (benchmarks/bench_mu_accuracy.py; bearing 344 6.55%; heat misses 2% on 58).
-        ``"fast_marching_idt"`` runs it on the intrinsic Delaunay triangulation (see
-        :mod:`partgrasp.geodesic`): within 2% on all 100 (344 0.40%), at about the same cost.
-        It is not the default because the merge filter's thresholds, chosen on fast marching's
-        μ, profit from its error: built-in table 8 and chair 4 lose their parts with the iDT's
-        μ and equally with the exact μ (session 10, benchmarks/bench_seg_exact_mu.py; fast
-        marching / iDT: built-ins 58 / 56 of 60, dev 1−RI 0.1403 / 0.1425, per-class check 20 /
-        20 of 25). With session 8's filter (its one-band and rim-band rules), fast marching /
-        heat: built-in objects 56 / 56 of 60, SHREC'07 dev 1−RI 0.1726 / 0.1817, per-class check
-        against the human segmentations 18 / 18 of 25 (both fail human 5, cup 25 and the five
-        fourlegs). Before those rules fast marching lost the per-class check 14 to 17 (humans 4,
-        5, cups 21, 22, 24), which kept heat the default.
+    geodesic : {"fast_marching_idt", "fast_marching", "heat", "dijkstra"}
+        Geodesic distance method; fast marching on the intrinsic Delaunay triangulation by
+        default (session 11; see :mod:`partgrasp.geodesic`): its μ is within 2% of the μ of
+        exact polyhedral geodesics on all 100 SHREC'07 dev models as shipped and on the 10K
+        set (benchmarks/bench_mu_accuracy.py; bearing 344 0.40%). ``"fast_marching"`` on the
+        input triangulation (the default of sessions 8-10) misses 2% on bearing 344 (6.55%,
+        2.25% at 10K vertices). The iDT became the default with ``junction_test="cut"``: the
+        isoline test's thresholds had profited from fast marching's error (built-in table 8 and
+        chair 4 lost their parts with the iDT's μ and equally with the exact μ; session 10,
+        benchmarks/bench_seg_exact_mu.py). With session 8's filter, fast marching / heat:
+        built-in objects 56 / 56 of 60, SHREC'07 dev 1−RI 0.1726 / 0.1817, per-class check
+        18 / 18 of 25; before its rules fast marching lost the per-class check 14 to 17, which
+        kept heat the default until then.
     heat_max_edge_ratio : float
         With the heat method: split edges longer than this many mean edge lengths before the
         heat flow (:class:`partgrasp.geodesic.HeatGeodesicSolver`; 0, the default, does not).
@@ -545,24 +543,23 @@ def segment(
         3: loops survive. Fires only on a Reeb cycle, so genus-0 shapes are unaffected. Built-in
         cups 4 and 9, whose handle was otherwise merged into the body (the handle's lower arm
         ends at a creaseless ring inside the handle), keep it with 24 levels as at 28.
-    junction_test : {"isoline", "cut"}
+    junction_test : {"cut", "isoline"}
         Where the concavity criterion (``concavity_threshold``) reads a junction's crease.
-        ``"isoline"`` (the default): the concave edges within ``concavity_radius`` of μ's
-        isoline, attributed to the nearest junction by distance × girth, per unit of the
-        isoline's length. ``"cut"`` (session 11, an option): on the minimum cuts
+        ``"cut"`` (the default since session 11): on the minimum cuts
         :func:`partgrasp.boundaries.refine_boundaries` would take from the filter's labels
         (``refine_band_width``, ``refine_convex_eta``; pairs in turn, shortest boundary first),
-        each concave edge within the radius counting for the nearest cut of a pair holding its
-        faces' parts, per unit of the length of the curve through the cut edges' midpoints (a
-        cut along mesh edges zigzags), and a part the cuts leave under ``min_part_area`` is
-        absorbed first. The cut lies on the crease wherever μ's level boundary fell, so the
-        score does not move with μ by a quarter band: built-in chair 4's seat/back junction
-        scores 0.437 / 0.375 on the isoline with fast-marching / iDT μ (threshold 0.4), 1.571 /
-        1.571 on the cut. With ``geodesic="fast_marching_idt"`` it keeps 59 of the 60 built-ins
-        (fast marching on the isoline: 58), passes 20 of 25 in the per-class check (20) and
-        scores dev 1−RI 0.1327 (0.1363), but costs 0.1-0.2 s more at 10K vertices (table 141:
-        about 0.6 s in all, over the 0.5 s target), so it is not the default (README,
-        "Session 11").
+        taken when the junctions are first judged (after a merge a pair's cut is the union of
+        its members'); each concave edge within ``concavity_radius`` counts for the nearest cut
+        (distance × the cut's length) of a pair that holds its faces' parts, per unit of the
+        length of the curve through the cut edges' midpoints (a cut along mesh edges zigzags);
+        a part the cuts leave under ``min_part_area`` is absorbed first. ``"isoline"`` (sessions
+        5-10): the concave edges attributed to μ's junction isolines, per unit of the isoline's
+        length. The cut lies on the crease wherever μ's level boundary fell, so its score does
+        not move with μ by a quarter band: built-in chair 4's seat/back junction scores 0.437 /
+        0.375 on the isoline with fast-marching / iDT μ (threshold 0.4) and 1.571 / 1.571 on the
+        cut. Measured side by side (README, "Session 11"): iDT μ with the cut test / fast
+        marching with the isoline test, built-ins 59 / 58 of 60, per-class 20 / 20 of 25, dev
+        1−RI 0.1329 / 0.1363, at 10K vertices 0.29-0.40 s / 0.30-0.37 s.
     refine_boundaries : bool
         After the merge filter, move each boundary between two adjacent parts onto a minimum
         cut through a band around it (Katz & Tal 2003, §4; :func:`partgrasp.boundaries.
@@ -683,9 +680,10 @@ def segment(
     opts.thin_wall_bridge_thickness = float(thin_wall_bridge_thickness)
     opts.resolve_loop_crossings = bool(resolve_loop_crossings)
     if junction_test == "cut":
-        # The cut variant of session 11 (README): the cuts in turn, shortest first, creases to
-        # the nearest cut within their own parts, per unit of the cut's curve length, and parts
-        # the cuts leave under min_part_area absorbed.
+        # Session 11 (README): the cuts in turn, shortest first, taken once when the junctions
+        # are first judged (a merge unites its members' cuts); creases to the nearest cut within
+        # their own parts, per unit of the cut's curve length; parts the cuts leave under
+        # min_part_area absorbed.
         opts.junction_cut_band_width = float(refine_band_width)
         opts.junction_cut_convex_eta = float(refine_convex_eta)
         opts.junction_cut_attribute = True
@@ -693,6 +691,7 @@ def segment(
         opts.junction_cut_own_part = True
         opts.junction_cut_curve_length = True
         opts.junction_cut_small_parts = True
+        opts.junction_cut_once = True
     seg = _cr.segment_parts(mesh.vertices, mesh.faces, graph, opts)
     clock.lap("merge")
 

@@ -63,14 +63,14 @@ _EXPECTED = {
     "fourleg": ("body", "leg", "head", "tail"),
     "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
 }
-# Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
-# shows up): a chair's leg junction is judged creaseless (chair 8); a fourleg's tail (seed 1) is
-# too short for the narrowing rule (fewer levels than a persistent tip) and stays in the body.
-# Measured with fast-marching μ, the default since session 8 (heat failed chair 8, plier 2,
-# fourlegs 1, 8 instead). Cups 4 and 9 failed until resolve_loop_crossings (session 8).
+# Seeds measured to fail with the defaults (known defects, reported; strict xfail, so a fix shows
+# up): fourleg 9, a leg's junction scoring 0.25 on its cut (session 11: iDT μ, junction_test
+# "cut"). Sessions 8-10 (fast marching, the isoline test) failed chair 8 (a leg's junction judged
+# creaseless) and fourleg 1 (a tail too short for the narrowing rule) instead; heat failed chair
+# 8, plier 2, fourlegs 1, 8. Cups 4 and 9 failed until resolve_loop_crossings (session 8).
 _KNOWN_FAILURES = {
-    "table": set(), "cup": set(), "chair": {8}, "plier": set(),
-    "fourleg": {1}, "human": set(),
+    "table": set(), "cup": set(), "chair": set(), "plier": set(),
+    "fourleg": {9}, "human": set(),
 }
 
 

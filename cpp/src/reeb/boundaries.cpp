@@ -443,7 +443,7 @@ namespace {
 // each edge. Along a straight run of edges it is their length; across a zigzag, which a cut along
 // mesh edges makes wherever it leaves the edges' directions, it is the curve the zigzag follows
 // (a zigzag of edges at ±30° is 1/cos 30° = 15 % longer than its curve).
-double curve_length(const PairCrease& pc) {
+double curve_length_of(const PairCrease& pc) {
   std::map<Index, std::vector<std::size_t>> at;
   for (std::size_t i = 0; i < pc.ends.size(); ++i) {
     at[pc.ends[i][0]].push_back(i);
@@ -673,7 +673,7 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
         pc.lengths.push_back(g.length[e]);
         pc.ends.push_back({u, v});
       }
-      pc.curve_length = curve_length(pc);
+      pc.curve_length = curve_length_of(pc);
       creases->push_back(pc);
     };
     if (!has_snk || !has_src) {
@@ -774,10 +774,12 @@ std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
   }
   std::vector<PairCrease> out;
   for (auto& [key, pc] : per_pair) {
-    pc.curve_length = curve_length(pc);
+    pc.curve_length = curve_length_of(pc);
     out.push_back(std::move(pc));
   }
   return out;
 }
+
+double cut_curve_length(const PairCrease& pc) { return curve_length_of(pc); }
 
 }  // namespace partgrasp::reeb

@@ -734,12 +734,54 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   // cut of refine_boundaries (Katz & Tal 2003, §4), then Σ dihedral × length over the concave mesh
   // edges between the two parts and Σ length over all of them.
   IndexVector cut_labels;  // the faces' parts after the cuts of the last cut_concavity
+  // With junction_cut_once: the first cuts, their labels and one node of each of their parts.
+  bool have_base = false;
+  std::vector<PairCrease> base_cuts;
+  IndexVector base_cut_labels;
+  std::vector<Index> base_node;
   auto cut_concavity = [&](const std::vector<Index>& lab) {
     std::map<std::pair<Index, Index>, std::pair<double, double>> per_pair;
-    const IndexVector fp = face_parts_of(lab);
-    const auto cuts = cut_creases(vertices, faces, fp, options.junction_cut_band_width,
-                                  options.junction_cut_convex_eta, 0.5,
-                                  options.junction_cut_sequential, &cut_labels, &cut_graph);
+    std::vector<PairCrease> cuts;
+    if (options.junction_cut_once && have_base) {
+      // Parts only unite after the first cuts (creaseless merges, thin walls, small parts on
+      // their cuts), so each pair's cut is the union of its members' first cuts.
+      std::vector<Index> now(base_node.size());
+      for (std::size_t p = 0; p < base_node.size(); ++p) now[p] = lab[base_node[p]];
+      cut_labels.resize(base_cut_labels.size());
+      for (Index f = 0; f < base_cut_labels.size(); ++f) cut_labels[f] = now[base_cut_labels[f]];
+      std::map<std::pair<Index, Index>, PairCrease> merged;
+      for (const auto& pc : base_cuts) {
+        const Index a = now[pc.a], b = now[pc.b];
+        if (a == b) continue;
+        auto& m = merged[{std::min(a, b), std::max(a, b)}];
+        m.a = std::min(a, b);
+        m.b = std::max(a, b);
+        m.crease += pc.crease;
+        m.length += pc.length;
+        m.midpoints.insert(m.midpoints.end(), pc.midpoints.begin(), pc.midpoints.end());
+        m.lengths.insert(m.lengths.end(), pc.lengths.begin(), pc.lengths.end());
+        m.ends.insert(m.ends.end(), pc.ends.begin(), pc.ends.end());
+      }
+      for (auto& [key, m] : merged) {
+        m.curve_length = cut_curve_length(m);
+        cuts.push_back(std::move(m));
+      }
+    } else {
+      const IndexVector fp = face_parts_of(lab);
+      cuts = cut_creases(vertices, faces, fp, options.junction_cut_band_width,
+                         options.junction_cut_convex_eta, 0.5, options.junction_cut_sequential,
+                         &cut_labels, &cut_graph);
+      if (options.junction_cut_once) {
+        base_cuts = cuts;
+        base_cut_labels = cut_labels;
+        Index n_parts = 0;
+        for (Index nd = 0; nd < N; ++nd) n_parts = std::max(n_parts, lab[nd] + 1);
+        base_node.assign(static_cast<std::size_t>(n_parts), -1);
+        for (Index nd = 0; nd < N; ++nd)
+          if (base_node[lab[nd]] < 0) base_node[lab[nd]] = nd;
+        have_base = true;
+      }
+    }
     if (!options.junction_cut_attribute) {
       for (const auto& pc : cuts) per_pair[{pc.a, pc.b}] = {pc.crease, pc.length};
       return per_pair;
@@ -1183,6 +1225,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     for (const auto& [node, len] : shared)
       if (label[node] == target_part && (target < 0 || len > shared[target])) target = node;
     out.merge_log.push_back(cat("small part: ", describe(victim), " into ", describe(target_part)));
+    have_base = false;  // the Reeb nodes' parts change: the first cuts no longer apply
     for (Index nd = 0; nd < N; ++nd)
       if (active(nd) && label[nd] == victim) absorbed[nd] = target;
     ++out.merged_small_parts;

@@ -102,4 +102,8 @@ std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
                                          const Eigen::Ref<const IndexVector>& face_labels,
                                          const DualGraph* graph = nullptr);
 
+/// @brief The length of the curve through the midpoints of @p pc's edges (its curve_length): at
+/// a vertex where two of them meet, the distance between their midpoints; elsewhere half of each.
+double cut_curve_length(const PairCrease& pc);
+
 }  // namespace partgrasp::reeb

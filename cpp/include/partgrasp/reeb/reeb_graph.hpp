@@ -202,6 +202,10 @@ struct PartOptions {
   /// the cuts is under `min_part_area` is absorbed by the neighbour it shares the longest cut
   /// with, as the small-part rule absorbs one by its Reeb area.
   bool junction_cut_small_parts = false;
+  /// With `junction_cut_band_width`: the cuts are taken once, when the junctions are first judged,
+  /// and after a merge a pair's cut is the union of its members' (parts only unite then), instead
+  /// of taking every cut again after every merge.
+  bool junction_cut_once = false;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
