@@ -7,8 +7,8 @@ The pipeline of :func:`segment`:
    topology kept) — μ costs one geodesic solve per base vertex, and the paper decimates for the
    same reason;
 3. μ(v) = Σ_b g(v, b)·area(b) on that copy (Hilaga et al. 2001), with fast-marching geodesics
-   (or the heat method, one factorisation reused, Crane et al. 2013), bases by geodesic
-   farthest-point sampling;
+   on the intrinsic Delaunay triangulation (or on the input's, or the heat method, one
+   factorisation reused, Crane et al. 2013), bases by geodesic farthest-point sampling;
 4. μ carried back to every vertex of the input (inverse-distance weights of the 4 nearest
    analysis vertices; μ is smooth, so this costs well under a band width);
 5. the Reeb graph of μ at ``levels`` bands on the *input* mesh, triangles split along the
@@ -20,7 +20,7 @@ The pipeline of :func:`segment`:
    one thin wall (a cup's inside and outside, which μ's level sets split at the rim) become one
    part (also when the band round a cup's rim lies between them), a part of a single band
    between two critical events joins the part below, and junctions without a concave crease
-   (minima rule) are erased;
+   along the minimum cut the refinement (7) would take there (minima rule) are erased;
 7. each boundary between two adjacent parts, so far a μ iso-contour, moves onto a minimum cut
    through a band around it (Katz & Tal 2003, §4; :mod:`partgrasp.boundaries`): onto the
    concave crease where a limb meets the body, instead of where the limb's level set leaves

@@ -115,8 +115,8 @@ def _shared_expected_parts(obj, seg, area):
 @pytest.mark.slow
 @pytest.mark.parametrize(("name", "seed"), [("table", 8), ("chair", 4)])
 def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatch):
-    # Built-in table 8 and chair 4 keep their parts with fast-marching μ (the default) but not
-    # with geodesic="fast_marching_idt" (session 9). The intrinsic Delaunay μ is not to blame:
+    # With the isoline junction test (sessions 5-10), built-in table 8 and chair 4 kept their
+    # parts with fast-marching μ but not with geodesic="fast_marching_idt" (session 9). The intrinsic Delaunay μ is not to blame:
     # μ from exact polyhedral geodesics (MMP) at the same bases segments both the same way
     # (session 10, benchmarks/bench_seg_exact_mu.py: on all 60 built-ins the iDT and exact μ
     # keep the parts of the same 56, fast marching's 58 include these two). Table 8: a 0.2%
@@ -125,7 +125,8 @@ def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatc
     # threshold, a sixth part; chair 4: the seat/back junction scores 0.374 with exact μ, 0.375
     # with iDT μ and 0.437 with fast marching's (threshold 0.4), so only fast marching keeps the
     # back. A change that brought the iDT's μ back to fast marching's segmentation here would be
-    # tuning to fast marching's error.
+    # tuning to fast marching's error. The iDT and the exact μ must agree under the defaults (the
+    # cut junction test since session 11, which keeps both objects' parts) as they did then.
     pg = pytest.importorskip("pygeodesic.geodesic", reason="pygeodesic is a bench dependency")
     import partgrasp.segmentation as segmentation
     from partgrasp.geodesic import integral_geodesic, vertex_areas

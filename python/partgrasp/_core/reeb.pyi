@@ -90,6 +90,7 @@ class PartOptions:
     flat_merge_keeps_tips_apart: bool
     junction_cut_attribute: bool
     junction_cut_curve_length: bool
+    junction_cut_once: bool
     junction_cut_own_part: bool
     junction_cut_sequential: bool
     junction_cut_small_parts: bool
