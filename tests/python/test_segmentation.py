@@ -63,14 +63,15 @@ _EXPECTED = {
     "fourleg": ("body", "leg", "head", "tail"),
     "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
 }
-# Seeds measured to fail with the defaults (known defects, reported; strict xfail, so a fix shows
-# up): fourleg 9, a leg's junction scoring 0.25 on its cut (session 11: iDT μ, junction_test
-# "cut"). Sessions 8-10 (fast marching, the isoline test) failed chair 8 (a leg's junction judged
-# creaseless) and fourleg 1 (a tail too short for the narrowing rule) instead; heat failed chair
-# 8, plier 2, fourlegs 1, 8. Cups 4 and 9 failed until resolve_loop_crossings (session 8).
+# Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
+# shows up): a chair's leg junction is judged creaseless (chair 8); a fourleg's tail (seed 1) is
+# too short for the narrowing rule (fewer levels than a persistent tip) and stays in the body.
+# Measured with fast-marching μ, the default since session 8 (heat failed chair 8, plier 2,
+# fourlegs 1, 8 instead). Cups 4 and 9 failed until resolve_loop_crossings (session 8). With
+# geodesic="fast_marching_idt" and junction_test="cut" (session 11) only fourleg 9 fails.
 _KNOWN_FAILURES = {
-    "table": set(), "cup": set(), "chair": set(), "plier": set(),
-    "fourleg": {9}, "human": set(),
+    "table": set(), "cup": set(), "chair": {8}, "plier": set(),
+    "fourleg": {1}, "human": set(),
 }
 
 
@@ -125,8 +126,7 @@ def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatc
     # threshold, a sixth part; chair 4: the seat/back junction scores 0.374 with exact μ, 0.375
     # with iDT μ and 0.437 with fast marching's (threshold 0.4), so only fast marching keeps the
     # back. A change that brought the iDT's μ back to fast marching's segmentation here would be
-    # tuning to fast marching's error. The iDT and the exact μ must agree under the defaults (the
-    # cut junction test since session 11, which keeps both objects' parts) as they did then.
+    # tuning to fast marching's error.
     pg = pytest.importorskip("pygeodesic.geodesic", reason="pygeodesic is a bench dependency")
     import partgrasp.segmentation as segmentation
     from partgrasp.geodesic import integral_geodesic, vertex_areas
@@ -212,7 +212,10 @@ def test_a_loop_closing_in_a_splitting_band_keeps_the_handle():
     area = mesh.face_areas()
     handle = obj.face_parts == _gt_parts(obj, "handle")[0]
     body = obj.face_parts == _gt_parts(obj, "body")[0]
-    off = segment(mesh, resolve_loop_crossings=False)
+    # The defect, as measured: fast-marching μ and the isoline junction test (the defaults). The
+    # cut test (session 11) keeps the handle there even without the rule.
+    off = segment(mesh, resolve_loop_crossings=False, geodesic="fast_marching",
+                  junction_test="isoline")
     assert off.n_parts == 1 and off.cycle_rank == 0
     seg = segment(mesh)
     assert seg.params["resolve_loop_crossings"] is True
@@ -391,10 +394,12 @@ def test_a_split_survives_the_absorption_of_a_small_branch():
     obj = make_object("table", seed=1)
     mesh = obj.to_mesh()
     area = mesh.face_areas()
-    # With heat μ (the default before session 8): fast-marching μ forms no such cap here.
-    lost = segment(mesh, geodesic="heat", narrowing_ratio=0.0)
-    seg = segment(mesh, geodesic="heat", splits_count_absorbed=True, narrowing_ratio=0.0)
-    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh, geodesic="heat").n_parts == 5
+    # With heat μ (the default before session 8): fast-marching μ forms no such cap here. And
+    # with the isoline junction test, as measured then (the cut test keeps the leg anyway).
+    old = {"geodesic": "heat", "junction_test": "isoline"}
+    lost = segment(mesh, narrowing_ratio=0.0, **old)
+    seg = segment(mesh, splits_count_absorbed=True, narrowing_ratio=0.0, **old)
+    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh, **old).n_parts == 5
     assert segment(mesh).n_parts == 5
     assert seg.params["splits_count_absorbed"] is True
     legs = [_majority(seg.face_labels, obj.face_parts == g, area) for g in _gt_parts(obj, "leg")]
