@@ -67,7 +67,8 @@ _EXPECTED = {
 # shows up): a chair's leg junction is judged creaseless (chair 8); a fourleg's tail (seed 1) is
 # too short for the narrowing rule (fewer levels than a persistent tip) and stays in the body.
 # Measured with fast-marching μ, the default since session 8 (heat failed chair 8, plier 2,
-# fourlegs 1, 8 instead). Cups 4 and 9 failed until resolve_loop_crossings (session 8).
+# fourlegs 1, 8 instead). Cups 4 and 9 failed until resolve_loop_crossings (session 8). With
+# geodesic="fast_marching_idt" and junction_test="cut" (session 11) only fourleg 9 fails.
 _KNOWN_FAILURES = {
     "table": set(), "cup": set(), "chair": {8}, "plier": set(),
     "fourleg": {1}, "human": set(),
@@ -115,8 +116,8 @@ def _shared_expected_parts(obj, seg, area):
 @pytest.mark.slow
 @pytest.mark.parametrize(("name", "seed"), [("table", 8), ("chair", 4)])
 def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatch):
-    # Built-in table 8 and chair 4 keep their parts with fast-marching μ (the default) but not
-    # with geodesic="fast_marching_idt" (session 9). The intrinsic Delaunay μ is not to blame:
+    # With the isoline junction test (sessions 5-10), built-in table 8 and chair 4 kept their
+    # parts with fast-marching μ but not with geodesic="fast_marching_idt" (session 9). The intrinsic Delaunay μ is not to blame:
     # μ from exact polyhedral geodesics (MMP) at the same bases segments both the same way
     # (session 10, benchmarks/bench_seg_exact_mu.py: on all 60 built-ins the iDT and exact μ
     # keep the parts of the same 56, fast marching's 58 include these two). Table 8: a 0.2%
@@ -154,6 +155,30 @@ def test_intrinsic_delaunay_mu_segments_like_the_exact_mu(name, seed, monkeypatc
     assert _partition_agreement(idt.face_labels, exact.face_labels, area) > 0.9
 
 
+@pytest.mark.parametrize("geodesic", ["fast_marching", "fast_marching_idt"])
+def test_a_junction_judged_on_its_cut_does_not_move_with_mu(geodesic):
+    # Built-in chair 4's seat/back junction scores 0.437 (fast marching) and 0.375 (iDT) on μ's
+    # isoline against the 0.4 threshold, so only fast marching keeps the back (session 10). On the
+    # minimum cuts (junction_test="cut"), which lie on the crease wherever the level boundary
+    # fell, every kept junction scores over 1 with either μ and every merged one under 0.1, and
+    # the back, the seat and the legs are distinct parts. (Each pair's own cut from the filter's
+    # labels, tried in session 11, kept the seat's two halves with iDT μ at 0.50: two cuts on one
+    # crease.)
+    obj = make_object("chair", seed=4)
+    mesh = obj.to_mesh()
+    seg = segment(mesh, geodesic=geodesic, junction_test="cut")
+    area = mesh.face_areas()
+    labels = [_majority(seg.face_labels, obj.face_parts == gt, area)[0]
+              for gt, tag in enumerate(obj.part_tags) if tag in _EXPECTED["chair"]]
+    assert len(set(labels)) == len(labels)
+    kept = [float(line.rsplit(" ", 1)[1]) for line in seg.params["merge_log"]
+            if line.startswith("kept (crease)")]
+    assert kept and min(kept) > 1.0
+    flat = [float(line.rsplit(" ", 1)[1]) for line in seg.params["merge_log"]
+            if line.startswith("flat junction")]
+    assert all(score < 0.1 for score in flat)
+
+
 def _partition_agreement(a, b, area):
     """Share of the area on which two partitions match (each part mapped to its majority part
     in the other), the smaller of the two directions."""
@@ -187,7 +212,10 @@ def test_a_loop_closing_in_a_splitting_band_keeps_the_handle():
     area = mesh.face_areas()
     handle = obj.face_parts == _gt_parts(obj, "handle")[0]
     body = obj.face_parts == _gt_parts(obj, "body")[0]
-    off = segment(mesh, resolve_loop_crossings=False)
+    # The defect, as measured: fast-marching μ and the isoline junction test (the defaults). The
+    # cut test (session 11) keeps the handle there even without the rule.
+    off = segment(mesh, resolve_loop_crossings=False, geodesic="fast_marching",
+                  junction_test="isoline")
     assert off.n_parts == 1 and off.cycle_rank == 0
     seg = segment(mesh)
     assert seg.params["resolve_loop_crossings"] is True
@@ -366,10 +394,12 @@ def test_a_split_survives_the_absorption_of_a_small_branch():
     obj = make_object("table", seed=1)
     mesh = obj.to_mesh()
     area = mesh.face_areas()
-    # With heat μ (the default before session 8): fast-marching μ forms no such cap here.
-    lost = segment(mesh, geodesic="heat", narrowing_ratio=0.0)
-    seg = segment(mesh, geodesic="heat", splits_count_absorbed=True, narrowing_ratio=0.0)
-    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh, geodesic="heat").n_parts == 5
+    # With heat μ (the default before session 8): fast-marching μ forms no such cap here. And
+    # with the isoline junction test, as measured then (the cut test keeps the leg anyway).
+    old = {"geodesic": "heat", "junction_test": "isoline"}
+    lost = segment(mesh, narrowing_ratio=0.0, **old)
+    seg = segment(mesh, splits_count_absorbed=True, narrowing_ratio=0.0, **old)
+    assert lost.n_parts == 4 and seg.n_parts == 5 and segment(mesh, **old).n_parts == 5
     assert segment(mesh).n_parts == 5
     assert seg.params["splits_count_absorbed"] is True
     legs = [_majority(seg.face_labels, obj.face_parts == g, area) for g in _gt_parts(obj, "leg")]
@@ -462,6 +492,7 @@ def test_two_components_are_a_clear_error():
         ({"thin_wall_share": 2.0}, "thin_wall_share"),
         ({"thin_wall_bridge_thickness": -0.1}, "thin_wall_bridge_thickness"),
         ({"tip_persistence": -0.1}, "tip_persistence"),
+        ({"junction_test": "both"}, "junction_test must be 'isoline' or 'cut'"),
     ],
 )
 def test_bad_parameters(kwargs, match):

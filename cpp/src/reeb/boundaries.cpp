@@ -372,6 +372,7 @@ DualGraph dual_graph(VertexRef vertices, FaceRef faces, double convex_eta) {
   g.length.resize(e_count);
   g.centroid_dist.resize(e_count);
   g.ang_dist.resize(e_count);
+  g.concave_angle.resize(e_count);
   for (Index e = 0; e < e_count; ++e) {
     const Index fa = half[first[e]] / 3, fb = half[first[e] + 1] / 3;
     const Index u = lo(half[first[e]]), v = half_hi[first[e]];
@@ -399,6 +400,7 @@ DualGraph dual_graph(VertexRef vertices, FaceRef faces, double convex_eta) {
                  c2 = centroid(fa, 2) - centroid(fb, 2);
     g.centroid_dist[e] = std::sqrt(c0 * c0 + c1 * c1 + c2 * c2);
     g.ang_dist[e] = eta * (1.0 - cos_a);
+    g.concave_angle[e] = concave ? std::acos(cos_a) : 0.0;
   }
   return g;
 }
@@ -435,9 +437,40 @@ IndexVector cut_capacities(const DualGraph& g) {
   return out;
 }
 
-BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
-                                     const Eigen::Ref<const IndexVector>& face_labels,
-                                     double band_width, double convex_eta, double max_band_share) {
+namespace {
+// The length of the curve through the midpoints of a cut's mesh edges: at a vertex where two of
+// them meet, the distance between their midpoints; elsewhere (a loop's end, several loops) half of
+// each edge. Along a straight run of edges it is their length; across a zigzag, which a cut along
+// mesh edges makes wherever it leaves the edges' directions, it is the curve the zigzag follows
+// (a zigzag of edges at ±30° is 1/cos 30° = 15 % longer than its curve).
+double curve_length_of(const PairCrease& pc) {
+  std::map<Index, std::vector<std::size_t>> at;
+  for (std::size_t i = 0; i < pc.ends.size(); ++i) {
+    at[pc.ends[i][0]].push_back(i);
+    at[pc.ends[i][1]].push_back(i);
+  }
+  double total = 0;
+  for (const auto& [v, edges] : at) {
+    if (edges.size() == 2) {
+      const auto& p = pc.midpoints[edges[0]];
+      const auto& q = pc.midpoints[edges[1]];
+      total += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                         (p[2] - q[2]) * (p[2] - q[2]));
+    } else {
+      for (const std::size_t i : edges) total += 0.5 * pc.lengths[i];
+    }
+  }
+  return total;
+}
+
+// refine_boundaries, and with `creases` its scoring form: every pair's minimum cut is then taken
+// from the input labels, none is applied, and each pair's crease and length along its cut are
+// appended (see cut_creases).
+BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
+                               const Eigen::Ref<const IndexVector>& face_labels, double band_width,
+                               double convex_eta, double max_band_share,
+                               std::vector<PairCrease>* creases, bool narrow_first,
+                               const DualGraph* prebuilt = nullptr) {
   const Index m = faces.rows();
   if (face_labels.size() != m)
     throw InvalidInputError(cat("refine_boundaries: face_labels has ", face_labels.size(),
@@ -447,7 +480,7 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
   if (!(max_band_share > 0) || !std::isfinite(max_band_share))
     throw InvalidInputError(cat("refine_boundaries: max_band_share must be positive, got ",
                                 max_band_share));
-  check_mesh("refine_boundaries", vertices, faces);
+  if (!prebuilt) check_mesh("refine_boundaries", vertices, faces);  // else checked when built
   BoundaryRefinement result;
   result.face_labels = face_labels;
   if (m > 0 && face_labels.minCoeff() < 0)
@@ -455,7 +488,9 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
   if (band_width <= 0 || m == 0 || face_labels.maxCoeff() == face_labels.minCoeff())
     return result;
 
-  const DualGraph g = dual_graph(vertices, faces, convex_eta);
+  DualGraph own;
+  if (!prebuilt) own = dual_graph(vertices, faces, convex_eta);
+  const DualGraph& g = prebuilt ? *prebuilt : own;
   double cap_scale = 0;
   const std::vector<double> cap = real_capacities(g, cap_scale);
   const Index e_count = g.face_a.size();
@@ -469,6 +504,19 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
   }
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  if (narrow_first) {
+    // Shortest boundary first (ties by ids): a limb's narrow junction takes its cut onto its
+    // crease before a wide boundary beside it (two halves of a table top) moves the faces round
+    // the limb's base and the part-graph test refuses the limb's cut.
+    std::map<std::pair<Index, Index>, double> length;
+    for (Index e = 0; e < e_count; ++e) {
+      const Index la = start[g.face_a[e]], lb = start[g.face_b[e]];
+      if (la != lb) length[{std::min(la, lb), std::max(la, lb)}] += g.length[e];
+    }
+    std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& x, const auto& y) {
+      return length[x] < length[y];
+    });
+  }
 
   DisjointSets vsets(static_cast<std::size_t>(vertices.rows()));
   std::vector<Index> local(m, -1);
@@ -609,8 +657,28 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
       if (lab_ab[ia[i]] != lab_ab[ib[i]]) old_cut += c;
       flow.add_undirected(na, nb, c);
     }
+    // The crease (Σ dihedral × length over concave edges) and length of the edges between faces
+    // labelled a and b by `lab` (scoring form).
+    auto record = [&](const std::vector<Index>& lab) {
+      PairCrease pc{a, b, 0.0, 0.0};
+      for (std::size_t i = 0; i < ia.size(); ++i) {
+        if (lab[ia[i]] == lab[ib[i]]) continue;
+        const Index e = inner_edge[i];
+        pc.crease += g.concave_angle[e] * g.length[e];
+        pc.length += g.length[e];
+        const Index u = g.edge_v(e, 0), v = g.edge_v(e, 1);
+        pc.midpoints.push_back({0.5 * (vertices(u, 0) + vertices(v, 0)),
+                                0.5 * (vertices(u, 1) + vertices(v, 1)),
+                                0.5 * (vertices(u, 2) + vertices(v, 2))});
+        pc.lengths.push_back(g.length[e]);
+        pc.ends.push_back({u, v});
+      }
+      pc.curve_length = curve_length_of(pc);
+      creases->push_back(pc);
+    };
     if (!has_snk || !has_src) {
       result.log.push_back(tag + "kept (a side has no terminal)");
+      if (creases) record(lab_ab);
       continue;
     }
     const std::int64_t flow_value = flow.max_flow(src, snk);
@@ -622,6 +690,10 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
         new_lab[i] = source_side[node[i]] ? a : b;
         moved += new_lab[i] != lab_ab[i];
       }
+    if (creases) {  // the cut itself, whether or not refine_boundaries would take it
+      record(new_lab);
+      continue;
+    }
     if (moved == 0) {
       result.log.push_back(cat(tag, "unchanged (cut ", old_cut, ")"));
       continue;
@@ -644,5 +716,70 @@ BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
   result.moved_faces = (labels.array() != start.array()).count();
   return result;
 }
+}  // namespace
+
+BoundaryRefinement refine_boundaries(VertexRef vertices, FaceRef faces,
+                                     const Eigen::Ref<const IndexVector>& face_labels,
+                                     double band_width, double convex_eta, double max_band_share) {
+  return refine_impl(vertices, faces, face_labels, band_width, convex_eta, max_band_share, nullptr,
+                     false);
+}
+
+std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
+                                    const Eigen::Ref<const IndexVector>& face_labels,
+                                    double band_width, double convex_eta, double max_band_share,
+                                    bool sequential, IndexVector* labels_out,
+                                    const DualGraph* graph) {
+  if (graph && graph->face_a.size() != 3 * faces.rows() / 2)
+    throw InvalidInputError("cut_creases: the dual graph was built from another mesh");
+  if (sequential) {
+    IndexVector labels = refine_impl(vertices, faces, face_labels, band_width, convex_eta,
+                                     max_band_share, nullptr, true, graph).face_labels;
+    auto out = boundary_creases(vertices, faces, labels, graph);
+    if (labels_out) *labels_out = std::move(labels);
+    return out;
+  }
+  if (labels_out) *labels_out = face_labels;
+  std::vector<PairCrease> out;
+  refine_impl(vertices, faces, face_labels, band_width, convex_eta, max_band_share, &out, false,
+              graph);
+  return out;
+}
+
+std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
+                                         const Eigen::Ref<const IndexVector>& face_labels,
+                                         const DualGraph* graph) {
+  if (!graph) check_mesh("boundary_creases", vertices, faces);
+  if (face_labels.size() != faces.rows())
+    throw InvalidInputError(cat("boundary_creases: face_labels has ", face_labels.size(),
+                                " entries for ", faces.rows(), " faces"));
+  DualGraph own;
+  if (!graph) own = dual_graph(vertices, faces, 1.0);
+  const DualGraph& g = graph ? *graph : own;
+  std::map<std::pair<Index, Index>, PairCrease> per_pair;
+  for (Index e = 0; e < g.face_a.size(); ++e) {
+    const Index la = face_labels[g.face_a[e]], lb = face_labels[g.face_b[e]];
+    if (la == lb) continue;
+    auto& pc = per_pair[{std::min(la, lb), std::max(la, lb)}];
+    pc.a = std::min(la, lb);
+    pc.b = std::max(la, lb);
+    pc.crease += g.concave_angle[e] * g.length[e];
+    pc.length += g.length[e];
+    const Index u = g.edge_v(e, 0), v = g.edge_v(e, 1);
+    pc.midpoints.push_back({0.5 * (vertices(u, 0) + vertices(v, 0)),
+                            0.5 * (vertices(u, 1) + vertices(v, 1)),
+                            0.5 * (vertices(u, 2) + vertices(v, 2))});
+    pc.lengths.push_back(g.length[e]);
+    pc.ends.push_back({u, v});
+  }
+  std::vector<PairCrease> out;
+  for (auto& [key, pc] : per_pair) {
+    pc.curve_length = curve_length_of(pc);
+    out.push_back(std::move(pc));
+  }
+  return out;
+}
+
+double cut_curve_length(const PairCrease& pc) { return curve_length_of(pc); }
 
 }  // namespace partgrasp::reeb

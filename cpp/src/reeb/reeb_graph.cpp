@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "partgrasp/reeb/reeb_graph.hpp"
 
+#include "partgrasp/reeb/boundaries.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -512,7 +514,18 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   std::vector<double> concavity(static_cast<std::size_t>(N), 0.0);
   std::vector<Point> crease_mid;
   std::vector<double> crease_weight;
+  std::vector<std::array<Index, 2>> crease_faces;
   double diag = 0.0;
+  // The junction test on minimum-cut boundaries (PartOptions::junction_cut_band_width).
+  const bool cut_test = options.concavity_threshold > 0 && options.junction_cut_band_width > 0;
+  std::vector<double> face_area;
+  DualGraph cut_graph;  // built once for every cut the junction test takes
+  if (cut_test) {
+    cut_graph = dual_graph(vertices, faces, options.junction_cut_convex_eta);
+    const auto tris = md::to_triangles(faces);
+    const auto pts = md::to_points(vertices);
+    for (const auto& t : tris) face_area.push_back(md::face_area(pts, t));
+  }
   if (options.concavity_threshold > 0) {
     const auto tris = md::to_triangles(faces);
     const auto pts = md::to_points(vertices);
@@ -578,6 +591,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       const auto& pb = pts[he[b].hi];
       crease_mid.push_back({0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1]), 0.5 * (pa[2] + pb[2])});
       crease_weight.push_back(w);
+      crease_faces.push_back({static_cast<Index>(f1), static_cast<Index>(f2)});
     });
     diag = md::bbox_diagonal(pts);
   }
@@ -688,6 +702,152 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       if (arg >= 0) per_edge[static_cast<std::size_t>(graph.isoline_edge(arg))] += crease_weight[c];
     }
     return per_edge;
+  };
+
+  // Per-face part of node labels `lab`: the part holding the largest share of the face's pieces.
+  auto face_parts_of = [&](const std::vector<Index>& lab) {
+    IndexVector fp(faces.rows());
+    const Index np = graph.piece_face.size();
+    Index i = 0;
+    while (i < np) {
+      const Index t = graph.piece_face(i);
+      Index best = lab[graph.piece_node(i)];
+      double best_area = -1;
+      for (Index j = i; j < np && graph.piece_face(j) == t; ++j) {
+        // A face spans at most a few bands: sum each part's share by a rescan of its pieces.
+        double a = 0;
+        const Index pj = lab[graph.piece_node(j)];
+        for (Index k = i; k < np && graph.piece_face(k) == t; ++k)
+          if (lab[graph.piece_node(k)] == pj) a += graph.piece_area(k);
+        if (a > best_area || (a == best_area && pj < best)) {
+          best_area = a;
+          best = pj;
+        }
+      }
+      fp(t) = best;
+      while (i < np && graph.piece_face(i) == t) ++i;
+    }
+    return fp;
+  };
+  // Crease and length of each junction along its refined boundary (see
+  // PartOptions::junction_cut_band_width): the parts' faces, each boundary moved onto the minimum
+  // cut of refine_boundaries (Katz & Tal 2003, §4), then Σ dihedral × length over the concave mesh
+  // edges between the two parts and Σ length over all of them.
+  IndexVector cut_labels;  // the faces' parts after the cuts of the last cut_concavity
+  // With junction_cut_once: the first cuts, their labels and one node of each of their parts.
+  bool have_base = false;
+  std::vector<PairCrease> base_cuts;
+  IndexVector base_cut_labels;
+  std::vector<Index> base_node;
+  auto cut_concavity = [&](const std::vector<Index>& lab) {
+    std::map<std::pair<Index, Index>, std::pair<double, double>> per_pair;
+    std::vector<PairCrease> cuts;
+    if (options.junction_cut_once && have_base) {
+      // Parts only unite after the first cuts (creaseless merges, thin walls, small parts on
+      // their cuts), so each pair's cut is the union of its members' first cuts.
+      std::vector<Index> now(base_node.size());
+      for (std::size_t p = 0; p < base_node.size(); ++p) now[p] = lab[base_node[p]];
+      cut_labels.resize(base_cut_labels.size());
+      for (Index f = 0; f < base_cut_labels.size(); ++f) cut_labels[f] = now[base_cut_labels[f]];
+      std::map<std::pair<Index, Index>, PairCrease> merged;
+      for (const auto& pc : base_cuts) {
+        const Index a = now[pc.a], b = now[pc.b];
+        if (a == b) continue;
+        auto& m = merged[{std::min(a, b), std::max(a, b)}];
+        m.a = std::min(a, b);
+        m.b = std::max(a, b);
+        m.crease += pc.crease;
+        m.length += pc.length;
+        m.midpoints.insert(m.midpoints.end(), pc.midpoints.begin(), pc.midpoints.end());
+        m.lengths.insert(m.lengths.end(), pc.lengths.begin(), pc.lengths.end());
+        m.ends.insert(m.ends.end(), pc.ends.begin(), pc.ends.end());
+      }
+      for (auto& [key, m] : merged) {
+        m.curve_length = cut_curve_length(m);
+        cuts.push_back(std::move(m));
+      }
+    } else {
+      const IndexVector fp = face_parts_of(lab);
+      cuts = cut_creases(vertices, faces, fp, options.junction_cut_band_width,
+                         options.junction_cut_convex_eta, 0.5, options.junction_cut_sequential,
+                         &cut_labels, &cut_graph);
+      if (options.junction_cut_once) {
+        base_cuts = cuts;
+        base_cut_labels = cut_labels;
+        Index n_parts = 0;
+        for (Index nd = 0; nd < N; ++nd) n_parts = std::max(n_parts, lab[nd] + 1);
+        base_node.assign(static_cast<std::size_t>(n_parts), -1);
+        for (Index nd = 0; nd < N; ++nd)
+          if (base_node[lab[nd]] < 0) base_node[lab[nd]] = nd;
+        have_base = true;
+      }
+    }
+    if (!options.junction_cut_attribute) {
+      for (const auto& pc : cuts) per_pair[{pc.a, pc.b}] = {pc.crease, pc.length};
+      return per_pair;
+    }
+    // Every concave edge within the radius to the cut point minimising d × girth (the girth the
+    // cut's length), as attributed_concavity does with isoline points.
+    const double radius = options.concavity_radius * diag;
+    std::vector<double> crease(cuts.size(), 0.0);
+    if (!(radius > 0)) return per_pair;
+    // Cut points hashed by cells of the radius, so each crease edge reads the 27 cells around it.
+    struct KeyHash {
+      std::size_t operator()(const std::array<std::int64_t, 3>& k) const {
+        return static_cast<std::size_t>(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+      }
+    };
+    auto cell = [&](const std::array<double, 3>& x) {
+      return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor(x[0] / radius)),
+                                         static_cast<std::int64_t>(std::floor(x[1] / radius)),
+                                         static_cast<std::int64_t>(std::floor(x[2] / radius))};
+    };
+    std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::pair<std::size_t, std::size_t>>,
+                       KeyHash> grid;
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      for (std::size_t i = 0; i < cuts[k].midpoints.size(); ++i)
+        grid[cell(cuts[k].midpoints[i])].emplace_back(k, i);
+    std::vector<double> girth(cuts.size());
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      girth[k] = std::pow(cuts[k].length, options.concavity_girth_exponent);
+    for (std::size_t c = 0; c < crease_mid.size(); ++c) {
+      const auto& p = crease_mid[c];
+      double best = INFINITY;
+      std::size_t arg = cuts.size();
+      // With junction_cut_own_part: a crease between two parts counts for their junction only,
+      // one inside a part for a junction of that part only.
+      const Index pa = cut_labels(crease_faces[c][0]), pb = cut_labels(crease_faces[c][1]);
+      const auto key0 = cell(p);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find({key0[0] + dx, key0[1] + dy, key0[2] + dz});
+            if (it == grid.end()) continue;
+            for (const auto& [k, i] : it->second) {
+              if (options.junction_cut_own_part) {
+                const bool eligible =
+                    pa != pb ? (std::min(pa, pb) == cuts[k].a && std::max(pa, pb) == cuts[k].b)
+                             : (cuts[k].a == pa || cuts[k].b == pa);
+                if (!eligible) continue;
+              }
+              const auto& q = cuts[k].midpoints[i];
+              const double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                                (q[2] - p[2]) * (q[2] - p[2]);
+              if (d2 >= radius * radius) continue;
+              const double key = std::sqrt(d2) * girth[k];
+              // Ties to the lowest pair, whatever the cells' order.
+              if (key < best || (key == best && k < arg)) {
+                best = key;
+                arg = k;
+              }
+            }
+          }
+      if (arg < cuts.size()) crease[arg] += crease_weight[c];
+    }
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      per_pair[{cuts[k].a, cuts[k].b}] = {
+          crease[k], options.junction_cut_curve_length ? cuts[k].curve_length : cuts[k].length};
+    return per_pair;
   };
 
   for (;;) {
@@ -938,7 +1098,40 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       double blocked_score = INFINITY, kept_score = INFINITY;
       const ReebEdge* blocked = nullptr;
       const ReebEdge* kept = nullptr;
-      const auto per_edge = nearest ? attributed_concavity(label) : std::vector<double>{};
+      const auto per_edge = nearest && !cut_test ? attributed_concavity(label) : std::vector<double>{};
+      const auto per_pair = cut_test ? cut_concavity(label)
+                                     : std::map<std::pair<Index, Index>, std::pair<double, double>>{};
+      if (cut_test && options.junction_cut_small_parts) {
+        // A part that the cuts leave under min_part_area (a sliver between a limb's crease and
+        // its isoline) is absorbed as the small-part rule does, by the neighbour it shares the
+        // longest cut with (see PartOptions::junction_cut_small_parts).
+        std::vector<double> cut_area(static_cast<std::size_t>(P), 0.0);
+        for (Index f = 0; f < cut_labels.size(); ++f) cut_area[cut_labels[f]] += face_area[f];
+        Index small = -1;
+        for (Index p = 0; p < P; ++p)
+          if (cut_area[p] < options.min_part_area * total_area &&
+              (small < 0 || cut_area[p] < cut_area[small]))
+            small = p;
+        Index into = -1;
+        double shared = 0;
+        if (small >= 0)
+          for (const auto& [pair, cl] : per_pair)
+            if ((pair.first == small || pair.second == small) && cl.second > shared) {
+              shared = cl.second;
+              into = pair.first == small ? pair.second : pair.first;
+            }
+        if (into >= 0) {
+          std::vector<Index> node_of(static_cast<std::size_t>(P), -1);
+          for (Index nd = 0; nd < N; ++nd)
+            if (active(nd) && node_of[label[nd]] < 0) node_of[label[nd]] = nd;
+          const long permille = std::lround(1000 * cut_area[small] / total_area);
+          out.merge_log.push_back(cat("small part on its cuts (", permille / 10, ".", permille % 10,
+                                      "%): ", describe(small), " into ", describe(into)));
+          forced.emplace_back(node_of[small], node_of[into]);
+          ++out.merged_small_parts;
+          continue;
+        }
+      }
       // Tips per part: maxima of f (nodes with nothing above) that are still active, i.e. whose
       // part was not absorbed as too small (a table top's corner caps are); see
       // PartOptions::flat_merge_keeps_tips_apart.
@@ -968,12 +1161,22 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         const auto& e = graph.edges[ei];
         const Index a = resolve(e.lower), b = resolve(e.upper);
         if (label[a] == label[b] || e.boundary_length <= 0) continue;
-        double crease = crease_of(ei), length = e.boundary_length;
-        if (const auto it = partner.find(ei); it != partner.end()) {
-          crease += crease_of(it->second);
-          length += graph.edges[it->second].boundary_length;
+        double score = 0;
+        if (cut_test) {
+          // The pair's whole refined boundary (every loop between them, so a loop crossing's two
+          // edges count together). A pair whose refined boundary vanished (a part holding no
+          // face's majority) has no crease to keep it.
+          const auto it = per_pair.find({std::min(label[a], label[b]), std::max(label[a], label[b])});
+          score = it == per_pair.end() || it->second.second <= 0
+                      ? 0.0 : it->second.first / it->second.second;
+        } else {
+          double crease = crease_of(ei), length = e.boundary_length;
+          if (const auto it = partner.find(ei); it != partner.end()) {
+            crease += crease_of(it->second);
+            length += graph.edges[it->second].boundary_length;
+          }
+          score = crease / length;
         }
-        const double score = crease / length;
         if (tips[label[a]] > 0 && tips[label[b]] > 0) {
           if (score < blocked_score) {
             blocked_score = score;
@@ -1022,6 +1225,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     for (const auto& [node, len] : shared)
       if (label[node] == target_part && (target < 0 || len > shared[target])) target = node;
     out.merge_log.push_back(cat("small part: ", describe(victim), " into ", describe(target_part)));
+    have_base = false;  // the Reeb nodes' parts change: the first cuts no longer apply
     for (Index nd = 0; nd < N; ++nd)
       if (active(nd) && label[nd] == victim) absorbed[nd] = target;
     ++out.merged_small_parts;

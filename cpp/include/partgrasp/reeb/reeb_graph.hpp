@@ -173,6 +173,39 @@ struct PartOptions {
   /// in the concavity criterion (crease and length summed over both). Fires only on a Reeb cycle,
   /// so genus-0 shapes are unaffected.
   bool resolve_loop_crossings = true;
+  /// When > 0: the concavity criterion judges each junction on its refined boundary instead of
+  /// μ's isoline: the parts' faces, every boundary moved onto the minimum cut of
+  /// refine_boundaries with this band width (boundary radii) and `junction_cut_convex_eta`
+  /// (Katz & Tal 2003, §4), and the score is the concave crease (Σ dihedral × length) over the
+  /// mesh edges of that boundary per unit of its length. The cut follows a concave crease where
+  /// the band holds one, so the score reads the crease where the limb meets the body wherever
+  /// μ's level boundary fell; the isoline score moves with the level boundary (a change of μ
+  /// under 0.01 of its range moved built-in chair 4's seat/back junction from 0.437 to 0.375,
+  /// across the 0.4 threshold). 0: the isoline score (`concavity_radius`, ...).
+  double junction_cut_band_width = 0.0;
+  /// Katz & Tal's η of convex edges for the cut of `junction_cut_band_width`.
+  double junction_cut_convex_eta = 0.03;
+  /// With `junction_cut_band_width`: the crease of a junction is every concave edge within
+  /// `concavity_radius` attributed to the nearest cut (d × girth^`concavity_girth_exponent`),
+  /// not only the cut's own edges.
+  bool junction_cut_attribute = false;
+  /// With `junction_cut_band_width`: the cuts as refine_boundaries takes them (each pair on the
+  /// labels the previous left, refusals kept), not each pair's own from the filter's labels.
+  bool junction_cut_sequential = false;
+  /// With `junction_cut_attribute`: a concave edge between two parts (after the cuts) counts for
+  /// their junction only, one inside a part only for a junction of that part.
+  bool junction_cut_own_part = false;
+  /// With `junction_cut_attribute`: per unit of the length of the curve through the cut edges'
+  /// midpoints instead of the edges' own (zigzag) length.
+  bool junction_cut_curve_length = false;
+  /// With `junction_cut_band_width`: before the junctions are judged, a part whose area after
+  /// the cuts is under `min_part_area` is absorbed by the neighbour it shares the longest cut
+  /// with, as the small-part rule absorbs one by its Reeb area.
+  bool junction_cut_small_parts = false;
+  /// With `junction_cut_band_width`: the cuts are taken once, when the junctions are first judged,
+  /// and after a merge a pair's cut is the union of its members' (parts only unite then), instead
+  /// of taking every cut again after every merge.
+  bool junction_cut_once = false;
 };
 
 /// @brief A part: a group of Reeb nodes forming a chain between critical nodes.
