@@ -438,6 +438,19 @@ IndexVector cut_capacities(const DualGraph& g) {
 }
 
 namespace {
+// Edge e of the dual graph, between faces of the pair's two parts, added to the pair's crease
+// (Σ dihedral × length over concave edges), length and curve.
+void add_cut_edge(PairCrease& pc, const DualGraph& g, Index e, VertexRef vertices) {
+  pc.crease += g.concave_angle[e] * g.length[e];
+  pc.length += g.length[e];
+  const Index u = g.edge_v(e, 0), v = g.edge_v(e, 1);
+  pc.midpoints.push_back({0.5 * (vertices(u, 0) + vertices(v, 0)),
+                          0.5 * (vertices(u, 1) + vertices(v, 1)),
+                          0.5 * (vertices(u, 2) + vertices(v, 2))});
+  pc.lengths.push_back(g.length[e]);
+  pc.ends.push_back({u, v});
+}
+
 // The length of the curve through the midpoints of a cut's mesh edges: at a vertex where two of
 // them meet, the distance between their midpoints; elsewhere (a loop's end, several loops) half of
 // each edge. Along a straight run of edges it is their length; across a zigzag, which a cut along
@@ -662,16 +675,7 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
     auto record = [&](const std::vector<Index>& lab) {
       PairCrease pc{a, b, 0.0, 0.0};
       for (std::size_t i = 0; i < ia.size(); ++i) {
-        if (lab[ia[i]] == lab[ib[i]]) continue;
-        const Index e = inner_edge[i];
-        pc.crease += g.concave_angle[e] * g.length[e];
-        pc.length += g.length[e];
-        const Index u = g.edge_v(e, 0), v = g.edge_v(e, 1);
-        pc.midpoints.push_back({0.5 * (vertices(u, 0) + vertices(v, 0)),
-                                0.5 * (vertices(u, 1) + vertices(v, 1)),
-                                0.5 * (vertices(u, 2) + vertices(v, 2))});
-        pc.lengths.push_back(g.length[e]);
-        pc.ends.push_back({u, v});
+        if (lab[ia[i]] != lab[ib[i]]) add_cut_edge(pc, g, inner_edge[i], vertices);
       }
       pc.curve_length = curve_length_of(pc);
       creases->push_back(pc);
@@ -763,14 +767,7 @@ std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
     auto& pc = per_pair[{std::min(la, lb), std::max(la, lb)}];
     pc.a = std::min(la, lb);
     pc.b = std::max(la, lb);
-    pc.crease += g.concave_angle[e] * g.length[e];
-    pc.length += g.length[e];
-    const Index u = g.edge_v(e, 0), v = g.edge_v(e, 1);
-    pc.midpoints.push_back({0.5 * (vertices(u, 0) + vertices(v, 0)),
-                            0.5 * (vertices(u, 1) + vertices(v, 1)),
-                            0.5 * (vertices(u, 2) + vertices(v, 2))});
-    pc.lengths.push_back(g.length[e]);
-    pc.ends.push_back({u, v});
+    add_cut_edge(pc, g, e, vertices);
   }
   std::vector<PairCrease> out;
   for (auto& [key, pc] : per_pair) {
