@@ -60,6 +60,7 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("tip_persistence", &PartOptions::tip_persistence)
       .def_readwrite("splits_count_absorbed", &PartOptions::splits_count_absorbed)
       .def_readwrite("narrowing_ratio", &PartOptions::narrowing_ratio)
+      .def_readwrite("narrowing_elongation", &PartOptions::narrowing_elongation)
       .def_readwrite("merge_one_level_parts", &PartOptions::merge_one_level_parts)
       .def_readwrite("thin_wall_bridge_thickness", &PartOptions::thin_wall_bridge_thickness)
       .def_readwrite("resolve_loop_crossings", &PartOptions::resolve_loop_crossings)

@@ -353,7 +353,7 @@ def segment(
     levels: int = 24,
     n_bases: int = 32,
     analysis_vertices: int = 30000,
-    geodesic: str = "fast_marching",
+    geodesic: str = "fast_marching_idt",
     heat_max_edge_ratio: float = 0.0,
     sampling: str = "farthest_point",
     min_part_area: float = 0.01,
@@ -372,10 +372,11 @@ def segment(
     tip_persistence: float = 0.34,
     splits_count_absorbed: bool = False,
     narrowing_ratio: float = 2.0,
+    narrowing_elongation: bool = True,
     merge_one_level_parts: bool = True,
     thin_wall_bridge_thickness: float = 0.1,
     resolve_loop_crossings: bool = True,
-    junction_test: str = "isoline",
+    junction_test: str = "cut",
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
@@ -510,6 +511,14 @@ def segment(
         built-in objects 50 -> 56 / 52 -> 56 of 60 (held-out seeds 5-9: 24 -> 28 / 26 -> 28),
         dev 1−RI 0.1993 -> 0.1940 / 0.1966 -> 0.1898, SHREC'07 per-class check 17 -> 17 /
         13 -> 14.
+    narrowing_elongation : bool
+        The narrowing rule also applies where the branch above spans fewer than
+        ``tip_persistence`` of the levels but is longer (the path through its Reeb nodes'
+        centroids) than the diameter of the isoline where it narrows (its length / π). Levels
+        are fractions of μ's range, so a short limb beside long ones spans few of them:
+        experiment 2's robot horse (fourleg seed 3, legs 0.08) has 6 of 24 levels above its
+        tail's narrowing and lost the tail to its body (both μ, both junction tests); a
+        rounded end or a knob, about as long as its radius, is not elongated.
     merge_one_level_parts : bool
         A part that is a single Reeb node (one band) between a part below and parts above
         joins the part below. Its lower and upper critical events (a split, then another split
@@ -680,6 +689,7 @@ def segment(
     opts.tip_persistence = float(tip_persistence)
     opts.splits_count_absorbed = bool(splits_count_absorbed)
     opts.narrowing_ratio = float(narrowing_ratio)
+    opts.narrowing_elongation = bool(narrowing_elongation)
     opts.merge_one_level_parts = bool(merge_one_level_parts)
     opts.thin_wall_bridge_thickness = float(thin_wall_bridge_thickness)
     opts.resolve_loop_crossings = bool(resolve_loop_crossings)
@@ -784,6 +794,7 @@ def segment(
         "tip_persistence": float(tip_persistence),
         "splits_count_absorbed": bool(splits_count_absorbed),
         "narrowing_ratio": float(narrowing_ratio),
+        "narrowing_elongation": bool(narrowing_elongation),
         "merge_one_level_parts": bool(merge_one_level_parts),
         "thin_wall_bridge_thickness": float(thin_wall_bridge_thickness),
         "resolve_loop_crossings": bool(resolve_loop_crossings),

@@ -64,14 +64,15 @@ _EXPECTED = {
     "human": ("upper_body", "arm", "leg"),  # head and lower body may join the torso
 }
 # Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
-# shows up): a chair's leg junction is judged creaseless (chair 8); a fourleg's tail (seed 1) is
-# too short for the narrowing rule (fewer levels than a persistent tip) and stays in the body.
-# Measured with fast-marching μ, the default since session 8 (heat failed chair 8, plier 2,
-# fourlegs 1, 8 instead). Cups 4 and 9 failed until resolve_loop_crossings (session 8). With
-# geodesic="fast_marching_idt" and junction_test="cut" (session 11) only fourleg 9 fails.
+# shows up). With geodesic="fast_marching_idt" and junction_test="cut" (the defaults since
+# session 11) fourleg 9 fails: a hind leg's junction scores 0.25 on its cut and is erased.
+# With fast-marching μ and the isoline test (sessions 8-10) chair 8 (a leg junction judged
+# creaseless) and fourleg 1 (its tail too short for the narrowing rule, fewer levels than a
+# persistent tip; narrowing_elongation now gives it its part) failed; heat failed chair 8,
+# plier 2, fourlegs 1, 8. Cups 4 and 9 failed until resolve_loop_crossings (session 8).
 _KNOWN_FAILURES = {
-    "table": set(), "cup": set(), "chair": {8}, "plier": set(),
-    "fourleg": {1}, "human": set(),
+    "table": set(), "cup": set(), "chair": set(), "plier": set(),
+    "fourleg": {9}, "human": set(),
 }
 
 
@@ -103,6 +104,26 @@ def test_builtin_objects_keep_their_parts(name, seed):
         assert seg.n_parts == 5
     if name == "cup":  # body + handle, and the handle's loop
         assert seg.n_parts == 2 and seg.cycle_rank == 1
+
+
+@pytest.mark.parametrize("elongation", [True, False])
+def test_a_short_tail_beside_long_legs_is_a_part_when_elongated(elongation):
+    # Experiment 2's robot horse (fourleg seed 3, legs 0.08): its 0.045 m tail spans 6 of 24
+    # levels above the narrowing at its base, fewer than a persistent tip (0.34 of them), because
+    # the longer legs stretch μ's range; so the narrowing rule's level gate left it in the body
+    # (six parts, no tail, with either μ and either junction test). The branch is longer than
+    # its base is wide, which narrowing_elongation reads; without it the tail stays in the body.
+    obj = make_object("fourleg", seed=3, leg_length=0.08)
+    mesh = obj.to_mesh()
+    seg = segment(mesh, narrowing_elongation=elongation)
+    area = mesh.face_areas()
+    tail, = _gt_parts(obj, "tail")
+    body, = _gt_parts(obj, "body")
+    tail_label, share = _majority(seg.face_labels, obj.face_parts == tail, area)
+    body_label, _ = _majority(seg.face_labels, obj.face_parts == body, area)
+    assert share > 0.9
+    assert (tail_label != body_label) == elongation
+    assert seg.n_parts == (7 if elongation else 6)
 
 
 def _shared_expected_parts(obj, seg, area):

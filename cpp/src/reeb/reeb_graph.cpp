@@ -850,10 +850,41 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
     return per_pair;
   };
 
+  // Whether the branch above node x is longer than it is wide (PartOptions::
+  // narrowing_elongation): the path through the centroids of the active nodes from x up the
+  // chain it starts (while each node has one active upper neighbour: the protrusion itself, up
+  // to its top or its first split, not on into a limb beyond a split) against the diameter
+  // girth / π of the isoline at x. The top node's centroid lies inside its cap, so the path
+  // underestimates the branch's length by up to half a band: a conservative test.
+  auto elongated = [&](Index x, double girth) {
+    double length = 0;
+    for (;;) {
+      Index next = -1;
+      int n_next = 0;
+      for (const auto& u : up[x]) {
+        if (absorbed[u.node] >= 0) continue;
+        ++n_next;
+        next = u.node;
+      }
+      if (n_next != 1) break;
+      const auto& a = graph.nodes[x].centroid;
+      const auto& b = graph.nodes[next].centroid;
+      length += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                          (a[2] - b[2]) * (a[2] - b[2]));
+      x = next;
+    }
+    return length * 3.14159265358979323846 >= girth;
+  };
+
   for (;;) {
     // Label: walk up the levels; a node joins the part below it unless it starts a branch.
     md::UnionFind uf(static_cast<std::size_t>(N));
     auto active = [&](Index x) { return absorbed[x] < 0; };
+    // Nodes in a part that a narrowing started (carried up its continuations): a protrusion
+    // begins once, so the elongation test does not cut a second narrowing on the same chain
+    // (built-in fourleg 3: the rump narrows at level 5 and the tail at 7; the tail's part then
+    // holds the rump's cap and the boundary refinement moves its boundary onto the crease).
+    std::vector<char> narrowed(static_cast<std::size_t>(N), 0);
     for (Index nd = 0; nd < N; ++nd) {
       if (!active(nd)) continue;
       std::vector<Neighbour> downs;
@@ -883,9 +914,13 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
           // of levels (tip_persistence), so the rounded end of a protrusion or a chair back's
           // knob, where the rings also shrink, does not become a part of its own.
           if (below >= options.narrowing_ratio * mine &&
-              static_cast<double>(reach[nd] - graph.nodes[nd].level) >= min_tip_levels - 1e-9)
+              (static_cast<double>(reach[nd] - graph.nodes[nd].level) >= min_tip_levels - 1e-9 ||
+               (options.narrowing_elongation && !narrowed[p] && elongated(nd, mine)))) {
+            narrowed[nd] = 1;
             continue;
+          }
         }
+        narrowed[nd] = narrowed[p];
         uf.unite(nd, p);
         continue;
       }

@@ -148,6 +148,14 @@ struct PartOptions {
   /// chair back's knob, where the rings also shrink, stays in its part. 0 disables; the
   /// default 2 is `dominance_ratio`'s value, taken over untuned.
   double narrowing_ratio = 2.0;
+  /// The narrowing rule also applies where the branch above falls short of `tip_persistence`
+  /// levels but is longer than it is wide: the path through its nodes' centroids from the
+  /// narrowing to its top is at least the diameter (isoline length / π) of the isoline there.
+  /// Levels are μ units, normalised by μ's range, so a short limb on an object whose other
+  /// limbs are long (a 0.045 m tail beside 0.08 m legs: 6 levels above its narrowing) spans
+  /// few levels; its elongation does not depend on the others. A rounded end or a knob, about
+  /// as long as its radius, still stays in its part.
+  bool narrowing_elongation = true;
   /// A part that is one Reeb node between critical events (one lower neighbour in another part,
   /// upper neighbours all in other parts) joins the part below: its two events lie within one
   /// quantisation band, i.e. closer than the Reeb graph resolves, so they are one event split by
