@@ -97,6 +97,7 @@ class PartOptions:
     merge_follows_continuations: bool
     merge_one_level_parts: bool
     merge_starts_part: bool
+    narrowing_elongation: bool
     resolve_loop_crossings: bool
     splits_count_absorbed: bool
     def __init__(self) -> None:
