@@ -7,7 +7,7 @@ The pipeline of :func:`segment`:
    topology kept) — μ costs one geodesic solve per base vertex, and the paper decimates for the
    same reason;
 3. μ(v) = Σ_b g(v, b)·area(b) on that copy (Hilaga et al. 2001), with fast-marching geodesics
-   (on the input triangulation or its intrinsic Delaunay one, or the heat method, one
+   on the intrinsic Delaunay triangulation (or on the input's, or the heat method, one
    factorisation reused, Crane et al. 2013), bases by geodesic farthest-point sampling;
 4. μ carried back to every vertex of the input (inverse-distance weights of the 4 nearest
    analysis vertices; μ is smooth, so this costs well under a band width);
@@ -20,8 +20,8 @@ The pipeline of :func:`segment`:
    one thin wall (a cup's inside and outside, which μ's level sets split at the rim) become one
    part (also when the band round a cup's rim lies between them), a part of a single band
    between two critical events joins the part below, and junctions without a concave crease
-   (minima rule; read near μ's isoline, or with ``junction_test="cut"`` along the minimum cut
-   the refinement (7) would take there) are erased;
+   along the minimum cut the refinement (7) would take there (minima rule; or read near μ's
+   isoline, ``junction_test="isoline"``) are erased;
 7. each boundary between two adjacent parts, so far a μ iso-contour, moves onto a minimum cut
    through a band around it (Katz & Tal 2003, §4; :mod:`partgrasp.boundaries`): onto the
    concave crease where a limb meets the body, instead of where the limb's level set leaves
@@ -400,21 +400,19 @@ def segment(
         Decimation costs accuracy and exact pose invariance of μ (measured: mean |Δμ| 3.5–5 %
         between two poses of a built-in object decimated to 3,000 vertices, against 0.15–0.3 %
         undecimated), so the default decimates only large meshes.
-    geodesic : {"fast_marching", "fast_marching_idt", "heat", "dijkstra"}
-        Geodesic distance method; fast marching by default (session 8): its μ is within 2% of
-        the μ of exact polyhedral geodesics on 99 of the 100 SHREC'07 dev models as shipped
-        (benchmarks/bench_mu_accuracy.py; bearing 344 6.55%; heat misses 2% on 58).
-        ``"fast_marching_idt"`` runs it on the intrinsic Delaunay triangulation (see
-        :mod:`partgrasp.geodesic`): within 2% on all 100 (344 0.40%; at 10K vertices worst
-        1.22%), at about the same cost. With the isoline junction test the built-ins lose table
-        8 and chair 4 with it (and equally with the exact μ: the test's thresholds profit from
-        fast marching's error; session 10, benchmarks/bench_seg_exact_mu.py). With
-        ``junction_test="cut"`` it keeps 59 of 60 built-ins, 20 of 25 in the per-class check and
-        dev 1−RI 0.1329 (fast marching, isoline: 58, 20, 0.1363), under 0.5 s at 10K vertices,
-        but is not the default yet: with exemplars rebuilt on it, experiment 2's robot horse
-        (fourleg seed 3, legs 0.08) is recognised as a human (README, "Session 11"). With session
-        8's filter, fast marching / heat: built-in objects 56 / 56 of 60, SHREC'07 dev 1−RI
-        0.1726 / 0.1817, per-class check 18 / 18 of 25.
+    geodesic : {"fast_marching_idt", "fast_marching", "heat", "dijkstra"}
+        Geodesic distance method; fast marching on the intrinsic Delaunay triangulation by
+        default (session 11; see :mod:`partgrasp.geodesic`): its μ is within 2% of the μ of
+        exact polyhedral geodesics on all 100 SHREC'07 dev models as shipped and on the 10K
+        set (benchmarks/bench_mu_accuracy.py; bearing 344 0.40%). ``"fast_marching"`` on the
+        input triangulation (the default of sessions 8-10) misses 2% on bearing 344 (6.55%,
+        2.25% at 10K vertices). The iDT is the default with ``junction_test="cut"``: the
+        isoline test's thresholds had profited from fast marching's error (built-in table 8 and
+        chair 4 lost their parts with the iDT's μ and equally with the exact μ; session 10,
+        benchmarks/bench_seg_exact_mu.py). The switch waited on experiment 2's robot horse,
+        whose tail stayed in its body (see ``narrowing_elongation``). With session 8's filter,
+        fast marching / heat: built-in objects 56 / 56 of 60, SHREC'07 dev 1−RI 0.1726 /
+        0.1817, per-class check 18 / 18 of 25.
     heat_max_edge_ratio : float
         With the heat method: split edges longer than this many mean edge lengths before the
         heat flow (:class:`partgrasp.geodesic.HeatGeodesicSolver`; 0, the default, does not).
@@ -557,9 +555,10 @@ def segment(
         ends at a creaseless ring inside the handle), keep it with 24 levels as at 28.
     junction_test : {"isoline", "cut"}
         Where the concavity criterion (``concavity_threshold``) reads a junction's crease.
-        ``"isoline"`` (the default): the concave edges within ``concavity_radius`` of μ's
-        junction isolines, attributed to the nearest by distance × girth, per unit of the
-        isoline's length. ``"cut"`` (session 11, an option): on the minimum cuts
+        ``"isoline"`` (the default of sessions 5-10): the concave edges within
+        ``concavity_radius`` of μ's junction isolines, attributed to the nearest by distance ×
+        girth, per unit of the isoline's length. ``"cut"`` (the default since session 11): on
+        the minimum cuts
         :func:`partgrasp.boundaries.refine_boundaries` would take from the filter's labels
         (``refine_band_width``, ``refine_convex_eta``; pairs in turn, shortest boundary first),
         taken when the junctions are first judged (after a merge a pair's cut is the union of
@@ -570,9 +569,12 @@ def segment(
         crease wherever μ's level boundary fell, so its score does not move with μ by a quarter
         band: built-in chair 4's seat/back junction scores 0.437 / 0.375 on the isoline with
         fast-marching / iDT μ (threshold 0.4) and 1.571 / 1.571 on the cut. With
-        ``geodesic="fast_marching_idt"``: built-ins 59 / 58 of 60 (fast marching, isoline),
-        per-class 20 / 20 of 25, dev 1−RI 0.1329 / 0.1363, at 10K vertices 0.35 / 0.33 s
-        (README, "Session 11", which says why it is not the default yet).
+        ``geodesic="fast_marching_idt"`` and ``narrowing_elongation``: built-ins 59 / 58 of
+        60 (fast marching, isoline), per-class 20 / 20 of 25, dev 1−RI 0.1316 / 0.1363, at 10K
+        vertices 0.35 / 0.33 s (README, "Session 11"). Built-in fourleg 9 fails with it: its
+        cuts are taken in turn, and one hind leg's cut, taken after the other's, lies wholly
+        off its crease (0 on its own edges, 0.25 with the attributed creases; 0.72 with the
+        pairs' cuts taken independently, ``PartOptions.junction_cut_sequential`` off).
     refine_boundaries : bool
         After the merge filter, move each boundary between two adjacent parts onto a minimum
         cut through a band around it (Katz & Tal 2003, §4; :func:`partgrasp.boundaries.

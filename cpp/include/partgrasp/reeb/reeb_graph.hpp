@@ -144,9 +144,9 @@ struct PartOptions {
   /// (Berretti, Del Bimbo, Pala 2009 split parts where the level-set boundary changes, not only
   /// where its cardinality does). Unlike `splits_count_absorbed` this reads only lengths of the
   /// isolines, not whether a tiny sibling formed. Only where the branch above reaches at least
-  /// `tip_persistence` of the levels (a protrusion begins): a protrusion's rounded end or a
-  /// chair back's knob, where the rings also shrink, stays in its part. 0 disables; the
-  /// default 2 is `dominance_ratio`'s value, taken over untuned.
+  /// `tip_persistence` of the levels (a protrusion begins; or see `narrowing_elongation`): a
+  /// protrusion's rounded end or a chair back's knob, where the rings also shrink, stays in its
+  /// part. 0 disables; the default 2 is `dominance_ratio`'s value, taken over untuned.
   double narrowing_ratio = 2.0;
   /// The narrowing rule also applies where the branch above falls short of `tip_persistence`
   /// levels but is longer than it is wide: the path through its nodes' centroids from the
@@ -154,7 +154,8 @@ struct PartOptions {
   /// Levels are μ units, normalised by μ's range, so a short limb on an object whose other
   /// limbs are long (a 0.045 m tail beside 0.08 m legs: 6 levels above its narrowing) spans
   /// few levels; its elongation does not depend on the others. A rounded end or a knob, about
-  /// as long as its radius, still stays in its part.
+  /// as long as its radius, still stays in its part. Once per chain: not where the part below
+  /// was itself started by a narrowing (built-in fourleg 3's rump, then its tail).
   bool narrowing_elongation = true;
   /// A part that is one Reeb node between critical events (one lower neighbour in another part,
   /// upper neighbours all in other parts) joins the part below: its two events lie within one
