@@ -1301,15 +1301,17 @@ def _object_with_parts(args: Any) -> tuple[Mesh, np.ndarray, tuple[str, ...], st
     if spec.startswith("builtin:"):
         from partgrasp.objects import builtin_from_spec
 
-        if args.object_class or args.up or args.scale is not None or args.height is not None:
-            raise InvalidInputError(f"{spec}: --class, --up, --scale and --height are for mesh "
-                                    "files; a built-in object comes with its frame and tags")
+        if (args.object_class or args.up or args.scale is not None or args.height is not None
+                or args.exemplars != "builtin"):
+            raise InvalidInputError(f"{spec}: --class, --exemplars, --up, --scale and --height "
+                                    "are for mesh files; a built-in object comes with its frame "
+                                    "and tags")
         obj = builtin_from_spec(spec)
         mesh = Mesh(obj.vertices, obj.faces, source=spec)
         _check_standing(mesh, args)
         return mesh, np.asarray(obj.face_parts), tuple(obj.part_tags), obj.name
     from partgrasp.mesh import load_mesh
-    from partgrasp.recognition import recognize
+    from partgrasp.recognition import ExemplarSet, recognize
     from partgrasp.segmentation import segment
 
     mesh = _placed_mesh(load_mesh(spec), args.up, args.scale, args.height)
@@ -1321,7 +1323,11 @@ def _object_with_parts(args: Any) -> tuple[Mesh, np.ndarray, tuple[str, ...], st
               file=sys.stderr)
     _check_standing(mesh, args)
     seg = segment(mesh, seed=seed)
-    rec = recognize(seg, override={"class": args.object_class} if args.object_class else None)
+    exemplars: Any = args.exemplars
+    if exemplars not in ("builtin", "none"):
+        exemplars = ExemplarSet.load(exemplars)
+    rec = recognize(seg, exemplars=None if exemplars == "none" else exemplars,
+                    override={"class": args.object_class} if args.object_class else None)
     tags = tuple(rec.tag(k) or "" for k in range(seg.n_parts))
     return mesh, np.asarray(seg.face_labels), tags, rec.object_class
 
@@ -1337,7 +1343,12 @@ def add_cli(subparsers: Any) -> Any:
     p.add_argument("file")
     p.add_argument("--parts", help="comma-separated part tags (e.g. handle,leg) or part ids")
     p.add_argument("--class", dest="object_class",
-                   help="mesh file: the object's class, instead of recognising it")
+                   help="mesh file: the object's class, instead of recognising it (the class "
+                        "recognised is printed: give it here when it is wrong)")
+    p.add_argument("--exemplars", default="builtin",
+                   help="mesh file: exemplars recognition compares with: builtin (partgrasp's "
+                        "procedural objects, default), none, or a file written by "
+                        "ExemplarSet.save (e.g. of your own annotated meshes)")
     p.add_argument("--up", choices=("+x", "-x", "+y", "-y", "+z", "-z"),
                    help="mesh file: its axis pointing up (a minus sign needs '=': --up=-z); "
                         "the object is then stood on z = 0, centred on its footprint")

@@ -244,6 +244,9 @@ def test_cli_tags_a_mesh_file_and_stands_it_on_the_floor(tmp_path, capsys):
     assert "m across as placed" in err and "cup_mm.off" in err and "--floor" in err
     assert main(["graspmap", "builtin:cup", "--up", "+y", "--parts", "handle", "-q"]) == 2
     assert main(["graspmap", str(path), "--height", "-1", "--parts", "handle", "-q"]) == 2
+    assert main(["graspmap", str(path), "--exemplars", str(tmp_path / "none.json"),
+                 "--parts", "handle", "-q"]) == 2
+    assert "none.json" in capsys.readouterr().err
 
 
 def test_core_voter_agrees_with_part_sampler(plier):
