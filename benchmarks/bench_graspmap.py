@@ -90,13 +90,10 @@ SHREC_SIZES = {"table": ("horizontal", 0.32), "cup": ("horizontal", 0.085),
 def shrec_mesh(path: str, up: str, cls: str) -> Mesh:
     """The model upright (``up`` to +z), centred on its footprint, on z = 0, sized by
     ``SHREC_SIZES[cls]`` (the runner's ``build_mesh`` with this sizing rule)."""
-    from partgrasp.experiments.runner import upright_rotation
+    from partgrasp.experiments.runner import stand_upright
 
     m = load_mesh(path)
-    V = m.vertices @ upright_rotation(up).T
-    lo, hi = V.min(axis=0), V.max(axis=0)
-    V = V - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
-    ext = hi - lo
+    V, ext = stand_upright(m.vertices, up)
     kind, size = SHREC_SIZES[cls]
     measure = {"horizontal": max(ext[0], ext[1]), "height": ext[2], "longest": ext.max()}[kind]
     return Mesh(V * (size / float(measure)), m.faces, source=str(path))

@@ -162,19 +162,14 @@ def _cmd_segment(args: argparse.Namespace) -> int:
 
 def _cmd_recognize(args: argparse.Namespace) -> int:
     from partgrasp.ontology import load_ontology
-    from partgrasp.recognition import ExemplarSet, builtin_exemplars, recognize
+    from partgrasp.recognition import _exemplars_option, recognize
     from partgrasp.segmentation import segment
     from partgrasp.viz import render_segmentation
 
     mesh = open_mesh(args.file)
     seg = segment(mesh, seed=args.seed)
     onto = load_ontology(*args.ontology)
-    if args.exemplars == "builtin":
-        exemplars = builtin_exemplars()
-    elif args.exemplars == "none":
-        exemplars = None
-    else:
-        exemplars = ExemplarSet.load(args.exemplars)
+    exemplars = _exemplars_option(args.exemplars)
     override: dict[str, Any] = {}
     if args.force_class:
         override["class"] = args.force_class

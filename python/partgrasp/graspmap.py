@@ -1264,17 +1264,15 @@ def _placed_mesh(mesh: Mesh, up: str | None, scale: float | None,
     Without any of the three the file's own frame and units (metres) are kept."""
     if up is None and scale is None and height is None:
         return mesh
-    from partgrasp.experiments.runner import upright_rotation
+    from partgrasp.experiments.runner import stand_upright
 
-    V = mesh.vertices @ upright_rotation(up or "+z").T
-    lo, hi = V.min(axis=0), V.max(axis=0)
-    V = V - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
+    V, ext = stand_upright(mesh.vertices, up or "+z")
     if height is not None:
         if not (math.isfinite(height) and height > 0):
             raise InvalidInputError(f"--height must be a positive length in metres, got {height}")
-        if not hi[2] > lo[2]:
+        if not ext[2] > 0:
             raise InvalidInputError(f"{mesh.source}: the mesh has no height along {up or '+z'}")
-        scale = height / float(hi[2] - lo[2])
+        scale = height / float(ext[2])
     if scale is not None and not (math.isfinite(scale) and scale > 0):
         raise InvalidInputError(f"--scale must be a positive factor, got {scale}")
     return Mesh(V * (scale if scale is not None else 1.0), mesh.faces, source=mesh.source)
@@ -1311,7 +1309,7 @@ def _object_with_parts(args: Any) -> tuple[Mesh, np.ndarray, tuple[str, ...], st
         _check_standing(mesh, args)
         return mesh, np.asarray(obj.face_parts), tuple(obj.part_tags), obj.name
     from partgrasp.mesh import load_mesh
-    from partgrasp.recognition import ExemplarSet, recognize
+    from partgrasp.recognition import _exemplars_option, recognize
     from partgrasp.segmentation import segment
 
     mesh = _placed_mesh(load_mesh(spec), args.up, args.scale, args.height)
@@ -1323,10 +1321,7 @@ def _object_with_parts(args: Any) -> tuple[Mesh, np.ndarray, tuple[str, ...], st
               file=sys.stderr)
     _check_standing(mesh, args)
     seg = segment(mesh, seed=seed)
-    exemplars: Any = args.exemplars
-    if exemplars not in ("builtin", "none"):
-        exemplars = ExemplarSet.load(exemplars)
-    rec = recognize(seg, exemplars=None if exemplars == "none" else exemplars,
+    rec = recognize(seg, exemplars=_exemplars_option(args.exemplars),
                     override={"class": args.object_class} if args.object_class else None)
     tags = tuple(rec.tag(k) or "" for k in range(seg.n_parts))
     return mesh, np.asarray(seg.face_labels), tags, rec.object_class

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -711,6 +711,16 @@ class ExemplarSet:
             raise InvalidInputError(f"{path.name}: {exc}") from None
 
 
+def _exemplars_option(spec: str) -> ExemplarSet | None:
+    """The exemplars a command line's ``--exemplars`` names: ``builtin`` (:func:`builtin_exemplars`),
+    ``none`` (the prototypes alone) or a file written by :meth:`ExemplarSet.save`."""
+    if spec == "builtin":
+        return builtin_exemplars()
+    if spec == "none":
+        return None
+    return ExemplarSet.load(spec)
+
+
 def builtin_exemplars() -> ExemplarSet:
     """Part graphs of partgrasp's own procedural objects (cup, table, chair, plier, fourleg, human;
     seeds 0-4), segmented with the default settings; regenerate with tools/build_exemplars.py."""
@@ -840,6 +850,13 @@ class Recognition:
         }
 
 
+def _host(graph: PartGraph, i: int, candidates: Iterable[int]) -> int:
+    """The neighbour among ``candidates`` a part left out of the match is a piece of: the one it
+    shares most junctions with, then the largest, then the lowest id."""
+    area = graph.attributes[:, 0]
+    return int(max(candidates, key=lambda j: (graph.adjacency[i, j], area[j], -j)))
+
+
 def _annotate(proto: PrototypeGraph, perm: Sequence[str | None],
               graph: PartGraph) -> list[PartAnnotation]:
     out: list[PartAnnotation] = []
@@ -903,11 +920,11 @@ def _annotate(proto: PrototypeGraph, perm: Sequence[str | None],
         for i, a in enumerate(out):
             if a.tag is not None:
                 continue
-            cands = [(graph.adjacency[i, j], area[j], -j) for j in range(len(out))
+            cands = [j for j in range(len(out))
                      if graph.adjacency[i, j] > 0 and out[j].tag is not None
                      and (cyclic[i] or not loop_tag[j])]
             if cands:
-                j = -max(cands)[2]
+                j = _host(graph, i, cands)
                 out[i] = PartAnnotation(i, None, out[j].tag, out[j].equivalence, inherited=True)
                 loop_tag[i] = loop_tag[j]
                 changed = True
@@ -991,7 +1008,6 @@ def _exchange_outliers(graph: PartGraph, proto: PrototypeGraph,
 
     adj = graph.adjacency > 0
     degree = adj.sum(axis=1)
-    area = graph.attributes[:, 0]
     out: list[tuple[int, str]] = []
     for eq, ids in proto.equivalence.items():
         if len(ids) < 2:
@@ -1013,8 +1029,7 @@ def _exchange_outliers(graph: PartGraph, proto: PrototypeGraph,
                 # Admitted as one more member by _annotate, whose likeness test spans the
                 # members, the odd one included: left out of the match, it is a piece of the
                 # part it hangs from (most junctions, then the largest: _annotate's rule).
-                j = max(np.flatnonzero(adj[k]),
-                        key=lambda j: (graph.adjacency[k, j], area[j], -j))
+                j = _host(graph, k, np.flatnonzero(adj[k]))
                 tk = ann[j].tag if ann[j].equivalence != eq else None
             if tk is not None:
                 left_out[k] = tk

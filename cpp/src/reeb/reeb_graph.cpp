@@ -518,21 +518,18 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
   double diag = 0.0;
   // The junction test on minimum-cut boundaries (PartOptions::junction_cut_band_width).
   const bool cut_test = options.concavity_threshold > 0 && options.junction_cut_band_width > 0;
-  std::vector<double> face_area;
+  std::vector<double> face_area;  // with the cut test (its small-part rule), from the normals' loop
   DualGraph cut_graph;  // built once for every cut the junction test takes
-  if (cut_test) {
-    cut_graph = dual_graph(vertices, faces, options.junction_cut_convex_eta);
-    const auto tris = md::to_triangles(faces);
-    const auto pts = md::to_points(vertices);
-    for (const auto& t : tris) face_area.push_back(md::face_area(pts, t));
-  }
+  if (cut_test) cut_graph = dual_graph(vertices, faces, options.junction_cut_convex_eta);
   if (options.concavity_threshold > 0) {
     const auto tris = md::to_triangles(faces);
     const auto pts = md::to_points(vertices);
     std::vector<Point> normal(tris.size());
+    if (cut_test) face_area.resize(tris.size());
     for (std::size_t t = 0; t < tris.size(); ++t) {
       auto c = md::cross(md::sub(pts[tris[t][1]], pts[tris[t][0]]), md::sub(pts[tris[t][2]], pts[tris[t][0]]));
       const double len = md::norm(c);
+      if (cut_test) face_area[t] = 0.5 * len;  // md::face_area
       if (len > 0)
         for (auto& x : c) x /= len;
       normal[t] = c;

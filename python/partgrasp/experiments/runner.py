@@ -31,8 +31,8 @@ from partgrasp.errors import InvalidInputError
 from partgrasp.experiments.config import ExperimentConfig, ObjectSpec
 
 __all__ = ["REST_CLEARANCE", "ExperimentReport", "PerceivedObject", "build_mesh", "paper_table",
-           "phase_table", "plan_request", "run_experiment", "support_height", "upright_rotation",
-           "without_timings"]
+           "phase_table", "plan_request", "run_experiment", "stand_upright", "support_height",
+           "upright_rotation", "without_timings"]
 
 Progress = Callable[[str], None]
 
@@ -92,6 +92,17 @@ def upright_rotation(up: str) -> np.ndarray:
     return np.vstack([x, y, z])
 
 
+def stand_upright(vertices: np.ndarray, up: str) -> tuple[np.ndarray, np.ndarray]:
+    """A mesh file's vertices (n, 3) turned so that its axis ``up`` points to +z, centred in x, y
+    on its bounding box and put on z = 0, and the (3,) extent of that box (before any scaling).
+
+    The placement of every mesh file the project stands up: a config's objects
+    (:func:`build_mesh`), ``partgrasp graspmap --up`` and the SHREC'07 grasp benchmark."""
+    V = np.asarray(vertices) @ upright_rotation(up).T
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    return V - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]]), hi - lo
+
+
 def build_mesh(spec: ObjectSpec) -> Any:
     """The object's mesh in its own frame, standing on z = 0, centred on its footprint.
 
@@ -106,10 +117,8 @@ def build_mesh(spec: ObjectSpec) -> Any:
         obj = make_object(spec.kind, seed=spec.seed, **dict(spec.params))
         return Mesh(obj.vertices * spec.scale, obj.faces, source=spec.source)
     m = load_mesh(spec.mesh)  # type: ignore[arg-type]
-    V = m.vertices @ upright_rotation(spec.up).T
-    lo, hi = V.min(axis=0), V.max(axis=0)
-    V = V - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])
-    scale = spec.scale if spec.height is None else spec.height / float(hi[2] - lo[2])
+    V, ext = stand_upright(m.vertices, spec.up)
+    scale = spec.scale if spec.height is None else spec.height / float(ext[2])
     return Mesh(V * scale, m.faces, source=spec.source)
 
 
