@@ -33,12 +33,13 @@ be offset by a split the issue allows (the head on its own) when the person drew
     python benchmarks/bench_seg_parts.py [--data DIR] [--classes human,table,cup,plier,fourleg]
         [--models 1,141] [--geodesic {default,heat,fast_marching,fast_marching_idt,dijkstra}]
         [--refine-boundaries {default,on,off}] [--band-width W]
-        [--junction-test {default,isoline,cut}] [--json-only]
+        [--junction-test {default,isoline,cut}] [--merge-body {default,on,off}] [--json-only]
 
 ``--geodesic`` passes that method to ``segment``; ``default`` (the default) passes nothing, so
 the check measures ``segment``'s own default. ``--refine-boundaries`` likewise turns the
 minimum-cut boundary refinement on or off (``default``: segment's own default), and
-``--band-width`` sets its ``refine_band_width``, ``--junction-test`` its ``junction_test``.
+``--band-width`` sets its ``refine_band_width``, ``--junction-test`` its ``junction_test``,
+``--merge-body`` its ``merge_body``.
 
 Prints one JSON document on stdout (per model: pass/fail, our part count, per .seg file the
 offending segments) followed by a markdown table per class (unless --json-only); progress on
@@ -227,6 +228,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="refine_band_width of segment (default: its own default)")
     p.add_argument("--junction-test", default="default", choices=("default", "isoline", "cut"),
                    help="junction_test of segment (default: its own default)")
+    p.add_argument("--merge-body", default="default", choices=("default", "on", "off"),
+                   help="merge_body of segment (default: its own default)")
     p.add_argument("--json-only", action="store_true", help="omit the markdown tables")
     args = p.parse_args(argv)
     classes = [c.strip() for c in args.classes.split(",") if c.strip()]
@@ -245,6 +248,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         options["refine_band_width"] = args.band_width
     if args.junction_test != "default":
         options["junction_test"] = args.junction_test
+    if args.merge_body != "default":
+        options["merge_body"] = args.merge_body == "on"
     results: dict[str, dict[str, Any]] = {}
     for k, (model_id, off, segs) in enumerate(models, 1):
         r = check_model(off, segs, class_of(model_id), segment_options=options)

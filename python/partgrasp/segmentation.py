@@ -20,9 +20,13 @@ The pipeline of :func:`segment`:
    one thin wall (a cup's inside and outside, which μ's level sets split at the rim) become one
    part (also when the band round a cup's rim lies between them), a part of a single band
    between two critical events joins the part below, and junctions without a concave crease
-   along the minimum cut the refinement (7) would take there (minima rule; or read near μ's
+   along the minimum cut the refinement (8) would take there (minima rule; or read near μ's
    isoline, ``junction_test="isoline"``) are erased;
-7. each boundary between two adjacent parts, so far a μ iso-contour, moves onto a minimum cut
+7. where μ's minimum is a belt round an elongated trunk, the trunk's two chains join the
+   minimum's part, each chain's head cut off at its neck first (``merge_body``,
+   :mod:`partgrasp.body`); then each limb's boundary moves up to where the limb flares into its
+   parent (``extend_limbs``, :mod:`partgrasp.limbs`);
+8. each boundary between two adjacent parts, so far a μ iso-contour, moves onto a minimum cut
    through a band around it (Katz & Tal 2003, §4; :mod:`partgrasp.boundaries`): onto the
    concave crease where a limb meets the body, instead of where the limb's level set leaves
    the body's. Parts and the part graph stay.
@@ -48,6 +52,7 @@ from scipy.spatial import cKDTree
 
 from partgrasp import _core
 from partgrasp._validation import frozen
+from partgrasp.body import merge_body as _merge_body
 from partgrasp.boundaries import refine_boundaries as _refine
 from partgrasp.boundaries import edge_faces, vertex_labels_from_faces
 from partgrasp.errors import InvalidInputError
@@ -347,6 +352,51 @@ def _relabelled(mesh: Mesh, mu: np.ndarray, face_labels: np.ndarray, vertex_labe
     return face_labels, vertex_labels, node_part, tuple(parts), tuple(new_edges)
 
 
+def _node_relabelled(mesh: Mesh, mu: np.ndarray, graph: Any, node_part: np.ndarray,
+                     old_node_part: np.ndarray,
+                     edges: tuple[PartEdgeInfo, ...]) -> tuple[Any, ...]:
+    """Labels, parts and part edges of a new part per Reeb node (``body.merge_body``).
+
+    Face and vertex labels are the node labels of their faces and vertices, as the filter's
+    are. A part edge has one junction per Reeb edge between its parts, less the loop crossings
+    the filter counted once (carried over from the old pair both parts come from, where each
+    new part comes from one old part).
+    """
+    ids, node_part = np.unique(node_part, return_inverse=True)
+    face_labels = node_part[np.asarray(graph.face_node, dtype=np.int64)]
+    vertex_labels = node_part[np.asarray(graph.vertex_node, dtype=np.int64)]
+    n_parts = len(ids)
+    count: dict[tuple[int, int], int] = {}
+    for e in graph.edges:
+        a, b = int(node_part[e.lower]), int(node_part[e.upper])
+        if a != b:
+            key = (min(a, b), max(a, b))
+            count[key] = count.get(key, 0) + 1
+    old_count: dict[tuple[int, int], int] = {}
+    for e in graph.edges:
+        a, b = int(old_node_part[e.lower]), int(old_node_part[e.upper])
+        if a != b:
+            key = (min(a, b), max(a, b))
+            old_count[key] = old_count.get(key, 0) + 1
+    origin: dict[int, set[int]] = {}
+    for new, old in zip(node_part.tolist(), np.asarray(old_node_part).tolist()):
+        origin.setdefault(new, set()).add(old)
+    single = {new: next(iter(olds)) for new, olds in origin.items() if len(olds) == 1}
+    inverse = {old: new for new, old in single.items()}
+    for e in edges:
+        deficit = old_count.get((e.a, e.b), 0) - e.junctions
+        if deficit and e.a in inverse and e.b in inverse:
+            key = tuple(sorted((inverse[e.a], inverse[e.b])))
+            if key in count:
+                count[key] -= deficit
+    new_edges = tuple(PartEdgeInfo(a, b, n, 0.0) for (a, b), n in sorted(count.items()))
+    zero = PartInfo(id=0, area=0.0, relative_area=0.0, mu_range=(0.0, 0.0),
+                    centroid=(0.0, 0.0, 0.0), principal_axis=(1.0, 0.0, 0.0),
+                    extents=(0.0, 0.0, 0.0), elongation=1.0, n_vertices=0, n_faces=0)
+    return _relabelled(mesh, mu, face_labels, vertex_labels, node_part,
+                       tuple(zero for _ in range(n_parts)), new_edges)
+
+
 def segment(
     mesh: Mesh,
     *,
@@ -380,6 +430,7 @@ def segment(
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
+    merge_body: bool = False,
     extend_limbs: bool = True,
     limb_flare: float = 1.0,
     seed: int = 0,
@@ -598,6 +649,16 @@ def segment(
         20 / 20 / 19; at 0.1 the cut ran along a box's sharp convex edges around a rounded
         recess (SHREC'07 mech 322, 323: 1−RI +0.12; their mean angular distance is tiny, so a
         convex right angle at η 0.1 was still 20 times it).
+    merge_body : bool
+        After the merge filter, where μ's minimum is a belt round an elongated trunk (its part
+        meets exactly two parts, each a chain carrying at least two limbs of its own), join the
+        two chains to the minimum's part unless the junction is a narrowing or a sibling branch
+        dominates there, after cutting off each chain's head at the base of a neck
+        (:func:`partgrasp.body.merge_body`). The filter leaves such a trunk in three pieces
+        wherever creases ring it on both sides of the minimum (shoulders and hips): SHREC'07
+        fourlegs 381-384, whose body people draw as one part. Fires on none of the 60 built-in
+        objects (their trunks are ellipsoids, one part already); on the SHREC'07 dev set on
+        fourlegs 381-384, human 5 and vase 361 (README, "Session 12").
     extend_limbs : bool
         Before the refinement, move each limb's boundary (a leaf part's, one loop) up to where
         the limb flares into its parent (:func:`partgrasp.limbs.extend_limbs`): the filter cuts
@@ -735,6 +796,23 @@ def segment(
         PartEdgeInfo(int(e.a), int(e.b), int(e.junctions), float(e.boundary_length))
         for e in seg.edges
     )
+    body_log: list[str] = []
+    if merge_body and len(parts) > 2:
+        say("body")
+        nodes = graph.nodes
+        body = _merge_body(
+            np.array([n.level for n in nodes], dtype=np.int64),
+            np.array([n.f_min for n in nodes], dtype=np.float64),
+            np.array([n.area for n in nodes], dtype=np.float64),
+            np.array([(e.lower, e.upper) for e in graph.edges], dtype=np.int64).reshape(-1, 2),
+            np.array([e.boundary_length for e in graph.edges], dtype=np.float64),
+            node_part, narrowing_ratio=float(narrowing_ratio),
+            dominance_ratio=float(dominance_ratio), min_part_area=float(min_part_area))
+        body_log = body.log
+        if body.merged:
+            face_labels, vertex_labels, node_part, parts, edges = _node_relabelled(
+                mesh, mu, graph, body.node_part, node_part, edges)
+    clock.lap("body")
     merged_labels = face_labels
     limb_log: list[str] = []
     limb_faces = 0
@@ -805,6 +883,7 @@ def segment(
         "refine_band_width": float(refine_band_width),
         "refine_convex_eta": float(refine_convex_eta),
         "refined_faces": int(moved_faces), "refine_log": list(refine_log),
+        "merge_body": bool(merge_body), "body_log": list(body_log),
         "extend_limbs": bool(extend_limbs), "limb_flare": float(limb_flare),
         "limb_faces": int(limb_faces), "limb_log": list(limb_log),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,

@@ -568,6 +568,8 @@ def add_arguments(p: argparse.ArgumentParser, *, data_default: str | None = None
                    help="partgrasp: the geodesic method of segment (default: its own default)")
     p.add_argument("--junction-test", default=None, choices=("isoline", "cut"),
                    help="partgrasp: segment's junction_test (default: its own default)")
+    p.add_argument("--merge-body", default=None, choices=("on", "off"),
+                   help="partgrasp: segment's merge_body (default: its own default)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -604,7 +606,9 @@ def run_from_args(args: argparse.Namespace) -> dict[str, Any]:
     sdf_options = {"number_of_clusters": args.sdf_clusters, "smoothing_lambda": args.sdf_lambda}
     segment_options = {key: value for key, value in (
         ("geodesic", getattr(args, "geodesic", None)),
-        ("junction_test", getattr(args, "junction_test", None))) if value is not None}
+        ("junction_test", getattr(args, "junction_test", None)),
+        ("merge_body", None if getattr(args, "merge_body", None) is None
+         else args.merge_body == "on")) if value is not None}
     methods = builtin_methods(None if wanted == ["all"] else wanted, sdf_options=sdf_options,
                               segment_options=segment_options)
     ids = parse_ids(args.ids) if args.ids else None
