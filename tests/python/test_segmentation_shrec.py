@@ -17,6 +17,7 @@ import pytest
 
 from conftest import SHREC_DIR, shrec_path
 from partgrasp.mesh import load_mesh
+from partgrasp.metrics import read_seg
 from partgrasp.segmentation import segment
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -72,6 +73,31 @@ def test_model_has_the_issue_parts(cls, model_id):
     failing = {k: r for k, r in result["per_seg"].items() if not r["passed"]}
     assert result["passed"], (f"{model_id} ({cls}): {result['n_passed']}/{result['n_seg']} .seg "
                               f"files pass, {result['n_parts']} parts; failing: {failing}")
+
+
+@pytest.mark.shrec
+@pytest.mark.slow
+@pytest.mark.parametrize("model_id", [381, 382, 383, 384])
+def test_a_fourlegs_trunk_is_one_part(model_id):
+    # The body people draw (each .seg file's largest segment) lies in one of our parts: μ's
+    # minimum is a belt round the trunk, and segment's body step joins the belt's two chains
+    # (merge_body, partgrasp.body). Without it the body's best part holds a median 0.42-0.49 of
+    # it and at most 2 of a model's .seg files reach 0.8; with it 10-14 of 12-15 do (session 12).
+    off = shrec_path(model_id)
+    mesh = load_mesh(off)
+    area = mesh.face_areas()
+    labels = np.asarray(segment(mesh, merge_body=True).face_labels).reshape(-1)
+    segs = sorted((SHREC_DIR / "seg" / str(model_id)).glob("*.seg"))
+    shares = []
+    for path in segs:
+        ids, human = np.unique(read_seg(path, n_faces=mesh.n_faces), return_inverse=True)
+        body = human == np.argmax(np.bincount(human, weights=area))
+        ours = np.bincount(labels[body], weights=area[body])
+        shares.append(ours.max() / ours.sum())
+    held = sum(s >= 0.8 for s in shares)
+    assert held * 4 >= len(segs) * 3, (
+        f"{model_id}: the body people draw is 80 % in one part in {held}/{len(segs)} .seg files "
+        f"(shares {np.round(shares, 2).tolist()})")
 
 
 # -- the check itself, on labels built by hand (no data needed) --------------------------------
