@@ -366,18 +366,18 @@ def _node_relabelled(mesh: Mesh, mu: np.ndarray, graph: Any, node_part: np.ndarr
     face_labels = node_part[np.asarray(graph.face_node, dtype=np.int64)]
     vertex_labels = node_part[np.asarray(graph.vertex_node, dtype=np.int64)]
     n_parts = len(ids)
-    count: dict[tuple[int, int], int] = {}
-    for e in graph.edges:
-        a, b = int(node_part[e.lower]), int(node_part[e.upper])
-        if a != b:
-            key = (min(a, b), max(a, b))
-            count[key] = count.get(key, 0) + 1
-    old_count: dict[tuple[int, int], int] = {}
-    for e in graph.edges:
-        a, b = int(old_node_part[e.lower]), int(old_node_part[e.upper])
-        if a != b:
-            key = (min(a, b), max(a, b))
-            old_count[key] = old_count.get(key, 0) + 1
+
+    def reeb_edges_between(labels: np.ndarray) -> dict[tuple[int, int], int]:
+        count: dict[tuple[int, int], int] = {}
+        for e in graph.edges:
+            a, b = int(labels[e.lower]), int(labels[e.upper])
+            if a != b:
+                key = (min(a, b), max(a, b))
+                count[key] = count.get(key, 0) + 1
+        return count
+
+    count = reeb_edges_between(node_part)
+    old_count = reeb_edges_between(np.asarray(old_node_part))
     origin: dict[int, set[int]] = {}
     for new, old in zip(node_part.tolist(), np.asarray(old_node_part).tolist()):
         origin.setdefault(new, set()).add(old)

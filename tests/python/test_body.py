@@ -183,3 +183,10 @@ def test_a_trunk_with_shoulders_and_hips_is_one_body_part(trunk_fourleg, seed):
     assert head != body and head_share > 0.5, (head_share, seg.params["body_log"])
     legs = [p for p, share in by_tag["leg"] if share > 0.9]
     assert len(legs) == 4 and len(set(legs) | {body, head}) == 6
+    # The part graph is rebuilt from the Reeb edges: a genus-0 shape's is a tree, and every part
+    # edge joins parts that touch.
+    assert seg.cycle_rank == 0
+    labels = np.asarray(seg.face_labels)
+    for e in seg.part_edges:
+        assert e.boundary_length > 0, (e, "parts joined by an edge share a boundary")
+    assert len(np.unique(labels)) == seg.n_parts
