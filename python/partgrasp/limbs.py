@@ -48,7 +48,7 @@ from scipy.sparse.csgraph import connected_components, dijkstra
 
 from partgrasp.boundaries import _pair_loops, edge_faces
 
-__all__ = ["LimbExtension", "extend_limbs", "isoline_lengths"]
+__all__ = ["LimbExtension", "extend_limbs", "hold_limbs", "isoline_lengths"]
 
 #: Smoothing window (rings) of p(s) before its slope is taken: one ring is one mean edge length
 #: apart, and a single ring's length jitters with the triangles it crosses.
@@ -75,11 +75,14 @@ class LimbExtension:
     log : list of str
         One line per leaf part: extended (ring distance before → after, share of the parent
         taken) or kept (why).
+    extended : list of (int, int)
+        (limb, parent) of every limb whose boundary moved, for :func:`hold_limbs`.
     """
 
     face_labels: np.ndarray
     moved_faces: int
     log: list[str] = field(default_factory=list)
+    extended: list[tuple[int, int]] = field(default_factory=list)
 
 
 def isoline_lengths(vertices: np.ndarray, faces: np.ndarray, values: np.ndarray, step: float,
@@ -212,6 +215,7 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
     total_area = float(area.sum())
     original_area = np.bincount(original, weights=area)
     pieces_of: dict[int, int] = {}
+    extended: list[tuple[int, int]] = []
     for leaf in sorted(neighbours()):
         nbrs = neighbours()
         if len(nbrs.get(leaf, ())) != 1:
@@ -343,7 +347,83 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         moved = int((best != labels).sum())
         share = float(area[(best == leaf) & (labels == parent)].sum()) / original_area[parent]
         labels = best
+        extended.append((int(leaf), int(parent)))
         log.append(f"limb {leaf} of {parent}: ring {s_lo:.3g} -> {levels[k_best]:.3g}, "
                    f"{moved} faces ({share:.1%} of it)"
                    + ("" if k_best == k_end else f"; stopped short of the flare ({why})"))
-    return LimbExtension(labels, int((labels != original).sum()), log)
+    return LimbExtension(labels, int((labels != original).sum()), log, extended)
+
+
+def hold_limbs(faces: np.ndarray, extension: LimbExtension, refined_labels: np.ndarray
+               ) -> tuple[np.ndarray, list[str]]:
+    """Give each extended limb back the faces the boundary refinement moved to its parent.
+
+    The refinement (:mod:`partgrasp.boundaries`) cuts in a band 1.5 boundary radii wide on
+    each side, and the radius of a boundary :func:`extend_limbs` carried up to a flare is the
+    flare ring's, the limb's widest girth; that band reaches back down the limb past its
+    narrowest girth (a knee, a hock), where the cut, whose cost is a length, lands because the
+    loop is short. It took back most of what the step added on SHREC'07 pig 383's and cat
+    384's hind legs (384: 4.8 % → 8.1 % → 5.0 % of the area). The limb's labels after the
+    step and the refinement are the union of the two, so the cut may still carry the boundary
+    further up onto a crease beyond the flare ring but not back down the limb. A limb whose
+    union would touch a third part, fall into pieces, leave its parent in more pieces or meet
+    it in more than one loop keeps the refinement's labels.
+
+    Parameters
+    ----------
+    faces : (m, 3) int
+        The mesh the labels are on (a closed 2-manifold).
+    extension : LimbExtension
+        What :func:`extend_limbs` did, on the labels the refinement started from.
+    refined_labels : (m,) int
+        The refinement's labels.
+
+    Returns
+    -------
+    labels : (m,) int64
+    log : list of str
+        One line per extended limb the refinement had shrunk: held (faces given back) or not
+        (why).
+    """
+    f = np.asarray(faces, dtype=np.int64)
+    labels = np.array(refined_labels, dtype=np.int64, copy=True)
+    step = np.asarray(extension.face_labels, dtype=np.int64)
+    if labels.shape != step.shape:
+        raise ValueError(f"hold_limbs: {labels.shape[0]} refined labels for "
+                         f"{step.shape[0]} labels of the limb step")
+    m = len(f)
+    fa, fb, ev = edge_faces(f)
+    log: list[str] = []
+
+    def pieces(lab: np.ndarray, part: int) -> int:
+        mask = lab == part
+        keep = mask[fa] & mask[fb]
+        g = sp.coo_matrix((np.ones(int(keep.sum())), (fa[keep], fb[keep])), shape=(m, m))
+        comp = connected_components(g, directed=False)[1]
+        return len(np.unique(comp[mask]))
+
+    for leaf, parent in extension.extended:
+        back = (step == leaf) & (labels == parent)
+        if not back.any():
+            continue
+        trial = labels.copy()
+        trial[back] = leaf
+        tl, tr = trial[fa], trial[fb]
+        touched = ((tl == leaf) & (tr != leaf) & (tr != parent)) | (
+            (tr == leaf) & (tl != leaf) & (tl != parent))
+        why = ""
+        if touched.any():
+            why = "would touch another part"
+        elif pieces(trial, leaf) > pieces(labels, leaf):
+            why = "would fall into pieces"
+        elif pieces(trial, parent) > pieces(labels, parent):
+            why = "would split its parent"
+        elif _pair_loops(tl, tr, ev, leaf, parent)[(min(leaf, parent), max(leaf, parent))] != 1:
+            why = "would meet its parent in more than one loop"
+        if why:
+            log.append(f"limb {leaf} of {parent}: not held ({why})")
+            continue
+        labels = trial
+        log.append(f"limb {leaf} of {parent}: held, {int(back.sum())} faces the refinement "
+                   f"moved back to its parent")
+    return labels, log

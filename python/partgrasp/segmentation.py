@@ -58,6 +58,7 @@ from partgrasp.boundaries import edge_faces, vertex_labels_from_faces
 from partgrasp.errors import InvalidInputError
 from partgrasp.geodesic import integral_geodesic
 from partgrasp.limbs import extend_limbs as _extend_limbs
+from partgrasp.limbs import hold_limbs as _hold_limbs
 from partgrasp.mesh import Mesh, simplify, validate
 
 __all__ = ["PartEdgeInfo", "PartInfo", "ReebGraphInfo", "Segmentation", "segment"]
@@ -433,6 +434,7 @@ def segment(
     merge_body: bool = False,
     extend_limbs: bool = True,
     limb_flare: float = 1.0,
+    limb_hold: bool = True,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -672,6 +674,14 @@ def segment(
     limb_flare : float
         A limb ends at the first ring, beyond its boundary, whose length grows faster than
         ``limb_flare`` · π per unit distance (1: the surface turned 30° from the limb's axis).
+    limb_hold : bool
+        After the refinement, give each limb the limb step moved the faces the refinement moved
+        back to its parent (:func:`partgrasp.limbs.hold_limbs`): the refinement's band, 1.5
+        radii of the flare ring, reaches back down the limb to its narrowest girth (a knee, a
+        hock), where the cut lands because it is short. The cut may still carry a limb's
+        boundary further up. On by default (session 12): SHREC'07 cat 384 and horse 385's legs
+        keep their thighs (README, "Session 12"); no effect without ``extend_limbs`` or
+        ``refine_boundaries``.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -816,6 +826,7 @@ def segment(
     merged_labels = face_labels
     limb_log: list[str] = []
     limb_faces = 0
+    limbs = None
     if extend_limbs and len(parts) > 2:
         say("limb boundaries")
         limbs = _extend_limbs(mesh.vertices, mesh.faces, face_labels, mu, flare=float(limb_flare),
@@ -831,6 +842,9 @@ def segment(
                           band_width=float(refine_band_width), convex_eta=float(refine_convex_eta))
         refine_log, moved_faces = refined.log, refined.moved_faces
         face_labels = refined.face_labels
+        if limb_hold and limbs is not None and limbs.extended:
+            face_labels, hold_log = _hold_limbs(mesh.faces, limbs, face_labels)
+            limb_log = limb_log + hold_log
     if limb_faces or moved_faces:
         # Both steps keep every part and the part graph (they refuse any move that would not),
         # so only the attributes and the boundary lengths are recomputed.
@@ -885,6 +899,7 @@ def segment(
         "refined_faces": int(moved_faces), "refine_log": list(refine_log),
         "merge_body": bool(merge_body), "body_log": list(body_log),
         "extend_limbs": bool(extend_limbs), "limb_flare": float(limb_flare),
+        "limb_hold": bool(limb_hold),
         "limb_faces": int(limb_faces), "limb_log": list(limb_log),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),
