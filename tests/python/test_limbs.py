@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import manifold3d as m3d
 import numpy as np
 import pytest
 
-from partgrasp.limbs import extend_limbs, isoline_lengths
+from partgrasp import objects
+from partgrasp.limbs import extend_limbs, hold_limbs, isoline_lengths
 from partgrasp.mesh import Mesh, load_mesh
 from partgrasp.metrics import read_seg
 from partgrasp.segmentation import segment
@@ -233,3 +235,150 @@ def test_shrec_cow_legs_are_whole_legs():
             assert degree[best] == 1 and w[best] > 0.6 * area[inside].sum(), (name, s)
             ours.append(best)
         assert len(set(ours)) == 4, (name, ours)
+
+
+# -- the refinement does not take back what the limb step measured (hold_limbs) ----------------
+def test_hold_limbs_gives_back_what_the_refinement_took_and_keeps_what_it_added():
+    mesh = _bench()
+    c = mesh.vertices[mesh.faces].mean(axis=1)
+    labels = _labels(mesh, leg_top=-0.7)
+    ext = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
+    assert sorted(ext.extended) == [(1, 0), (2, 0)], ext.log
+    # A "refinement" that moved the left leg's boundary back below where the filter had it
+    # (z = -0.8, a cheap loop: the leg is a cylinder) and the right leg's a little further up
+    # onto the slab's underside.
+    refined = ext.face_labels.copy()
+    refined[(refined == 1) & (c[:, 2] > -0.8)] = 0
+    r = np.hypot(c[:, 0] - 0.6, c[:, 1])
+    up = (refined == 0) & (np.abs(c[:, 2]) < 1e-9) & (r < 0.25)
+    refined[up] = 2
+    held, log = hold_limbs(mesh.faces, ext, refined)
+    assert np.array_equal(held == 1, ext.face_labels == 1), log
+    assert np.array_equal(held == 2, refined == 2), "what the cut added stays"
+    assert log == ["limb 1 of 0: held, "
+                   f"{int(((ext.face_labels == 1) & (refined == 0)).sum())} faces the refinement "
+                   "moved back to its parent"]
+    # Nothing to hold: the labels come back as they were.
+    same, log = hold_limbs(mesh.faces, ext, ext.face_labels)
+    assert np.array_equal(same, ext.face_labels) and log == []
+
+
+def test_hold_limbs_does_not_let_a_limb_touch_a_third_part():
+    mesh = _bench()
+    c = mesh.vertices[mesh.faces].mean(axis=1)
+    labels = _labels(mesh, leg_top=-0.7)
+    ext = extend_limbs(mesh.vertices, mesh.faces, labels, -mesh.vertices[:, 2])
+    refined = ext.face_labels.copy()
+    # The refinement took the left leg's top back, and a third part (a refinement of the slab's
+    # boundary with it) now holds the slab's faces right above it: giving the leg back its top
+    # would make it border that part.
+    top = (ext.face_labels == 1) & (c[:, 2] > -0.2)
+    refined[top] = 0
+    r = np.hypot(c[:, 0] + 0.6, c[:, 1])
+    refined[(refined == 0) & (c[:, 2] > -1e-9) & (c[:, 2] < 0.05) & (r < 0.4)] = 3
+    held, log = hold_limbs(mesh.faces, ext, refined)
+    assert np.array_equal(held, refined)
+    assert log == ["limb 1 of 0: not held (would touch another part)"]
+    with pytest.raises(ValueError, match="refined labels"):
+        hold_limbs(mesh.faces, ext, refined[:-1])
+
+
+#: A fourleg whose legs are a thin shin below a knee and a ham above it, wider than the shin and
+#: meeting the trunk's underside: the built-in fourleg's proportions otherwise.
+_HAM = dict(body_length=0.12, body_width=0.05, body_height=0.055, leg_length=0.065,
+            leg_radius=0.006, ham_radius=0.016, knee=0.55, neck_length=0.05, neck_radius=0.01,
+            head_length=0.045, head_radius=0.011, tail_length=0.045, tail_radius=0.005)
+
+
+def _build_ham_fourleg(p, ctx):
+    parts = objects._Parts()
+    a, b, c = p["body_length"] / 2, p["body_width"] / 2, p["body_height"] / 2
+    zb = p["leg_length"] + c
+    solids = parts.add("body", objects._ellipsoid((0, 0, zb), (a, b, c), ctx))
+    zk = p["knee"] * p["leg_length"]
+    for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+        x, y = sx * 0.62 * a, sy * 0.56 * b
+        solids += parts.add("shin", objects._rod((x, y, 0.0), (x, y, zk), 0.7 * p["leg_radius"],
+                                                 p["leg_radius"], ctx))
+        # The ham: an ellipsoid from just above the knee into the trunk's underside.
+        zt = 0.5 * (zk + zb - 0.6 * c) + 0.25 * (zb - zk)
+        solids += parts.add("ham", objects._ellipsoid(
+            (x, y, zt), (p["ham_radius"], 0.8 * p["ham_radius"], 0.62 * (zb - zk)), ctx))
+    up = math.radians(50.0)
+    n0 = np.array([0.76 * a, 0.0, zb + 0.2 * c])
+    n1 = n0 + p["neck_length"] * np.array([math.cos(up), 0.0, math.sin(up)])
+    neck = objects._rod(n0, n1, p["neck_radius"], 0.8 * p["neck_radius"], ctx, rounded=True)
+    hx = 0.5 * p["head_length"]
+    nose = math.radians(30.0)
+    head = objects._ellipsoid(n1 + 0.6 * hx * np.array([math.cos(nose), 0.0, -math.sin(nose)]),
+                              (hx, p["head_radius"], 1.1 * p["head_radius"]), ctx,
+                              rot_y_deg=30.0)
+    solids += parts.add("head", neck, head)
+    down = math.radians(45.0)
+    t0 = np.array([-0.8 * a, 0.0, zb + 0.3 * c])
+    t1 = t0 + p["tail_length"] * np.array([-math.cos(down), 0.0, -math.sin(down)])
+    solids += parts.add("tail", objects._rod(t0, t1, p["tail_radius"], 0.5 * p["tail_radius"],
+                                             ctx, rounded=True))
+    return objects._union(solids), parts
+
+
+@pytest.fixture
+def ham_fourleg(monkeypatch):
+    monkeypatch.setitem(objects._REGISTRY, "ham_fourleg",
+                        (_build_ham_fourleg, "fourleg", 0, _HAM))
+    return lambda seed: objects.make_object("ham_fourleg", seed=seed)
+
+
+def _ham_shares(obj, labels, area):
+    """Per leg: the share of its ham's area in the part holding most of its shin."""
+    out = []
+    for gt, tag in enumerate(obj.part_tags):
+        if tag != "shin":
+            continue
+        shin, ham = obj.face_parts == gt, obj.face_parts == gt + 1
+        leg = int(np.argmax(np.bincount(labels[shin], weights=area[shin])))
+        out.append(float(area[ham & (labels == leg)].sum() / area[ham].sum()))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_the_refinement_does_not_cut_a_ham_off_at_the_knee(ham_fourleg, seed):
+    # The limb step carries each leg up over its ham; the refinement's band, 1.5 radii of that
+    # wide boundary, reaches down to the knee, where a loop round the shin is the cheapest cut
+    # (seeds 1 and 2 without the hold: every hind ham, or all four, 0 % in its leg). With the
+    # hold the refinement may only carry a leg further up: each ham keeps at least the share
+    # the limb step gave it, and a quarter of it in any case.
+    obj = ham_fourleg(seed)
+    mesh = obj.to_mesh()
+    area = mesh.face_areas()
+    unrefined = _ham_shares(obj, np.asarray(segment(mesh, refine_boundaries=False).face_labels),
+                            area)
+    seg = segment(mesh)
+    shares = _ham_shares(obj, np.asarray(seg.face_labels), area)
+    assert seg.params["limb_hold"]
+    assert np.all(shares >= unrefined - 1e-9), (shares, unrefined, seg.params["limb_log"])
+    assert shares.min() > 0.25, (shares, seg.params["limb_log"])
+
+
+@pytest.mark.skipif(not (SHREC / "off" / "384.off").exists(),
+                    reason="SHREC'07 dev data not found beside the project")
+def test_shrec_cat_legs_keep_their_thighs():
+    # SHREC'07 384 (a cat): people's hind-leg segments take in the thigh (8-13 % of the area);
+    # the limb step carries the legs up to it (4.8 -> 8.1 % of the area), the refinement took
+    # it back to the knee (5.0 %) and the segments had their majority in our body. With the
+    # body one part (merge_body), more than half of the 13 segmentations now pass the issue's
+    # check (benchmarks/bench_seg_parts.py): 12, against 4 without the hold.
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "bench_seg_parts", Path(__file__).resolve().parents[2] / "benchmarks" / "bench_seg_parts.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    off = SHREC / "off" / "384.off"
+    segs = sorted((SHREC / "seg" / "384").glob("*.seg"))
+    mesh = load_mesh(off)
+    held = np.asarray(segment(mesh, merge_body=True).face_labels)
+    result = bench.check_model(off, segs, "fourleg", labels=held)
+    assert result["passed"] and result["n_passed"] >= 10, result["n_passed"]
+    unheld = np.asarray(segment(mesh, merge_body=True, limb_hold=False).face_labels)
+    assert bench.check_model(off, segs, "fourleg", labels=unheld)["n_passed"] < result["n_passed"]
