@@ -60,6 +60,13 @@ _SMOOTH = 3
 _REACH = 4.0
 #: The first run of rings reaches this many times the boundary's far side from the tip.
 _FIRST_RUN = 2.5
+#: :func:`hold_limbs` holds a limb whose boundary loop the step made at least this many times
+#: longer. Chosen on the SHREC'07 dev set (tuned, not held out) in the gap between the longest
+#: ratio of a limb the hold made worse or left alone (1.29, hand 184 +0.011 1−RI; fish 222 1.28)
+#: and the shortest of the fourlegs' legs the refinement cut at the knee (1.35, cow 382's; cat
+#: 384's hind leg 1.44): a narrow gap. Holding every extended limb (1) made tables, chairs,
+#: fish and birds worse (table 141's top corners, the filter's leaves, 1−RI 0.110 -> 0.168).
+_HOLD_WIDENING = 1.3
 
 
 @dataclass(frozen=True)
@@ -75,14 +82,15 @@ class LimbExtension:
     log : list of str
         One line per leaf part: extended (ring distance before → after, share of the parent
         taken) or kept (why).
-    extended : list of (int, int)
-        (limb, parent) of every limb whose boundary moved, for :func:`hold_limbs`.
+    extended : list of (int, int, float, float)
+        Every limb whose boundary moved, for :func:`hold_limbs`: (limb, parent, length of its
+        boundary loop before, after).
     """
 
     face_labels: np.ndarray
     moved_faces: int
     log: list[str] = field(default_factory=list)
-    extended: list[tuple[int, int]] = field(default_factory=list)
+    extended: list[tuple[int, int, float, float]] = field(default_factory=list)
 
 
 def isoline_lengths(vertices: np.ndarray, faces: np.ndarray, values: np.ndarray, step: float,
@@ -215,7 +223,7 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
     total_area = float(area.sum())
     original_area = np.bincount(original, weights=area)
     pieces_of: dict[int, int] = {}
-    extended: list[tuple[int, int]] = []
+    extended: list[tuple[int, int, float, float]] = []
     for leaf in sorted(neighbours()):
         nbrs = neighbours()
         if len(nbrs.get(leaf, ())) != 1:
@@ -346,28 +354,37 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         pieces_of[parent] = best_pieces
         moved = int((best != labels).sum())
         share = float(area[(best == leaf) & (labels == parent)].sum()) / original_area[parent]
+        loop_after = float(elen[((best[fa] == leaf) & (best[fb] == parent))
+                                | ((best[fa] == parent) & (best[fb] == leaf))].sum())
+        extended.append((int(leaf), int(parent), float(elen[on_cut].sum()), loop_after))
         labels = best
-        extended.append((int(leaf), int(parent)))
         log.append(f"limb {leaf} of {parent}: ring {s_lo:.3g} -> {levels[k_best]:.3g}, "
                    f"{moved} faces ({share:.1%} of it)"
                    + ("" if k_best == k_end else f"; stopped short of the flare ({why})"))
     return LimbExtension(labels, int((labels != original).sum()), log, extended)
 
 
-def hold_limbs(faces: np.ndarray, extension: LimbExtension, refined_labels: np.ndarray
-               ) -> tuple[np.ndarray, list[str]]:
-    """Give each extended limb back the faces the boundary refinement moved to its parent.
+def hold_limbs(faces: np.ndarray, extension: LimbExtension, refined_labels: np.ndarray, *,
+               widening: float = _HOLD_WIDENING) -> tuple[np.ndarray, list[str]]:
+    """Give a limb carried up onto its flare the faces the boundary refinement moved back down.
 
     The refinement (:mod:`partgrasp.boundaries`) cuts in a band 1.5 boundary radii wide on
-    each side, and the radius of a boundary :func:`extend_limbs` carried up to a flare is the
-    flare ring's, the limb's widest girth; that band reaches back down the limb past its
-    narrowest girth (a knee, a hock), where the cut, whose cost is a length, lands because the
-    loop is short. It took back most of what the step added on SHREC'07 pig 383's and cat
-    384's hind legs (384: 4.8 % → 8.1 % → 5.0 % of the area). The limb's labels after the
-    step and the refinement are the union of the two, so the cut may still carry the boundary
-    further up onto a crease beyond the flare ring but not back down the limb. A limb whose
-    union would touch a third part, fall into pieces, leave its parent in more pieces or meet
-    it in more than one loop keeps the refinement's labels.
+    each side of a boundary. Where :func:`extend_limbs` carried a limb's boundary up onto its
+    flare -- a thigh, a ham, a shoulder --, that boundary's loop is much longer than the limb
+    below it, and so is the band's reach: it runs back down the limb past the limb's narrowest
+    girth (a knee, a hock), where the cut, whose cost is a length, lands because the loop
+    round the shin is short. On SHREC'07 cat 384 it took back nearly all the step had added to
+    a hind leg (4.8 % → 8.1 % → 5.0 % of the area), and people's hind-leg segments (8-13 %)
+    then had their majority in our body. Such a limb gets the union of the step's faces and
+    the refinement's, so the cut may still carry the boundary further up onto a crease beyond
+    the flare ring, not back down the limb. A limb whose union would touch a third part, fall
+    into pieces, leave its parent in more pieces or meet it in more than one loop keeps the
+    refinement's labels.
+
+    Only limbs whose loop the step made at least ``widening`` times longer are held: where the
+    step moved a boundary along a limb of even girth (a table's corner, a chair's leg, a bird's
+    wing) the band reaches no narrower girth than the boundary's own, and the refinement's cut
+    there is a crease, or a smoothing of the ring, that it should keep (see ``_HOLD_WIDENING``).
 
     Parameters
     ----------
@@ -377,14 +394,18 @@ def hold_limbs(faces: np.ndarray, extension: LimbExtension, refined_labels: np.n
         What :func:`extend_limbs` did, on the labels the refinement started from.
     refined_labels : (m,) int
         The refinement's labels.
+    widening : float
+        Least ratio of a limb's boundary loop after the step to before it for the limb to be
+        held (> 0; 1 holds every limb the step lengthened the loop of).
 
     Returns
     -------
     labels : (m,) int64
     log : list of str
-        One line per extended limb the refinement had shrunk: held (faces given back) or not
-        (why).
+        One line per held limb the refinement had shrunk: held (faces given back) or not (why).
     """
+    if not widening > 0:
+        raise ValueError(f"hold_limbs: widening must be > 0, got {widening}")
     f = np.asarray(faces, dtype=np.int64)
     labels = np.array(refined_labels, dtype=np.int64, copy=True)
     step = np.asarray(extension.face_labels, dtype=np.int64)
@@ -402,7 +423,9 @@ def hold_limbs(faces: np.ndarray, extension: LimbExtension, refined_labels: np.n
         comp = connected_components(g, directed=False)[1]
         return len(np.unique(comp[mask]))
 
-    for leaf, parent in extension.extended:
+    for leaf, parent, loop_before, loop_after in extension.extended:
+        if loop_after < widening * loop_before:
+            continue
         back = (step == leaf) & (labels == parent)
         if not back.any():
             continue
@@ -425,5 +448,5 @@ def hold_limbs(faces: np.ndarray, extension: LimbExtension, refined_labels: np.n
             continue
         labels = trial
         log.append(f"limb {leaf} of {parent}: held, {int(back.sum())} faces the refinement "
-                   f"moved back to its parent")
+                   f"moved back to its parent (loop {loop_before:.3g} -> {loop_after:.3g})")
     return labels, log

@@ -675,13 +675,13 @@ def segment(
         A limb ends at the first ring, beyond its boundary, whose length grows faster than
         ``limb_flare`` · π per unit distance (1: the surface turned 30° from the limb's axis).
     limb_hold : bool
-        After the refinement, give each limb the limb step moved the faces the refinement moved
-        back to its parent (:func:`partgrasp.limbs.hold_limbs`): the refinement's band, 1.5
-        radii of the flare ring, reaches back down the limb to its narrowest girth (a knee, a
-        hock), where the cut lands because it is short. The cut may still carry a limb's
-        boundary further up. On by default (session 12): SHREC'07 cat 384 and horse 385's legs
-        keep their thighs (README, "Session 12"); no effect without ``extend_limbs`` or
-        ``refine_boundaries``.
+        After the refinement, give each limb the limb step carried up onto its flare (its
+        boundary loop 1.3 times longer or more) the faces the refinement moved back to its
+        parent (:func:`partgrasp.limbs.hold_limbs`): the refinement's band, 1.5 radii of that
+        wide loop, reaches back down the limb to its narrowest girth (a knee, a hock), where the
+        cut lands because it is short. The cut may still carry the boundary further up. On by
+        default (session 12): SHREC'07 cat 384's and horse 385's legs keep their thighs; no
+        effect without ``extend_limbs`` and ``refine_boundaries``.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
