@@ -434,7 +434,7 @@ def segment(
     merge_body: bool = False,
     extend_limbs: bool = True,
     limb_flare: float = 1.0,
-    limb_hold: bool = True,
+    limb_hold: bool | None = None,
     seed: int = 0,
     progress: Callable[[str], None] | None = None,
 ) -> Segmentation:
@@ -674,14 +674,18 @@ def segment(
     limb_flare : float
         A limb ends at the first ring, beyond its boundary, whose length grows faster than
         ``limb_flare`` · π per unit distance (1: the surface turned 30° from the limb's axis).
-    limb_hold : bool
+    limb_hold : bool or None
         After the refinement, give each limb the limb step carried up onto its flare (its
         boundary loop 1.3 times longer or more) the faces the refinement moved back to its
         parent (:func:`partgrasp.limbs.hold_limbs`): the refinement's band, 1.5 radii of that
         wide loop, reaches back down the limb to its narrowest girth (a knee, a hock), where the
-        cut lands because it is short. The cut may still carry the boundary further up. On by
-        default (session 12): SHREC'07 cat 384's and horse 385's legs keep their thighs; no
-        effect without ``extend_limbs`` and ``refine_boundaries``.
+        cut lands because it is short. The cut may still carry the boundary further up. No
+        effect without ``extend_limbs`` and ``refine_boundaries``. ``None`` (the default):
+        as ``merge_body``, measured with it (session 12; README, ``hold_limbs``): with the
+        trunk one part, SHREC'07 cat 384's and horse 385's legs keep their thighs (the per-class
+        check's fourlegs 1/5 -> 2/5). With the defaults it would change the recognition's
+        tagging of SHREC'07 horse 382 and pig 383 (their head tagged a fifth leg;
+        tests/python/test_recognition.py), whose exemplars were built without it.
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional
@@ -827,6 +831,7 @@ def segment(
     limb_log: list[str] = []
     limb_faces = 0
     limbs = None
+    hold = bool(merge_body) if limb_hold is None else bool(limb_hold)
     if extend_limbs and len(parts) > 2:
         say("limb boundaries")
         limbs = _extend_limbs(mesh.vertices, mesh.faces, face_labels, mu, flare=float(limb_flare),
@@ -842,7 +847,7 @@ def segment(
                           band_width=float(refine_band_width), convex_eta=float(refine_convex_eta))
         refine_log, moved_faces = refined.log, refined.moved_faces
         face_labels = refined.face_labels
-        if limb_hold and limbs is not None and limbs.extended:
+        if hold and limbs is not None and limbs.extended:
             face_labels, hold_log = _hold_limbs(mesh.faces, limbs, face_labels)
             limb_log = limb_log + hold_log
     if limb_faces or moved_faces:
@@ -899,7 +904,7 @@ def segment(
         "refined_faces": int(moved_faces), "refine_log": list(refine_log),
         "merge_body": bool(merge_body), "body_log": list(body_log),
         "extend_limbs": bool(extend_limbs), "limb_flare": float(limb_flare),
-        "limb_hold": bool(limb_hold),
+        "limb_hold": bool(hold),
         "limb_faces": int(limb_faces), "limb_log": list(limb_log),
         "seed": int(seed), "mu_spread": spread, "flat_mu": flat,
         "merged_small_parts": int(seg.merged_small_parts),

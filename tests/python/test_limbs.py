@@ -370,7 +370,7 @@ def test_the_refinement_does_not_cut_a_ham_off_at_the_knee(ham_fourleg, seed):
     area = mesh.face_areas()
     unrefined = _ham_shares(obj, np.asarray(segment(mesh, refine_boundaries=False).face_labels),
                             area)
-    seg = segment(mesh)
+    seg = segment(mesh, limb_hold=True)
     shares = _ham_shares(obj, np.asarray(seg.face_labels), area)
     assert seg.params["limb_hold"]
     assert np.all(shares >= unrefined - 1e-9), (shares, unrefined, seg.params["limb_log"])
@@ -398,4 +398,5 @@ def test_shrec_cat_legs_keep_their_thighs():
     result = bench.check_model(off, segs, "fourleg", labels=held)
     assert result["passed"] and result["n_passed"] >= 10, result["n_passed"]
     unheld = np.asarray(segment(mesh, merge_body=True, limb_hold=False).face_labels)
+    assert not segment(mesh).params["limb_hold"], "off with the defaults, as merge_body"
     assert bench.check_model(off, segs, "fourleg", labels=unheld)["n_passed"] < result["n_passed"]
