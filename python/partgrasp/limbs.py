@@ -36,6 +36,10 @@ re-sorts parts by area afterwards).
 
 Measured on the SHREC'07 development set (README, ``partgrasp.limbs``): 1−RI 0.1403 → 0.1363 and
 CD 0.2135 → 0.2038 over 95 models, the per-class check unchanged (20 / 25).
+
+:func:`hold_limbs` runs after the boundary refinement (``segment(limb_hold=...)``): a limb the
+step carried up onto its flare keeps what the step gave it, since the refinement's band, as wide
+as the flare ring, otherwise reaches back down to the knee and cuts there (session 12).
 """
 
 from __future__ import annotations

@@ -387,8 +387,9 @@ def test_shrec_cat_legs_keep_their_thighs():
     # check (benchmarks/bench_seg_parts.py): 12, against 4 without the hold.
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location(
-        "bench_seg_parts", Path(__file__).resolve().parents[2] / "benchmarks" / "bench_seg_parts.py")
+    root = Path(__file__).resolve().parents[2]
+    spec = importlib.util.spec_from_file_location("bench_seg_parts",
+                                                  root / "benchmarks" / "bench_seg_parts.py")
     bench = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(bench)
     off = SHREC / "off" / "384.off"
