@@ -68,6 +68,7 @@ void bind_reeb(py::module_& m) {
       .def_readwrite("junction_cut_convex_eta", &PartOptions::junction_cut_convex_eta)
       .def_readwrite("junction_cut_attribute", &PartOptions::junction_cut_attribute)
       .def_readwrite("junction_cut_sequential", &PartOptions::junction_cut_sequential)
+      .def_readwrite("junction_cut_refused_on_cut", &PartOptions::junction_cut_refused_on_cut)
       .def_readwrite("junction_cut_own_part", &PartOptions::junction_cut_own_part)
       .def_readwrite("junction_cut_curve_length", &PartOptions::junction_cut_curve_length)
       .def_readwrite("junction_cut_small_parts", &PartOptions::junction_cut_small_parts)

@@ -478,12 +478,14 @@ double curve_length_of(const PairCrease& pc) {
 
 // refine_boundaries, and with `creases` its scoring form: every pair's minimum cut is then taken
 // from the input labels, none is applied, and each pair's crease and length along its cut are
-// appended (see cut_creases).
+// appended (see cut_creases). With `refused` (refining form only): the crease along every cut the
+// disconnection or part-graph test refuses, which is not applied.
 BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
                                const Eigen::Ref<const IndexVector>& face_labels, double band_width,
                                double convex_eta, double max_band_share,
                                std::vector<PairCrease>* creases, bool narrow_first,
-                               const DualGraph* prebuilt = nullptr) {
+                               const DualGraph* prebuilt = nullptr,
+                               std::vector<PairCrease>* refused = nullptr) {
   const Index m = faces.rows();
   if (face_labels.size() != m)
     throw InvalidInputError(cat("refine_boundaries: face_labels has ", face_labels.size(),
@@ -672,17 +674,17 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
     }
     // The crease (Σ dihedral × length over concave edges) and length of the edges between faces
     // labelled a and b by `lab` (scoring form).
-    auto record = [&](const std::vector<Index>& lab) {
+    auto record = [&](const std::vector<Index>& lab, std::vector<PairCrease>* into) {
       PairCrease pc{a, b, 0.0, 0.0};
       for (std::size_t i = 0; i < ia.size(); ++i) {
         if (lab[ia[i]] != lab[ib[i]]) add_cut_edge(pc, g, inner_edge[i], vertices);
       }
       pc.curve_length = curve_length_of(pc);
-      creases->push_back(pc);
+      into->push_back(pc);
     };
     if (!has_snk || !has_src) {
       result.log.push_back(tag + "kept (a side has no terminal)");
-      if (creases) record(lab_ab);
+      if (creases) record(lab_ab, creases);
       continue;
     }
     const std::int64_t flow_value = flow.max_flow(src, snk);
@@ -695,7 +697,7 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
         moved += new_lab[i] != lab_ab[i];
       }
     if (creases) {  // the cut itself, whether or not refine_boundaries would take it
-      record(new_lab);
+      record(new_lab, creases);
       continue;
     }
     if (moved == 0) {
@@ -706,12 +708,14 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
     const auto after = components(ia, ib, new_lab, a, b);
     if (after.first > before.first || after.second > before.second) {
       result.log.push_back(tag + "kept (the cut would disconnect a part)");
+      if (refused) record(new_lab, refused);
       continue;
     }
     IndexVector trial = labels;
     for (Index i = 0; i < n_ab; ++i) trial[faces_ab[i]] = new_lab[i];
     if (pair_loops(g, touch, trial, a, b, vsets) != before_loops) {
       result.log.push_back(tag + "kept (the cut would change the part graph)");
+      if (refused) record(new_lab, refused);
       continue;
     }
     labels = std::move(trial);
@@ -733,13 +737,27 @@ std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                     const Eigen::Ref<const IndexVector>& face_labels,
                                     double band_width, double convex_eta, double max_band_share,
                                     bool sequential, IndexVector* labels_out,
-                                    const DualGraph* graph) {
+                                    const DualGraph* graph, bool refused_on_cut) {
   if (graph && graph->face_a.size() != 3 * faces.rows() / 2)
     throw InvalidInputError("cut_creases: the dual graph was built from another mesh");
   if (sequential) {
+    std::vector<PairCrease> refused;
     IndexVector labels = refine_impl(vertices, faces, face_labels, band_width, convex_eta,
-                                     max_band_share, nullptr, true, graph).face_labels;
+                                     max_band_share, nullptr, true, graph,
+                                     refused_on_cut ? &refused : nullptr).face_labels;
     auto out = boundary_creases(vertices, faces, labels, graph);
+    if (!refused.empty()) {
+      // A refused cut still shows where the surface folds between its two parts: the tests
+      // refuse it for what applying it would do to the labels (join a third part, split one),
+      // not for where it runs. Its pair keeps its boundary in the labels and is judged on the
+      // cut (built-in fourleg 9: a hind leg's cut follows its crease but for the rump's border,
+      // which it runs along; on μ's isoline, the boundary kept, the junction has no crease).
+      std::map<std::pair<Index, Index>, PairCrease> by_pair;
+      for (auto& pc : out) by_pair[{pc.a, pc.b}] = std::move(pc);
+      for (auto& pc : refused) by_pair[{pc.a, pc.b}] = std::move(pc);
+      out.clear();
+      for (auto& [key, pc] : by_pair) out.push_back(std::move(pc));
+    }
     if (labels_out) *labels_out = std::move(labels);
     return out;
   }

@@ -767,7 +767,7 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       const IndexVector fp = face_parts_of(lab);
       cuts = cut_creases(vertices, faces, fp, options.junction_cut_band_width,
                          options.junction_cut_convex_eta, 0.5, options.junction_cut_sequential,
-                         &cut_labels, &cut_graph);
+                         &cut_labels, &cut_graph, options.junction_cut_refused_on_cut);
       if (options.junction_cut_once) {
         base_cuts = cuts;
         base_cut_labels = cut_labels;

@@ -87,13 +87,16 @@ struct PairCrease {
 /// cuts are taken in turn, shortest boundary first, as refine_boundaries takes and refuses them,
 /// and @p labels_out receives the labels they leave (else the input labels). @p graph, when
 /// given, is dual_graph(vertices, faces, convex_eta) built once by the caller (the mesh is then
-/// not checked again).
+/// not checked again). With @p sequential and @p refused_on_cut, a pair whose cut
+/// refine_boundaries refuses (it would disconnect a part or change the part graph) is given the
+/// crease along that cut rather than along its boundary, which the labels keep.
 std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                     const Eigen::Ref<const IndexVector>& face_labels,
                                     double band_width = 1.5, double convex_eta = 0.03,
                                     double max_band_share = 0.5, bool sequential = false,
                                     IndexVector* labels_out = nullptr,
-                                    const DualGraph* graph = nullptr);
+                                    const DualGraph* graph = nullptr,
+                                    bool refused_on_cut = false);
 
 /// @brief The crease along each pair's boundary in @p face_labels as it is (Σ dihedral × length
 /// over its concave mesh edges, its length and its edges' midpoints), pairs in order of their ids.

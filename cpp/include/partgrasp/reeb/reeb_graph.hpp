@@ -201,6 +201,13 @@ struct PartOptions {
   /// With `junction_cut_band_width`: the cuts as refine_boundaries takes them (each pair on the
   /// labels the previous left, refusals kept), not each pair's own from the filter's labels.
   bool junction_cut_sequential = false;
+  /// With `junction_cut_sequential`: a pair whose cut refine_boundaries refuses (the cut would
+  /// disconnect a part or change the part graph: here it would make the pair's limb adjacent to
+  /// a third part whose border it runs along) is judged on that cut, not on the boundary the
+  /// refusal keeps, which is μ's isoline wherever the cut was not taken. The refusal is about
+  /// applying the cut to the labels; where the surface folds is what the cut shows. Built-in
+  /// fourleg 9's hind leg: 0.246 on its isoline, kept on its cut.
+  bool junction_cut_refused_on_cut = true;
   /// With `junction_cut_attribute`: a concave edge between two parts (after the cuts) counts for
   /// their junction only, one inside a part only for a junction of that part.
   bool junction_cut_own_part = false;
