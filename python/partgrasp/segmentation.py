@@ -571,10 +571,9 @@ def segment(
         fast-marching / iDT μ (threshold 0.4) and 1.571 / 1.571 on the cut. With
         ``geodesic="fast_marching_idt"`` and ``narrowing_elongation``: built-ins 59 / 58 of
         60 (fast marching, isoline), per-class 20 / 20 of 25, dev 1−RI 0.1316 / 0.1363, at 10K
-        vertices 0.35 / 0.33 s (README, "Session 11"). Built-in fourleg 9 fails with it: its
-        cuts are taken in turn, and one hind leg's cut, taken after the other's, lies wholly
-        off its crease (0 on its own edges, 0.25 with the attributed creases; 0.72 with the
-        pairs' cuts taken independently, ``PartOptions.junction_cut_sequential`` off).
+        vertices 0.35 / 0.33 s (README, "Session 11"). A pair whose cut refine_boundaries
+        refuses is also read on that cut where it runs along a crease
+        (``PartOptions.junction_cut_refused_on_cut``, session 12: built-in fourleg 9's hind leg).
     refine_boundaries : bool
         After the merge filter, move each boundary between two adjacent parts onto a minimum
         cut through a band around it (Katz & Tal 2003, §4; :func:`partgrasp.boundaries.

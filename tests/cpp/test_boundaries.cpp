@@ -161,6 +161,47 @@ TEST(Boundaries, CutCreasesReadTheCreaseOnTheCutNotOnTheOffsetBoundary) {
             "parts 0-1: 416 faces moved, cut 88336 -> 304");
 }
 
+TEST(Boundaries, SequentialCutCreasesReturnTheCutsRefineBoundariesRefuses) {
+  // A third part (2) holds a sector of the thick cylinder and its step, up to the crease. The
+  // cut of 0-1 runs round the crease, which it reaches beside part 2 as well, so taking it would
+  // make parts 1 and 2 adjacent: refine_boundaries refuses it and keeps the offset boundary at
+  // z = 0.8, where the surface does not fold. With refused_on_cut the sequential scoring also
+  // returns the cut it refused (its 0-1 edges on the 90° crease: π/2), marked, after the
+  // boundaries, which are those refine_boundaries leaves (the kept one ~0). Built-in fourleg 9's
+  // hind leg is this case: its crease passes within a face of the rump's part.
+  const auto m = dyadic_stepped_cylinder();
+  IndexVector lab = labels_above(m, 0.8);
+  for (Index f = 0; f < m.f.rows(); ++f) {
+    const Eigen::Vector3d c = centroid(m, f);
+    if (c.z() <= 0 && std::abs(std::atan2(c.y(), c.x())) < 0.6) lab[f] = 2;
+  }
+  // The Python reference's log (partgrasp.boundaries._refine_boundaries_py) on these labels.
+  const auto refined = refine_boundaries(m.v, m.f, lab, 2.0);
+  ASSERT_EQ(refined.log.size(), 2u);
+  EXPECT_EQ(refined.log[0], "parts 0-1: kept (the cut would change the part graph)");
+  EXPECT_EQ(refined.log[1], "parts 0-2: unchanged (cut 66222)");
+  for (const bool on_cut : {false, true}) {
+    IndexVector cut_labels;
+    const auto cut =
+        cut_creases(m.v, m.f, lab, 2.0, 0.03, 0.5, true, &cut_labels, nullptr, on_cut);
+    ASSERT_EQ(cut.size(), on_cut ? 3u : 2u);
+    EXPECT_TRUE((cut_labels.array() == lab.array()).all()) << "a refused cut is not applied";
+    for (int k = 0; k < 2; ++k) {  // the boundaries, pairs in order, as boundary_creases reads
+      EXPECT_EQ(cut[k].a, 0);
+      EXPECT_EQ(cut[k].b, k + 1);
+      EXPECT_FALSE(cut[k].refused);
+    }
+    EXPECT_LT(cut[0].crease / cut[0].length, 1e-6);  // the kept boundary at z = 0.8
+    if (!on_cut) continue;
+    EXPECT_TRUE(cut[2].refused);
+    EXPECT_EQ(cut[2].a, 0);
+    EXPECT_EQ(cut[2].b, 1);
+    EXPECT_NEAR(cut[2].crease / cut[2].length, M_PI / 2, 1e-9);
+    for (const auto& p : cut[2].midpoints) EXPECT_NEAR(p[2], 0.0, 1e-12);
+    EXPECT_DOUBLE_EQ(cut[2].curve_length, cut_curve_length(cut[2]));
+  }
+}
+
 TEST(Boundaries, DualGraphTellsConcaveFromConvexEdges) {
   const auto m = dyadic_stepped_cylinder();
   const auto g = dual_graph(m.v, m.f, 0.1);

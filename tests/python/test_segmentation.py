@@ -65,14 +65,15 @@ _EXPECTED = {
 }
 # Seeds measured to fail with the default filter (known defects, reported; strict xfail, so a fix
 # shows up). With geodesic="fast_marching_idt" and junction_test="cut" (the defaults since
-# session 11) fourleg 9 fails: a hind leg's junction scores 0.25 on its cut and is erased.
+# session 11) fourleg 9 failed until session 12: a hind leg's junction scored 0.25 on the
+# isoline its refused cut left (PartOptions.junction_cut_refused_on_cut, see the test below).
 # With fast-marching μ and the isoline test (sessions 8-10) chair 8 (a leg junction judged
 # creaseless) and fourleg 1 (its tail too short for the narrowing rule, fewer levels than a
 # persistent tip; narrowing_elongation now gives it its part) failed; heat failed chair 8,
 # plier 2, fourlegs 1, 8. Cups 4 and 9 failed until resolve_loop_crossings (session 8).
 _KNOWN_FAILURES = {
     "table": set(), "cup": set(), "chair": set(), "plier": set(),
-    "fourleg": {9}, "human": set(),
+    "fourleg": set(), "human": set(),
 }
 
 
@@ -104,6 +105,44 @@ def test_builtin_objects_keep_their_parts(name, seed):
         assert seg.n_parts == 5
     if name == "cup":  # body + handle, and the handle's loop
         assert seg.n_parts == 2 and seg.cycle_rank == 1
+
+
+@pytest.mark.parametrize("on_cut", [True, False])
+def test_a_limb_whose_cut_is_refused_is_judged_on_that_cut(on_cut, monkeypatch):
+    # Built-in fourleg 9: one hind leg's crease passes within a face of the border of the
+    # filter's rump part (the tail's part reaches down the rump), so the cut along it would make
+    # the leg adjacent to the rump; refine_boundaries refuses such a cut and the junction test,
+    # which takes the cuts in turn as refine_boundaries does, read the leg's junction on the
+    # isoline the refusal kept: 0.246 (threshold 0.4), and the leg joined the body. The refusal
+    # is about the labels, not the crease: with junction_cut_refused_on_cut the junction is
+    # also read on the refused cut (0.521) and the leg keeps its part. The same cut is refused
+    # with the other hind leg's cut taken first or not at all (session 12).
+    import partgrasp._core.reeb as core_reeb
+
+    make_options = core_reeb.PartOptions
+
+    def options():
+        opts = make_options()
+        opts.junction_cut_refused_on_cut = on_cut
+        return opts
+
+    monkeypatch.setattr(core_reeb, "PartOptions", options)
+    obj = make_object("fourleg", seed=9)
+    mesh = obj.to_mesh()
+    seg = segment(mesh)
+    area = mesh.face_areas()
+    body, = _gt_parts(obj, "body")
+    body_label, _ = _majority(seg.face_labels, obj.face_parts == body, area)
+    legs = []
+    for leg in _gt_parts(obj, "leg"):
+        label, share = _majority(seg.face_labels, obj.face_parts == leg, area)
+        assert share > 0.9
+        legs.append(label)
+    assert (body_label not in legs) == on_cut
+    assert len(set(legs) - {body_label}) == (4 if on_cut else 3)
+    assert seg.n_parts == (7 if on_cut else 6)
+    merged = [line for line in seg.params["merge_log"] if "[6-23]" in line and "flat" in line]
+    assert bool(merged) != on_cut  # off: the leg's junction (levels 6-23) merged as creaseless
 
 
 @pytest.mark.parametrize("elongation", [True, False])

@@ -680,6 +680,7 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
         if (lab[ia[i]] != lab[ib[i]]) add_cut_edge(pc, g, inner_edge[i], vertices);
       }
       pc.curve_length = curve_length_of(pc);
+      pc.refused = into == refused;
       into->push_back(pc);
     };
     if (!has_snk || !has_src) {
@@ -746,18 +747,9 @@ std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                      max_band_share, nullptr, true, graph,
                                      refused_on_cut ? &refused : nullptr).face_labels;
     auto out = boundary_creases(vertices, faces, labels, graph);
-    if (!refused.empty()) {
-      // A refused cut still shows where the surface folds between its two parts: the tests
-      // refuse it for what applying it would do to the labels (join a third part, split one),
-      // not for where it runs. Its pair keeps its boundary in the labels and is judged on the
-      // cut (built-in fourleg 9: a hind leg's cut follows its crease but for the rump's border,
-      // which it runs along; on μ's isoline, the boundary kept, the junction has no crease).
-      std::map<std::pair<Index, Index>, PairCrease> by_pair;
-      for (auto& pc : out) by_pair[{pc.a, pc.b}] = std::move(pc);
-      for (auto& pc : refused) by_pair[{pc.a, pc.b}] = std::move(pc);
-      out.clear();
-      for (auto& [key, pc] : by_pair) out.push_back(std::move(pc));
-    }
+    // The cuts refused, after the boundaries (the merge filter's junction test weighs the two:
+    // PartOptions::junction_cut_refused_on_cut).
+    for (auto& pc : refused) out.push_back(std::move(pc));
     if (labels_out) *labels_out = std::move(labels);
     return out;
   }

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <set>
+#include <tuple>
 #include <unordered_map>
 
 #include "mesh/topology.hpp"
@@ -746,11 +748,13 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
       for (std::size_t p = 0; p < base_node.size(); ++p) now[p] = lab[base_node[p]];
       cut_labels.resize(base_cut_labels.size());
       for (Index f = 0; f < base_cut_labels.size(); ++f) cut_labels[f] = now[base_cut_labels[f]];
-      std::map<std::pair<Index, Index>, PairCrease> merged;
+      // Refused cuts (junction_cut_refused_on_cut) unite apart from the boundaries.
+      std::map<std::tuple<Index, Index, bool>, PairCrease> merged;
       for (const auto& pc : base_cuts) {
         const Index a = now[pc.a], b = now[pc.b];
         if (a == b) continue;
-        auto& m = merged[{std::min(a, b), std::max(a, b)}];
+        auto& m = merged[{std::min(a, b), std::max(a, b), pc.refused}];
+        m.refused = pc.refused;
         m.a = std::min(a, b);
         m.b = std::max(a, b);
         m.crease += pc.crease;
@@ -779,14 +783,31 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
         have_base = true;
       }
     }
+    auto len_of = [&](const PairCrease& pc) {
+      return options.junction_cut_curve_length ? pc.curve_length : pc.length;
+    };
+    // PartOptions::junction_cut_refused_on_cut: a refused cut is read only where it runs along a
+    // crease itself, and only raises its pair's score (a boundary of the labels is judged as
+    // before).
+    auto on_crease = [&](const PairCrease& pc) {
+      return pc.refused && pc.crease >= options.concavity_threshold * len_of(pc);
+    };
+    auto raise = [&](const PairCrease& pc, double crease, double length) {
+      const auto it = per_pair.find({pc.a, pc.b});
+      if (it == per_pair.end()) return;  // no longer adjacent after the other cuts
+      const auto [c0, l0] = it->second;
+      if (crease * l0 > c0 * length) it->second = {crease, length};
+    };
     if (!options.junction_cut_attribute) {
-      for (const auto& pc : cuts) per_pair[{pc.a, pc.b}] = {pc.crease, pc.length};
+      for (const auto& pc : cuts)
+        if (!pc.refused) per_pair[{pc.a, pc.b}] = {pc.crease, pc.length};
+      for (const auto& pc : cuts)
+        if (on_crease(pc)) raise(pc, pc.crease, pc.length);
       return per_pair;
     }
     // Every concave edge within the radius to the cut point minimising d × girth (the girth the
     // cut's length), as attributed_concavity does with isoline points.
     const double radius = options.concavity_radius * diag;
-    std::vector<double> crease(cuts.size(), 0.0);
     if (!(radius > 0)) return per_pair;
     // Cut points hashed by cells of the radius, so each crease edge reads the 27 cells around it.
     struct KeyHash {
@@ -799,51 +820,77 @@ PartSegmentation segment_parts(const VertexRef& vertices, const FaceRef& faces,
                                          static_cast<std::int64_t>(std::floor(x[1] / radius)),
                                          static_cast<std::int64_t>(std::floor(x[2] / radius))};
     };
-    std::unordered_map<std::array<std::int64_t, 3>, std::vector<std::pair<std::size_t, std::size_t>>,
-                       KeyHash> grid;
-    for (std::size_t k = 0; k < cuts.size(); ++k)
-      for (std::size_t i = 0; i < cuts[k].midpoints.size(); ++i)
-        grid[cell(cuts[k].midpoints[i])].emplace_back(k, i);
     std::vector<double> girth(cuts.size());
     for (std::size_t k = 0; k < cuts.size(); ++k)
       girth[k] = std::pow(cuts[k].length, options.concavity_girth_exponent);
-    for (std::size_t c = 0; c < crease_mid.size(); ++c) {
-      const auto& p = crease_mid[c];
-      double best = INFINITY;
-      std::size_t arg = cuts.size();
-      // With junction_cut_own_part: a crease between two parts counts for their junction only,
-      // one inside a part for a junction of that part only.
-      const Index pa = cut_labels(crease_faces[c][0]), pb = cut_labels(crease_faces[c][1]);
-      const auto key0 = cell(p);
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const auto it = grid.find({key0[0] + dx, key0[1] + dy, key0[2] + dz});
-            if (it == grid.end()) continue;
-            for (const auto& [k, i] : it->second) {
-              if (options.junction_cut_own_part) {
-                const bool eligible =
-                    pa != pb ? (std::min(pa, pb) == cuts[k].a && std::max(pa, pb) == cuts[k].b)
-                             : (cuts[k].a == pa || cuts[k].b == pa);
-                if (!eligible) continue;
-              }
-              const auto& q = cuts[k].midpoints[i];
-              const double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
-                                (q[2] - p[2]) * (q[2] - p[2]);
-              if (d2 >= radius * radius) continue;
-              const double key = std::sqrt(d2) * girth[k];
-              // Ties to the lowest pair, whatever the cells' order.
-              if (key < best || (key == best && k < arg)) {
-                best = key;
-                arg = k;
+    // Each concave edge to the nearest cut of `use`; with `refused_last`, to a refused cut only
+    // where no other cut of `use` lies within the radius.
+    auto attribute = [&](const std::vector<char>& use, bool refused_last) {
+      std::vector<double> crease(cuts.size(), 0.0);
+      std::unordered_map<std::array<std::int64_t, 3>,
+                         std::vector<std::pair<std::size_t, std::size_t>>, KeyHash> grid;
+      for (std::size_t k = 0; k < cuts.size(); ++k)
+        if (use[k])
+          for (std::size_t i = 0; i < cuts[k].midpoints.size(); ++i)
+            grid[cell(cuts[k].midpoints[i])].emplace_back(k, i);
+      for (std::size_t c = 0; c < crease_mid.size(); ++c) {
+        const auto& p = crease_mid[c];
+        // best[1], arg[1]: the nearest refused cut (refused_last).
+        double best[2] = {INFINITY, INFINITY};
+        std::size_t arg[2] = {cuts.size(), cuts.size()};
+        // With junction_cut_own_part: a crease between two parts counts for their junction only,
+        // one inside a part for a junction of that part only.
+        const Index pa = cut_labels(crease_faces[c][0]), pb = cut_labels(crease_faces[c][1]);
+        const auto key0 = cell(p);
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dz = -1; dz <= 1; ++dz) {
+              const auto it = grid.find({key0[0] + dx, key0[1] + dy, key0[2] + dz});
+              if (it == grid.end()) continue;
+              for (const auto& [k, i] : it->second) {
+                if (options.junction_cut_own_part) {
+                  const bool eligible =
+                      pa != pb ? (std::min(pa, pb) == cuts[k].a && std::max(pa, pb) == cuts[k].b)
+                               : (cuts[k].a == pa || cuts[k].b == pa);
+                  if (!eligible) continue;
+                }
+                const auto& q = cuts[k].midpoints[i];
+                const double d2 = (q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) +
+                                  (q[2] - p[2]) * (q[2] - p[2]);
+                if (d2 >= radius * radius) continue;
+                const double key = std::sqrt(d2) * girth[k];
+                const int tier = refused_last && cuts[k].refused;
+                // Ties to the lowest pair, whatever the cells' order.
+                if (key < best[tier] || (key == best[tier] && k < arg[tier])) {
+                  best[tier] = key;
+                  arg[tier] = k;
+                }
               }
             }
-          }
-      if (arg < cuts.size()) crease[arg] += crease_weight[c];
-    }
+        const std::size_t to = arg[0] < cuts.size() ? arg[0] : arg[1];
+        if (to < cuts.size()) crease[to] += crease_weight[c];
+      }
+      return crease;
+    };
+    // The boundaries of the labels, attributed among themselves.
+    std::vector<char> use(cuts.size());
+    for (std::size_t k = 0; k < cuts.size(); ++k) use[k] = !cuts[k].refused;
+    const auto crease = attribute(use, false);
     for (std::size_t k = 0; k < cuts.size(); ++k)
-      per_pair[{cuts[k].a, cuts[k].b}] = {
-          crease[k], options.junction_cut_curve_length ? cuts[k].curve_length : cuts[k].length};
+      if (use[k]) per_pair[{cuts[k].a, cuts[k].b}] = {crease[k], len_of(cuts[k])};
+    // Refused cuts along creases in place of their pairs' boundaries, after every other
+    // boundary: a crease another pair's boundary is nearest to stays with it (on a table whose
+    // top and leg meet through a band of the top's corner, the corner/leg cut is refused and runs
+    // on the crease the accepted top/corner cut already holds).
+    std::set<std::pair<Index, Index>> replaced;
+    for (const auto& pc : cuts)
+      if (on_crease(pc)) replaced.insert({pc.a, pc.b});
+    if (replaced.empty()) return per_pair;
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      use[k] = replaced.count({cuts[k].a, cuts[k].b}) ? on_crease(cuts[k]) : !cuts[k].refused;
+    const auto crease_refused = attribute(use, true);
+    for (std::size_t k = 0; k < cuts.size(); ++k)
+      if (cuts[k].refused && use[k]) raise(cuts[k], crease_refused[k], len_of(cuts[k]));
     return per_pair;
   };
 

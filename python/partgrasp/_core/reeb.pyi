@@ -92,6 +92,7 @@ class PartOptions:
     junction_cut_curve_length: bool
     junction_cut_once: bool
     junction_cut_own_part: bool
+    junction_cut_refused_on_cut: bool
     junction_cut_sequential: bool
     junction_cut_small_parts: bool
     merge_follows_continuations: bool

@@ -77,6 +77,8 @@ struct PairCrease {
   std::vector<std::array<Index, 2>> ends;        ///< and end vertices
   /// Length of the curve through the edges' midpoints (the zigzag's curve; see boundaries.cpp).
   double curve_length = 0.0;
+  /// A cut refine_boundaries refused (cut_creases' refused_on_cut), not a boundary of the labels.
+  bool refused = false;
 };
 
 /// @brief The minimum cut refine_boundaries would take between each pair of adjacent parts, each
@@ -87,9 +89,9 @@ struct PairCrease {
 /// cuts are taken in turn, shortest boundary first, as refine_boundaries takes and refuses them,
 /// and @p labels_out receives the labels they leave (else the input labels). @p graph, when
 /// given, is dual_graph(vertices, faces, convex_eta) built once by the caller (the mesh is then
-/// not checked again). With @p sequential and @p refused_on_cut, a pair whose cut
-/// refine_boundaries refuses (it would disconnect a part or change the part graph) is given the
-/// crease along that cut rather than along its boundary, which the labels keep.
+/// not checked again). With @p sequential and @p refused_on_cut, every cut refine_boundaries
+/// refuses (it would disconnect a part or change the part graph; the labels keep the pair's
+/// boundary) follows the boundaries as one more entry of its pair, marked `refused`.
 std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                     const Eigen::Ref<const IndexVector>& face_labels,
                                     double band_width = 1.5, double convex_eta = 0.03,

@@ -201,12 +201,19 @@ struct PartOptions {
   /// With `junction_cut_band_width`: the cuts as refine_boundaries takes them (each pair on the
   /// labels the previous left, refusals kept), not each pair's own from the filter's labels.
   bool junction_cut_sequential = false;
-  /// With `junction_cut_sequential`: a pair whose cut refine_boundaries refuses (the cut would
-  /// disconnect a part or change the part graph: here it would make the pair's limb adjacent to
-  /// a third part whose border it runs along) is judged on that cut, not on the boundary the
-  /// refusal keeps, which is μ's isoline wherever the cut was not taken. The refusal is about
-  /// applying the cut to the labels; where the surface folds is what the cut shows. Built-in
-  /// fourleg 9's hind leg: 0.246 on its isoline, kept on its cut.
+  /// With `junction_cut_sequential` and `junction_cut_attribute`: a pair whose cut
+  /// refine_boundaries refuses (the cut would disconnect a part or change the part graph, so the
+  /// labels keep the pair's boundary: μ's isoline, wherever the crease lies) is also judged on
+  /// that cut, and keeps the higher of the two scores, when the cut runs along a crease itself
+  /// (the concave crease on its own edges is at least `concavity_threshold` per unit of its
+  /// length). The cut then counts the creases within `concavity_radius` that no other pair's
+  /// boundary is nearer (d × girth) to, the other pairs' boundaries attributed as before: a
+  /// crease along a boundary of the labels stays that boundary's. The refusal is about applying
+  /// the cut to the labels, not about where the surface folds. Built-in fourleg 9: a hind leg's
+  /// crease passes within a face of the border of the rump's part, so its cut, which runs along
+  /// it, would make the leg adjacent to the rump and is refused; on its isoline the junction
+  /// scored 0.246 (threshold 0.4), on the cut 0.521. A refused cut across flat surface (two
+  /// halves of a table top, SHREC'07 143: 0.14 on its own edges) is not read.
   bool junction_cut_refused_on_cut = true;
   /// With `junction_cut_attribute`: a concave edge between two parts (after the cuts) counts for
   /// their junction only, one inside a part only for a junction of that part.
