@@ -201,14 +201,14 @@ struct PartOptions {
   /// With `junction_cut_band_width`: the cuts as refine_boundaries takes them (each pair on the
   /// labels the previous left, refusals kept), not each pair's own from the filter's labels.
   bool junction_cut_sequential = false;
-  /// With `junction_cut_sequential` and `junction_cut_attribute`: a pair whose cut
-  /// refine_boundaries refuses (the cut would disconnect a part or change the part graph, so the
-  /// labels keep the pair's boundary: μ's isoline, wherever the crease lies) is also judged on
-  /// that cut, and keeps the higher of the two scores, when the cut runs along a crease itself
-  /// (the concave crease on its own edges is at least `concavity_threshold` per unit of its
-  /// length). The cut then counts the creases within `concavity_radius` that no other pair's
-  /// boundary is nearer (d × girth) to, the other pairs' boundaries attributed as before: a
-  /// crease along a boundary of the labels stays that boundary's. The refusal is about applying
+  /// With `junction_cut_sequential`: a pair whose cut refine_boundaries refuses (the cut would
+  /// disconnect a part or change the part graph, so the labels keep the pair's boundary: μ's
+  /// isoline, wherever the crease lies) is also judged on that cut, and keeps the higher of the
+  /// two scores, when the cut runs along a crease itself (the concave crease on its own edges is
+  /// at least `concavity_threshold` per unit of its length). With `junction_cut_attribute` the
+  /// cut counts the creases within `concavity_radius` that no other pair's boundary is nearer
+  /// (d × girth) to, the boundaries attributed among themselves as before: a crease along a
+  /// boundary of the labels stays that boundary's. The refusal is about applying
   /// the cut to the labels, not about where the surface folds. Built-in fourleg 9: a hind leg's
   /// crease passes within a face of the border of the rump's part, so its cut, which runs along
   /// it, would make the leg adjacent to the rump and is refused; on its isoline the junction
