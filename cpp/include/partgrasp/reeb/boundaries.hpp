@@ -77,6 +77,8 @@ struct PairCrease {
   std::vector<std::array<Index, 2>> ends;        ///< and end vertices
   /// Length of the curve through the edges' midpoints (the zigzag's curve; see boundaries.cpp).
   double curve_length = 0.0;
+  /// A cut refine_boundaries refused (cut_creases' refused_on_cut), not a boundary of the labels.
+  bool refused = false;
 };
 
 /// @brief The minimum cut refine_boundaries would take between each pair of adjacent parts, each
@@ -87,13 +89,16 @@ struct PairCrease {
 /// cuts are taken in turn, shortest boundary first, as refine_boundaries takes and refuses them,
 /// and @p labels_out receives the labels they leave (else the input labels). @p graph, when
 /// given, is dual_graph(vertices, faces, convex_eta) built once by the caller (the mesh is then
-/// not checked again).
+/// not checked again). With @p sequential and @p refused_on_cut, every cut refine_boundaries
+/// refuses (it would disconnect a part or change the part graph; the labels keep the pair's
+/// boundary) follows the boundaries as one more entry of its pair, marked `refused`.
 std::vector<PairCrease> cut_creases(VertexRef vertices, FaceRef faces,
                                     const Eigen::Ref<const IndexVector>& face_labels,
                                     double band_width = 1.5, double convex_eta = 0.03,
                                     double max_band_share = 0.5, bool sequential = false,
                                     IndexVector* labels_out = nullptr,
-                                    const DualGraph* graph = nullptr);
+                                    const DualGraph* graph = nullptr,
+                                    bool refused_on_cut = false);
 
 /// @brief The crease along each pair's boundary in @p face_labels as it is (Σ dihedral × length
 /// over its concave mesh edges, its length and its edges' midpoints), pairs in order of their ids.
