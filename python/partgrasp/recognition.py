@@ -1096,7 +1096,107 @@ def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | Non
             break
         for i, eq in bad:
             forbid[i] |= np.array([proto.equivalence_class(pid) == eq for pid in proto.part_ids])
-    return _twins_agree(graph, proto, perm)
+    return _twins_agree(graph, proto, _mirror_pairs(graph, proto, perm))
+
+
+def _mirrors(graph: PartGraph) -> dict[int, int]:
+    """Mirror pairs of leaves: each leaf of the part graph to its mirror, if it has one.
+
+    Two leaves are mirrors when each is the other's nearest leaf -- over every leaf of the graph,
+    in the match's own node cost (:func:`_node_costs`) -- and they hang from the same parts.
+    Mutual nearest neighbours: no tolerance, so a pair of legs unlike each other by more than
+    :data:`TWIN_TOLERANCE` (a pig's front legs, one segmented longer than the other) is still
+    a pair when each is the likest part the other has; and two leaves that only share a
+    parent (a leg and the tail on one piece of a body cut in three) are none when either has
+    a likelier partner anywhere else."""
+    adj = graph.adjacency > 0
+    leaves = np.flatnonzero(adj.sum(axis=1) == 1)
+    if len(leaves) < 2:
+        return {}
+    x = graph.attributes[leaves]
+    cost = _node_costs(x, x)
+    np.fill_diagonal(cost, np.inf)
+    nearest = cost.argmin(axis=1)
+    out: dict[int, int] = {}
+    for a, b in enumerate(nearest):
+        if nearest[b] == a and np.array_equal(adj[leaves[a]], adj[leaves[b]]):
+            out[int(leaves[a])] = int(leaves[b])
+    return out
+
+
+def _mirror_pairs(graph: PartGraph, proto: PrototypeGraph,
+                  perm: list[str | None]) -> list[str | None]:
+    """Parts repeated an even number of times come in mirror pairs: a pair holds the class whole.
+
+    A fourleg's, a chair's, a human's repeated leaves are mirror images two by two (bilateral
+    symmetry): four legs are two pairs, while a head, a tail or a chair's back, a prototype's
+    single leaves, have no mirror. PATH matches parts one by one on their attributes, and where
+    the prototype's single leaf looks more like one of the object's legs than the prototype's
+    leg does (the fourleg prototype's legs, from the project's procedural animals, are 5.9
+    times longer than wide; SHREC'07's are 1.8-4.1), it gives it one leg of a pair. With its
+    body in one part (``segment(merge_body=True)``) SHREC'07 cow 381 and horse 382, which
+    have no tail part, had a leg tagged "tail" and only three "leg"; pig 383 had a front leg
+    "tail" and its curled tail a leg; wolf 384 a hind leg "tail" and its bushy tail a leg.
+
+    Where an object leaf ``j`` holding a single leaf part ``S`` of the prototype and a leaf
+    ``i`` holding a member of an even repeated class ``L`` (S a sibling of L's members in the
+    prototype) are mirrors (:func:`_mirrors`), ``j`` is one more member of L:
+
+    - if a leaf holds a member of L with no mirror (the odd one out among L's holders), it and
+      ``j`` exchange their parts -- of several, the one likest ``S`` (node cost against the
+      prototype's ``S``). Pig 383's tail and wolf 384's tail are the members without a mirror.
+    - else, if a member of L has no holder, ``j`` takes it and ``S`` is left without one
+      (reported in :attr:`Recognition.missing`): a missing tail is a part deleted, not a leg
+      renamed. Cow 381 and horse 382.
+    - else nothing changes (no holder of L to give ``S`` to).
+    """
+    mirror = _mirrors(graph)
+    if not mirror:
+        return perm
+    perm = list(perm)
+    padj = proto.adjacency > 0
+    pidx = {pid: n for n, pid in enumerate(proto.part_ids)}
+    cost = _node_costs(graph.attributes, proto.attributes)
+    pcost = _node_costs(proto.attributes, proto.attributes)
+    pair = {i: float(_node_costs(graph.attributes[[i]], graph.attributes[[j]])[0, 0])
+            for i, j in mirror.items()}
+
+    def eq_of(i: int) -> str | None:
+        return None if perm[i] is None else proto.equivalence_class(perm[i])
+
+    for eq, ids in sorted(proto.equivalence.items()):
+        if len(ids) < 2 or len(ids) % 2:
+            continue
+        nodes = [pidx[pid] for pid in ids]
+        if not all(padj[n].sum() == 1 for n in nodes):
+            continue
+        parent = padj[nodes[0]]
+        if not all(np.array_equal(padj[n], parent) for n in nodes):
+            continue
+        siblings = [n for n in range(proto.n_parts)
+                    if padj[n].sum() == 1 and np.array_equal(padj[n], parent)]
+        if any(proto.equivalence_class(proto.part_ids[n]) != eq
+               and proto.equivalents(proto.part_ids[n]) for n in siblings):
+            continue  # two repeated classes side by side: a mirror pair may hold one of each
+        # How far the prototype's single sibling leaves are from L's members: a mirror closer
+        # than that to a member is no such single part.
+        apart = {proto.part_ids[n]: float(pcost[n, nodes].min()) for n in siblings
+                 if proto.equivalence_class(proto.part_ids[n]) != eq}
+        for i in sorted(mirror):
+            j = mirror[i]
+            s = perm[j]
+            if eq_of(i) != eq or s not in apart or pair[i] >= apart[s]:
+                continue
+            unpaired = [k for k in range(graph.n_parts)
+                        if eq_of(k) == eq and k != i and k not in mirror
+                        and graph.adjacency[k].astype(bool).sum() == 1]
+            missing = [pid for pid in ids if pid not in perm]
+            if unpaired:
+                k = min(unpaired, key=lambda k: (cost[k, pidx[s]], k))
+                perm[j], perm[k] = perm[k], s
+            elif missing:
+                perm[j] = missing[0]
+    return perm
 
 
 def _twins_agree(graph: PartGraph, proto: PrototypeGraph,
