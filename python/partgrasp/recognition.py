@@ -1077,6 +1077,8 @@ def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | Non
 
     When a constraint applies the match is made without the deletion costs (the ``perm`` given is
     replaced). Only this tagging match changes: class scores come from the unconstrained match.
+    Last, repeated leaves are checked in mirror pairs (:func:`_mirror_pairs`) and twins
+    (:func:`_twins_agree`).
     """
     cyclic = on_loop(graph.adjacency)
     loop_nodes = np.array([pid in proto.loop_parts for pid in proto.part_ids])
@@ -1126,29 +1128,46 @@ def _mirrors(graph: PartGraph) -> dict[int, int]:
 
 def _mirror_pairs(graph: PartGraph, proto: PrototypeGraph,
                   perm: list[str | None]) -> list[str | None]:
-    """Parts repeated an even number of times come in mirror pairs: a pair holds the class whole.
+    """Parts repeated an even number of times come in mirror pairs, and a pair is one class.
 
-    A fourleg's, a chair's, a human's repeated leaves are mirror images two by two (bilateral
-    symmetry): four legs are two pairs, while a head, a tail or a chair's back, a prototype's
-    single leaves, have no mirror. PATH matches parts one by one on their attributes, and where
-    the prototype's single leaf looks more like one of the object's legs than the prototype's
-    leg does (the fourleg prototype's legs, from the project's procedural animals, are 5.9
-    times longer than wide; SHREC'07's are 1.8-4.1), it gives it one leg of a pair. With its
-    body in one part (``segment(merge_body=True)``) SHREC'07 cow 381 and horse 382, which
-    have no tail part, had a leg tagged "tail" and only three "leg"; pig 383 had a front leg
-    "tail" and its curled tail a leg; wolf 384 a hind leg "tail" and its bushy tail a leg.
+    A fourleg's, a chair's, a bird's repeated leaves are mirror images two by two (bilateral
+    symmetry): four legs are two pairs, two wings one, while a head, a tail or a chair's back,
+    the prototype's single leaves, have no mirror. PATH matches parts one by one on their
+    attributes, and where a prototype's single leaf is likelier to one of the object's legs than
+    the prototype's leg is (the fourleg prototype's legs, from the project's procedural animals,
+    are 5.9 times longer than wide; SHREC'07's, 1.8-4.1), it gives that leaf one leg of a pair.
+    With the trunk in one part (``segment(merge_body=True)``), SHREC'07 cow 381 and horse 382,
+    which have no tail part, had a leg tagged "tail" and three legs; pig 383 a front leg "tail"
+    and its small curled tail a leg; wolf 384 a hind leg "tail" and its bushy tail a leg.
 
-    Where an object leaf ``j`` holding a single leaf part ``S`` of the prototype and a leaf
-    ``i`` holding a member of an even repeated class ``L`` (S a sibling of L's members in the
-    prototype) are mirrors (:func:`_mirrors`), ``j`` is one more member of L:
+    Where an object leaf ``j`` given a single leaf ``S`` of the prototype and a leaf ``i`` given a
+    member of a repeated class ``L`` with an even number of members are mirrors
+    (:func:`_mirrors`), ``j`` is a member of L too:
 
-    - if a leaf holds a member of L with no mirror (the odd one out among L's holders), it and
-      ``j`` exchange their parts -- of several, the one likest ``S`` (node cost against the
-      prototype's ``S``). Pig 383's tail and wolf 384's tail are the members without a mirror.
-    - else, if a member of L has no holder, ``j`` takes it and ``S`` is left without one
-      (reported in :attr:`Recognition.missing`): a missing tail is a part deleted, not a leg
+    - if a leaf given a member of L has no mirror (the odd one out among L's parts), it and
+      ``j`` exchange their prototype parts -- of several, the one likest the prototype's ``S``.
+      Pig 383's and wolf 384's tails were those members.
+    - else, if a member of L went to no object part, ``j`` takes it and ``S`` is left without an
+      object part (:attr:`Recognition.missing`): a missing tail is a part deleted, not a leg
       renamed. Cow 381 and horse 382.
-    - else nothing changes (no holder of L to give ``S`` to).
+    - else nothing changes.
+
+    Only where a mirror pair can tell ``S`` from L: L's members and ``S`` are leaves hanging from
+    one prototype part, no other repeated class hangs there beside them (an armadillo's arms and
+    legs: a mirror pair may be an arm and a leg, SHREC'07 armadillo 282's are), and ``i`` and
+    ``j`` are likelier to each other than the prototype's ``S`` is to L's members (in
+    :func:`_node_costs` units: a fourleg's tail is 0.72 from its legs, its head 0.93, a bird's
+    tail 0.77 from its wings; a hand's thumb only 0.11 from its fingers, closer than the thumb and
+    little finger of SHREC'07 hand 185 are, 0.21). Each side of the test is a cost of the same
+    match; no tolerance is set.
+
+    On the SHREC'07 dev models as loaded, with their class given, it changes the tags of fourlegs
+    382-384 with ``merge_body`` (their legs as above) and of bird 241 (its tail was a wing and a
+    wing the tail), with ``merge_body`` or without; and hand 181's, where both are wrong (the
+    thumb is a finger either way, and "thumb" moves from the little finger to the index). As the
+    grasp benchmark perceives its 25 models (upright and sized), fourlegs 381-384 with
+    ``merge_body`` only; on the built-in objects (cup, table, chair, plier, fourleg, human,
+    seeds 0-9, with and without ``merge_body``, class given or recognised) nothing.
     """
     mirror = _mirrors(graph)
     if not mirror:

@@ -266,6 +266,126 @@ def test_twins_share_their_tag_and_the_odd_one_out_takes_the_single_part() -> No
     assert _twins_agree(PartGraph(graph.adjacency, apart, 0, "x"), proto, perm) == perm
 
 
+def _on_one_part(attrs: list[list[float]], label: str) -> PartGraph:
+    # A star: part 0 (a trunk, a palm) with every other part a leaf on it.
+    k = len(attrs)
+    a = np.zeros((k, k))
+    a[0, 1:] = a[1:, 0] = 1
+    return PartGraph(a, np.array(attrs), 0, label)
+
+
+# SHREC'07 fourlegs 381-384 as the grasp benchmark perceives them (upright, 0.35 m long) with
+# segment(merge_body=True): the trunk is part 0, every other part a leaf on it; attributes as
+# segmented, rounded. Legs: the four parts that reach the floor standing upright (to 2.4 cm;
+# every other part stops 5 cm or more above it); the tail, where there is a tail part, read
+# off pictures. (attributes, legs, head, tail or None)
+_MERGED_FOURLEGS = {
+    # Cow, no tail part: legs 2 and 3 are twins (TWIN_TOLERANCE), 4 and 5 too.
+    381: ([[0.79, 1.906, 0.174], [0.107, 0.833, 0.647], [0.028, 2.937, 0.652],
+           [0.027, 2.913, 0.663], [0.024, 3.233, 0.423], [0.024, 3.185, 0.41]],
+          [2, 3, 4, 5], 1, None),
+    # Horse, no tail part: no two legs within TWIN_TOLERANCE of each other.
+    382: ([[0.581, 1.967, 0.112], [0.201, 1.585, 0.375], [0.065, 3.566, 0.468],
+           [0.064, 3.376, 0.576], [0.048, 4.127, 0.378], [0.041, 3.141, 0.383]],
+          [2, 3, 4, 5], 1, None),
+    # Pig: front legs 4 and 5 apart by 0.37 units in elongation, 5 the prototype's tail to a
+    # hair; the small curled tail 6.
+    383: ([[0.681, 2.318, 0.181], [0.148, 1.031, 0.538], [0.043, 1.783, 0.595],
+           [0.041, 1.747, 0.602], [0.04, 2.915, 0.29], [0.034, 2.257, 0.334],
+           [0.013, 1.267, 0.679]],
+          [2, 3, 4, 5], 1, 6),
+    # Wolf: the bushy tail 1 (9 % of the surface, elongation 3.4) as leg-like as the legs.
+    384: ([[0.594, 2.06, 0.142], [0.092, 3.394, 0.581], [0.09, 1.109, 0.542],
+           [0.069, 2.485, 0.465], [0.053, 3.565, 0.406], [0.051, 3.623, 0.411],
+           [0.05, 2.317, 0.576]],
+          [3, 4, 5, 6], 2, 1),
+}
+
+
+@pytest.mark.parametrize("model", sorted(_MERGED_FOURLEGS))
+def test_a_fourleg_with_its_trunk_in_one_part_gets_its_legs_in_mirror_pairs(model: int) -> None:
+    # Before the mirror-pair rule: 381 and 382 had a leg tagged "tail" (three legs), 383 a
+    # front leg "tail" and its tail a leg, 384 a hind leg "tail" and its tail a leg.
+    attrs, legs, head, tail = _MERGED_FOURLEGS[model]
+    graph = _on_one_part(attrs, f"fourleg{model}")
+    proto = default_ontology()["fourleg"]
+    rec = recognize(graph, default_ontology(), exemplars=None, override={"class": "fourleg"})
+    assert rec.parts_tagged("leg") == legs
+    assert rec.parts_tagged("head") == [head] and rec.tag(0) == "body"
+    assert rec.parts_tagged("tail") == ([] if tail is None else [tail])
+    # A missing tail is a part deleted, not a leg renamed: the result says so.
+    assert rec.missing == (("tail",) if tail is None else ())
+    assert not any(p.inherited for p in rec.parts)
+    # Tagging only: the class score is the unconstrained match's.
+    fourleg = next(c for c in rec.ranking if c.name == "fourleg")
+    assert fourleg.score == match_part_graphs(graph, proto).score
+
+
+def test_mirrors_are_mutual_nearest_leaves_on_the_same_parts() -> None:
+    from partgrasp.recognition import TWIN_TOLERANCE, _mirrors
+
+    # Pig 383's front legs differ by more than TWIN_TOLERANCE but are each other's likest part.
+    graph = _on_one_part(_MERGED_FOURLEGS[383][0], "pig383")
+    x = graph.attributes
+    assert abs(np.log(x[4, 1] / x[5, 1]) / np.log(2.0)) > TWIN_TOLERANCE
+    assert _mirrors(graph) == {2: 3, 3: 2, 4: 5, 5: 4}  # the head and the tail have none
+    # Two leaves that only share a parent are no mirrors when one has a likelier partner on
+    # another part: body pieces 0 and 1 joined, leaves 2 and 3 on 0, leaf 4 on 1 like 3.
+    a = np.zeros((5, 5))
+    for i, j in [(0, 1), (0, 2), (0, 3), (1, 4)]:
+        a[i, j] = a[j, i] = 1
+    attrs = [[0.4, 1.5, 0.1], [0.4, 1.5, 0.1], [0.05, 1.2, 0.6], [0.05, 3.0, 0.4],
+             [0.05, 3.0, 0.4]]
+    assert _mirrors(PartGraph(a, np.array(attrs), 0, "x")) == {}
+    # Alike leaves on different parts are no mirrors either: mirror images hang side by side.
+    a[1, 4] = a[4, 1] = 0
+    a[0, 4] = a[4, 0] = 1
+    assert _mirrors(PartGraph(a, np.array(attrs), 0, "x")) == {3: 4, 4: 3}
+
+
+def test_a_bird_s_wings_are_the_mirror_pair() -> None:
+    # SHREC'07 bird 241 as loaded (segment defaults): the body 1 with four leaves. From
+    # pictures: 0 and 3 are the wings, spread to either side (their centroids mirror images
+    # across the body), 2 the tail, opposite the head 4. PATH gave the tail to wing 3 and a wing
+    # to the tail; wings 0 and 3 (0.09 units apart) are mirrors, the tail is alone.
+    a = np.zeros((5, 5))
+    for j in (0, 2, 3, 4):
+        a[1, j] = a[j, 1] = 1
+    attrs = np.array([[0.236, 3.366, 0.359], [0.227, 1.131, 0.052], [0.227, 2.68, 0.261],
+                      [0.222, 3.245, 0.373], [0.087, 1.803, 0.225]])
+    rec = recognize(PartGraph(a, attrs, 0, "bird241"), default_ontology(), exemplars=None,
+                    override={"class": "bird"})
+    assert [p.tag for p in rec.parts] == ["wing", "body", "tail", "wing", "head"]
+
+
+def test_no_mirror_rule_where_pairs_cannot_tell_the_parts_apart() -> None:
+    # Where a mirror pair says nothing of which class its parts are, the tagging is PATH's.
+    onto = default_ontology()
+    # A hand: the prototype's thumb is 0.11 units from its fingers. SHREC'07 hand 185 as loaded:
+    # thumb 7 and little finger 6 are mirrors 0.21 units apart, no evidence that 7 is a finger.
+    a = np.zeros((8, 8))
+    for i, j in [(0, 1), (0, 2), (0, 5), (0, 6), (0, 7), (2, 3), (2, 4)]:
+        a[i, j] = a[j, i] = 1
+    hand = PartGraph(a, np.array([[0.382, 1.065, 0.167], [0.117, 1.325, 0.546],
+                                  [0.108, 1.18, 0.054], [0.095, 3.211, 0.462],
+                                  [0.094, 3.817, 0.49], [0.088, 4.01, 0.406],
+                                  [0.059, 3.019, 0.409], [0.056, 2.255, 0.445]]), 0, "hand185")
+    rec = recognize(hand, onto, exemplars=None, override={"class": "hand"})
+    assert rec.parts_tagged("thumb") == [7]
+    # Two repeated classes side by side (an armadillo's arms and legs on its body): a mirror
+    # pair may be an arm and a leg. SHREC'07 armadillo 282 as loaded: leg 2 and arm 3 are
+    # mirrors, and 3 keeps the tail PATH gave it (4 is the tail, read off pictures: PATH's
+    # error, which no pairing of arms and legs can tell).
+    armadillo = _on_one_part([[0.517, 1.207, 0.197], [0.191, 2.121, 0.437],
+                              [0.123, 1.869, 0.503], [0.072, 2.012, 0.517],
+                              [0.072, 2.11, 0.393], [0.024, 2.183, 0.227]], "armadillo282")
+    from partgrasp.recognition import _mirrors
+
+    assert _mirrors(armadillo)[2] == 3
+    rec = recognize(armadillo, onto, exemplars=None, override={"class": "armadillo"})
+    assert [p.tag for p in rec.parts] == ["body", "leg", "leg", "tail", "arm", "arm"]
+
+
 def _horse_like(head: tuple[float, float, float] = (0.16, 1.6, 0.43),
                 hind_leg: tuple[float, float, float] = (0.06, 3.4, 0.6),
                 edges: tuple[tuple[int, int], ...] = ((0, 3), (0, 4), (0, 5), (3, 2), (2, 1),
@@ -357,6 +477,27 @@ def test_the_shrec_fourlegs_legs_are_the_parts_that_reach_the_floor(model: int) 
     labels, tags = bench.shrec_parts(mesh, "fourleg")
     v, f = mesh.vertices, mesh.faces
     lowest = np.array([v[np.unique(f[labels == k])][:, 2].min() for k in range(len(tags))])
+    legs = sorted(np.argsort(lowest)[:4].tolist())
+    assert lowest[legs].max() < 0.03 and np.delete(lowest, legs).min() > 0.05
+    assert [k for k, t in enumerate(tags) if t == "leg"] == legs, (tags, lowest.round(3))
+
+
+@pytest.mark.parametrize("model", [381, 382, 383, 384, 385])
+def test_with_the_trunk_in_one_part_the_shrec_fourlegs_legs_reach_the_floor(model: int) -> None:
+    # The same check with segment(merge_body=True) (the trunk one part, the head cut at its neck;
+    # 385 is left as it is). Before the mirror-pair rule 381 and 382 (no tail part) had a leg
+    # tagged "tail", 383 and 384 a leg "tail" and their tail a leg.
+    from conftest import shrec_path
+
+    bench = _bench_graspmap()
+    path = shrec_path(model)
+    mesh = bench.shrec_mesh(str(path), bench.SHREC_MODELS["fourleg"][2][model], "fourleg")
+    seg = partgrasp.segment(mesh, merge_body=True)
+    rec = recognize(seg, override={"class": "fourleg"})
+    tags = [rec.tag(k) for k in range(seg.n_parts)]
+    labels = np.asarray(seg.face_labels)
+    v, f = mesh.vertices, mesh.faces
+    lowest = np.array([v[np.unique(f[labels == k])][:, 2].min() for k in range(seg.n_parts)])
     legs = sorted(np.argsort(lowest)[:4].tolist())
     assert lowest[legs].max() < 0.03 and np.delete(lowest, legs).min() > 0.05
     assert [k for k, t in enumerate(tags) if t == "leg"] == legs, (tags, lowest.round(3))
