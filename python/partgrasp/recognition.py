@@ -1173,6 +1173,7 @@ def _mirror_pairs(graph: PartGraph, proto: PrototypeGraph,
     if not mirror:
         return perm
     perm = list(perm)
+    leaf = (graph.adjacency > 0).sum(axis=1) == 1
     padj = proto.adjacency > 0
     pidx = {pid: n for n, pid in enumerate(proto.part_ids)}
     cost = _node_costs(graph.attributes, proto.attributes)
@@ -1207,11 +1208,10 @@ def _mirror_pairs(graph: PartGraph, proto: PrototypeGraph,
             if eq_of(i) != eq or s not in apart or pair[i] >= apart[s]:
                 continue
             unpaired = [k for k in range(graph.n_parts)
-                        if eq_of(k) == eq and k != i and k not in mirror
-                        and graph.adjacency[k].astype(bool).sum() == 1]
+                        if leaf[k] and eq_of(k) == eq and k not in mirror]
             missing = [pid for pid in ids if pid not in perm]
             if unpaired:
-                k = min(unpaired, key=lambda k: (cost[k, pidx[s]], k))
+                k = min(unpaired, key=lambda u: (cost[u, pidx[s]], u))
                 perm[j], perm[k] = perm[k], s
             elif missing:
                 perm[j] = missing[0]
