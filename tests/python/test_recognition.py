@@ -275,37 +275,40 @@ def _on_one_part(attrs: list[list[float]], label: str) -> PartGraph:
 
 
 # SHREC'07 fourlegs 381-384 as the grasp benchmark perceives them (upright, 0.35 m long) with
-# segment(merge_body=True): the trunk is part 0, every other part a leaf on it; attributes as
-# segmented, rounded. Legs: the four parts that reach the floor standing upright (to 2.4 cm;
-# every other part stops 5 cm or more above it); the tail, where there is a tail part, read
-# off pictures. (attributes, legs, head, tail or None)
+# segment(merge_body=True) (and so limb_hold): the trunk is part 0, every other part a leaf on
+# it; attributes as segmented, rounded. Legs: the four parts that reach the floor standing
+# upright (to 2.4 cm; every other part stops 5 cm or more above it); the tail, where there is a
+# tail part, read off pictures. (attributes, legs, head, tail or None)
 _MERGED_FOURLEGS = {
     # Cow, no tail part: legs 2 and 3 are twins (TWIN_TOLERANCE), 4 and 5 too.
-    381: ([[0.79, 1.906, 0.174], [0.107, 0.833, 0.647], [0.028, 2.937, 0.652],
-           [0.027, 2.913, 0.663], [0.024, 3.233, 0.423], [0.024, 3.185, 0.41]],
-          [2, 3, 4, 5], 1, None),
+    "381": ([[0.79, 1.906, 0.174], [0.107, 0.833, 0.647], [0.028, 2.937, 0.652],
+             [0.027, 2.913, 0.663], [0.024, 3.233, 0.423], [0.024, 3.185, 0.41]],
+            [2, 3, 4, 5], 1, None),
     # Horse, no tail part: no two legs within TWIN_TOLERANCE of each other.
-    382: ([[0.581, 1.967, 0.112], [0.201, 1.585, 0.375], [0.065, 3.566, 0.468],
-           [0.064, 3.376, 0.576], [0.048, 4.127, 0.378], [0.041, 3.141, 0.383]],
-          [2, 3, 4, 5], 1, None),
+    "382": ([[0.561, 2.186, 0.107], [0.201, 1.585, 0.375], [0.084, 3.045, 0.498],
+             [0.065, 3.566, 0.468], [0.048, 4.127, 0.378], [0.041, 3.141, 0.383]],
+            [2, 3, 4, 5], 1, None),
     # Pig: front legs 4 and 5 apart by 0.37 units in elongation, 5 the prototype's tail to a
-    # hair; the small curled tail 6.
-    383: ([[0.681, 2.318, 0.181], [0.148, 1.031, 0.538], [0.043, 1.783, 0.595],
-           [0.041, 1.747, 0.602], [0.04, 2.915, 0.29], [0.034, 2.257, 0.334],
-           [0.013, 1.267, 0.679]],
-          [2, 3, 4, 5], 1, 6),
-    # Wolf: the bushy tail 1 (9 % of the surface, elongation 3.4) as leg-like as the legs.
-    384: ([[0.594, 2.06, 0.142], [0.092, 3.394, 0.581], [0.09, 1.109, 0.542],
-           [0.069, 2.485, 0.465], [0.053, 3.565, 0.406], [0.051, 3.623, 0.411],
-           [0.05, 2.317, 0.576]],
-          [3, 4, 5, 6], 2, 1),
+    # hair; hind legs 2 and 3 apart by 0.5 units in μ (2 held its thigh); the small curled tail 6.
+    "383": ([[0.657, 2.259, 0.176], [0.148, 1.031, 0.538], [0.067, 1.541, 0.495],
+             [0.041, 1.747, 0.602], [0.04, 2.915, 0.29], [0.034, 2.257, 0.334],
+             [0.013, 1.267, 0.679]],
+            [2, 3, 4, 5], 1, 6),
+    # Wolf as segmented before limb_hold (main 8798288), hind legs 3 and 6 without their thighs:
+    # the bushy tail 1 (9 % of the surface, elongation 3.4) as leg-like as they are. (With
+    # limb_hold the hind legs are twins and PATH tags the wolf right.)
+    "384-no-hold": ([[0.594, 2.06, 0.142], [0.092, 3.394, 0.581], [0.09, 1.109, 0.542],
+                     [0.069, 2.485, 0.465], [0.053, 3.565, 0.406], [0.051, 3.623, 0.411],
+                     [0.05, 2.317, 0.576]],
+                    [3, 4, 5, 6], 2, 1),
 }
 
 
 @pytest.mark.parametrize("model", sorted(_MERGED_FOURLEGS))
-def test_a_fourleg_with_its_trunk_in_one_part_gets_its_legs_in_mirror_pairs(model: int) -> None:
+def test_a_fourleg_with_its_trunk_in_one_part_gets_its_legs_in_mirror_pairs(model: str) -> None:
     # Before the mirror-pair rule: 381 and 382 had a leg tagged "tail" (three legs), 383 a
-    # front leg "tail" and its tail a leg, 384 a hind leg "tail" and its tail a leg.
+    # front leg "tail" and its tail a leg, 384 without limb_hold a hind leg "tail" and its
+    # tail a leg.
     attrs, legs, head, tail = _MERGED_FOURLEGS[model]
     graph = _on_one_part(attrs, f"fourleg{model}")
     proto = default_ontology()["fourleg"]
@@ -322,12 +325,14 @@ def test_a_fourleg_with_its_trunk_in_one_part_gets_its_legs_in_mirror_pairs(mode
 
 
 def test_mirrors_are_mutual_nearest_leaves_on_the_same_parts() -> None:
-    from partgrasp.recognition import TWIN_TOLERANCE, _mirrors
+    from partgrasp.recognition import ATTRIBUTE_SCALES, TWIN_TOLERANCE, _mirrors
 
-    # Pig 383's front legs differ by more than TWIN_TOLERANCE but are each other's likest part.
-    graph = _on_one_part(_MERGED_FOURLEGS[383][0], "pig383")
+    # Pig 383's front legs and its hind legs differ by more than TWIN_TOLERANCE, but each leg is
+    # the likest part the other leg of its pair has.
+    graph = _on_one_part(_MERGED_FOURLEGS["383"][0], "pig383")
     x = graph.attributes
-    assert abs(np.log(x[4, 1] / x[5, 1]) / np.log(2.0)) > TWIN_TOLERANCE
+    assert abs(np.log(x[4, 1] / x[5, 1])) / ATTRIBUTE_SCALES[1] > TWIN_TOLERANCE
+    assert abs(x[2, 2] - x[3, 2]) / ATTRIBUTE_SCALES[2] > TWIN_TOLERANCE  # the hind legs' μ
     assert _mirrors(graph) == {2: 3, 3: 2, 4: 5, 5: 4}  # the head and the tail have none
     # Two leaves that only share a parent are no mirrors when one has a likelier partner on
     # another part: body pieces 0 and 1 joined, leaves 2 and 3 on 0, leaf 4 on 1 like 3.
