@@ -1138,7 +1138,8 @@ def _mirror_pairs(graph: PartGraph, proto: PrototypeGraph,
     are 5.9 times longer than wide; SHREC'07's, 1.8-4.1), it gives that leaf one leg of a pair.
     With the trunk in one part (``segment(merge_body=True)``), SHREC'07 cow 381 and horse 382,
     which have no tail part, had a leg tagged "tail" and three legs; pig 383 a front leg "tail"
-    and its small curled tail a leg; wolf 384 a hind leg "tail" and its bushy tail a leg.
+    and its small curled tail a leg; and wolf 384, before ``limb_hold`` gave its hind legs
+    back their thighs, a hind leg "tail" and its bushy tail a leg.
 
     Where an object leaf ``j`` given a single leaf ``S`` of the prototype and a leaf ``i`` given a
     member of a repeated class ``L`` with an even number of members are mirrors
@@ -1154,18 +1155,23 @@ def _mirror_pairs(graph: PartGraph, proto: PrototypeGraph,
 
     Only where a mirror pair can tell ``S`` from L: L's members and ``S`` are leaves hanging from
     one prototype part, no other repeated class hangs there beside them (an armadillo's arms and
-    legs: a mirror pair may be an arm and a leg, SHREC'07 armadillo 282's are), and ``i`` and
-    ``j`` are likelier to each other than the prototype's ``S`` is to L's members (in
-    :func:`_node_costs` units: a fourleg's tail is 0.72 from its legs, its head 0.93, a bird's
-    tail 0.77 from its wings; a hand's thumb only 0.11 from its fingers, closer than the thumb and
-    little finger of SHREC'07 hand 185 are, 0.21). Each side of the test is a cost of the same
-    match; no tolerance is set.
+    legs: a mirror pair may be an arm and a leg, SHREC'07 armadillo 282's are), and ``j`` is
+    likelier to ``i`` than the prototype's ``S`` is, both to L's members (in :func:`_node_costs`
+    units: a fourleg's tail is 0.72 from its legs, its head 0.93, a bird's tail 0.77 from its
+    wings; a hand's thumb only 0.11 from its fingers, closer than the thumb and little finger of
+    SHREC'07 hand 185 are, 0.21) and to ``i`` itself (the built-in chair of seed 9 with
+    ``merge_body``: its back and a squat piece of the seat given a leg are each other's nearest
+    leaves, both large, but 0.84 apart, and the prototype's back is 0.80 from that piece). Each
+    side of each test is a cost of the same match; no tolerance is set. The margins are thin
+    where the evidence is: wolf 384 before ``limb_hold``, 0.283 against 0.286; chair 9, 0.837
+    against 0.796 (under 1 % Gaussian noise on its attributes, seed 0, 2 of 200 copies get
+    their back exchanged with a leg; none without this rule).
 
     On the SHREC'07 dev models as loaded, with their class given, it changes the tags of fourlegs
-    382-384 with ``merge_body`` (their legs as above) and of bird 241 (its tail was a wing and a
-    wing the tail), with ``merge_body`` or without; and hand 181's, where both are wrong (the
+    382 and 383 with ``merge_body`` (their legs as above) and of bird 241 (its tail was a wing and
+    a wing the tail), with ``merge_body`` or without; and hand 181's, where both are wrong (the
     thumb is a finger either way, and "thumb" moves from the little finger to the index). As the
-    grasp benchmark perceives its 25 models (upright and sized), fourlegs 381-384 with
+    grasp benchmark perceives its 25 models (upright and sized), fourlegs 381-383 with
     ``merge_body`` only; on the built-in objects (cup, table, chair, plier, fourleg, human,
     seeds 0-9, with and without ``merge_body``, class given or recognised) nothing.
     """
@@ -1205,7 +1211,8 @@ def _mirror_pairs(graph: PartGraph, proto: PrototypeGraph,
         for i in sorted(mirror):
             j = mirror[i]
             s = perm[j]
-            if eq_of(i) != eq or s not in apart or pair[i] >= apart[s]:
+            if (eq_of(i) != eq or s not in apart or pair[i] >= apart[s]
+                    or pair[i] >= cost[i, pidx[s]]):
                 continue
             unpaired = [k for k in range(graph.n_parts)
                         if leaf[k] and eq_of(k) == eq and k not in mirror]

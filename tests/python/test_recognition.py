@@ -296,7 +296,8 @@ _MERGED_FOURLEGS = {
             [2, 3, 4, 5], 1, 6),
     # Wolf as segmented before limb_hold (main 8798288), hind legs 3 and 6 without their thighs:
     # the bushy tail 1 (9 % of the surface, elongation 3.4) as leg-like as they are. (With
-    # limb_hold the hind legs are twins and PATH tags the wolf right.)
+    # limb_hold the hind legs are twins and PATH tags the wolf right.) A thin margin: 3 and 6
+    # are 0.283 apart, the prototype's tail 0.286 from 3.
     "384-no-hold": ([[0.594, 2.06, 0.142], [0.092, 3.394, 0.581], [0.09, 1.109, 0.542],
                      [0.069, 2.485, 0.465], [0.053, 3.565, 0.406], [0.051, 3.623, 0.411],
                      [0.05, 2.317, 0.576]],
@@ -389,6 +390,19 @@ def test_no_mirror_rule_where_pairs_cannot_tell_the_parts_apart() -> None:
     assert _mirrors(armadillo)[2] == 3
     rec = recognize(armadillo, onto, exemplars=None, override={"class": "armadillo"})
     assert [p.tag for p in rec.parts] == ["body", "leg", "leg", "tail", "arm", "arm"]
+    # Mirrors unlike each other: the built-in chair of seed 9 with segment(merge_body=True), the
+    # seat 1 with the back 0, a squat piece 2 (a leg with some of the seat, by the generator's
+    # ground truth a leg) and legs 3-5. 0 and 2 are each other's nearest leaves, being both
+    # large, but 0.84 apart, farther than the prototype's back is from 2: the back stays.
+    a = np.zeros((6, 6))
+    for i, j in [(0, 1), (1, 2), (1, 3), (1, 4), (1, 5)]:
+        a[i, j] = a[j, i] = 1
+    chair = PartGraph(a, np.array([[0.357, 1.24, 0.223], [0.298, 1.316, 0.072],
+                                   [0.163, 1.219, 0.334], [0.061, 7.055, 0.383],
+                                   [0.061, 7.055, 0.382], [0.061, 6.956, 0.598]]), 0, "chair9")
+    assert _mirrors(chair)[0] == 2
+    rec = recognize(chair, onto, exemplars=None, override={"class": "chair"})
+    assert [p.tag for p in rec.parts] == ["back", "seat", "leg", "leg", "leg", "leg"]
 
 
 def _horse_like(head: tuple[float, float, float] = (0.16, 1.6, 0.43),
@@ -491,7 +505,7 @@ def test_the_shrec_fourlegs_legs_are_the_parts_that_reach_the_floor(model: int) 
 def test_with_the_trunk_in_one_part_the_shrec_fourlegs_legs_reach_the_floor(model: int) -> None:
     # The same check with segment(merge_body=True) (the trunk one part, the head cut at its neck;
     # 385 is left as it is). Before the mirror-pair rule 381 and 382 (no tail part) had a leg
-    # tagged "tail", 383 and 384 a leg "tail" and their tail a leg.
+    # tagged "tail", 383 a front leg "tail" and its tail a leg (384 too, before limb_hold).
     from conftest import shrec_path
 
     bench = _bench_graspmap()
