@@ -1077,6 +1077,8 @@ def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | Non
 
     When a constraint applies the match is made without the deletion costs (the ``perm`` given is
     replaced). Only this tagging match changes: class scores come from the unconstrained match.
+    Last, repeated leaves are checked in mirror pairs (:func:`_mirror_pairs`) and twins
+    (:func:`_twins_agree`).
     """
     cyclic = on_loop(graph.adjacency)
     loop_nodes = np.array([pid in proto.loop_parts for pid in proto.part_ids])
@@ -1096,7 +1098,131 @@ def _tagging_match(graph: PartGraph, proto: PrototypeGraph, perm: list[str | Non
             break
         for i, eq in bad:
             forbid[i] |= np.array([proto.equivalence_class(pid) == eq for pid in proto.part_ids])
-    return _twins_agree(graph, proto, perm)
+    return _twins_agree(graph, proto, _mirror_pairs(graph, proto, perm))
+
+
+def _mirrors(graph: PartGraph) -> dict[int, int]:
+    """Mirror pairs of leaves: each leaf of the part graph to its mirror, if it has one.
+
+    Two leaves are mirrors when each is the other's nearest leaf -- over every leaf of the graph,
+    in the match's own node cost (:func:`_node_costs`) -- and they hang from the same parts.
+    Mutual nearest neighbours: no tolerance, so a pair of legs unlike each other by more than
+    :data:`TWIN_TOLERANCE` (a pig's front legs, one segmented longer than the other) is still
+    a pair when each is the likest part the other has; and two leaves that only share a
+    parent (a leg and the tail on one piece of a body cut in three) are none when either has
+    a likelier partner anywhere else."""
+    adj = graph.adjacency > 0
+    leaves = np.flatnonzero(adj.sum(axis=1) == 1)
+    if len(leaves) < 2:
+        return {}
+    x = graph.attributes[leaves]
+    cost = _node_costs(x, x)
+    np.fill_diagonal(cost, np.inf)
+    nearest = cost.argmin(axis=1)
+    out: dict[int, int] = {}
+    for a, b in enumerate(nearest):
+        if nearest[b] == a and np.array_equal(adj[leaves[a]], adj[leaves[b]]):
+            out[int(leaves[a])] = int(leaves[b])
+    return out
+
+
+def _mirror_pairs(graph: PartGraph, proto: PrototypeGraph,
+                  perm: list[str | None]) -> list[str | None]:
+    """Parts repeated an even number of times come in mirror pairs, and a pair is one class.
+
+    A fourleg's, a chair's, a bird's repeated leaves are mirror images two by two (bilateral
+    symmetry): four legs are two pairs, two wings one, while a head, a tail or a chair's back,
+    the prototype's single leaves, have no mirror. PATH matches parts one by one on their
+    attributes, and where a prototype's single leaf is likelier to one of the object's legs than
+    the prototype's leg is (the fourleg prototype's legs, from the project's procedural animals,
+    are 5.9 times longer than wide; SHREC'07's, 1.8-4.1), it gives that leaf one leg of a pair.
+    With the trunk in one part (``segment(merge_body=True)``), SHREC'07 cow 381 and horse 382,
+    which have no tail part, had a leg tagged "tail" and three legs; pig 383 a front leg "tail"
+    and its small curled tail a leg; and wolf 384, before ``limb_hold`` gave its hind legs
+    back their thighs, a hind leg "tail" and its bushy tail a leg.
+
+    Where an object leaf ``j`` given a single leaf ``S`` of the prototype and a leaf ``i`` given a
+    member of a repeated class ``L`` with an even number of members are mirrors
+    (:func:`_mirrors`), ``j`` is a member of L too:
+
+    - if a leaf given a member of L has no mirror (the odd one out among L's parts), it and
+      ``j`` exchange their prototype parts -- of several, the one likest the prototype's ``S``.
+      Pig 383's and wolf 384's tails were those members.
+    - else, if a member of L went to no object part, ``j`` takes it and ``S`` is left without an
+      object part (:attr:`Recognition.missing`): a missing tail is a part deleted, not a leg
+      renamed. Cow 381 and horse 382.
+    - else nothing changes.
+
+    Only where a mirror pair can tell ``S`` from L: L's members and ``S`` are leaves hanging from
+    one prototype part, no other repeated class hangs there beside them (an armadillo's arms and
+    legs: a mirror pair may be an arm and a leg, SHREC'07 armadillo 282's are), and ``j`` is
+    likelier to ``i`` than the prototype's ``S`` is, both to L's members (in :func:`_node_costs`
+    units: a fourleg's tail is 0.72 from its legs, its head 0.93, a bird's tail 0.77 from its
+    wings; a hand's thumb only 0.11 from its fingers, closer than the thumb and little finger of
+    SHREC'07 hand 185 are, 0.21) and to ``i`` itself (the built-in chair of seed 9 with
+    ``merge_body``: its back and a squat piece of the seat given a leg are each other's nearest
+    leaves, both large, but 0.84 apart, and the prototype's back is 0.80 from that piece). Each
+    side of each test is a cost of the same match; no tolerance is set. The margins are thin
+    where the evidence is: wolf 384 before ``limb_hold``, 0.283 against 0.286; chair 9, 0.837
+    against 0.796 (under 1 % Gaussian noise on its attributes, seed 0, 2 of 200 copies get
+    their back exchanged with a leg; none without this rule).
+
+    On the SHREC'07 dev models as loaded, with their class given, it changes the tags of fourlegs
+    382 and 383 with ``merge_body`` (their legs as above) and of bird 241 (its tail was a wing and
+    a wing the tail), with ``merge_body`` or without; and hand 181's, where both are wrong (the
+    thumb is a finger either way, and "thumb" moves from the little finger to the index). As the
+    grasp benchmark perceives its 25 models (upright and sized), fourlegs 381-383 with
+    ``merge_body`` only; on the built-in objects (cup, table, chair, plier, fourleg, human,
+    seeds 0-9, with and without ``merge_body``, class given or recognised) nothing.
+    """
+    mirror = _mirrors(graph)
+    if not mirror:
+        return perm
+    perm = list(perm)
+    leaf = (graph.adjacency > 0).sum(axis=1) == 1
+    padj = proto.adjacency > 0
+    pidx = {pid: n for n, pid in enumerate(proto.part_ids)}
+    cost = _node_costs(graph.attributes, proto.attributes)
+    pcost = _node_costs(proto.attributes, proto.attributes)
+    pair = {i: float(_node_costs(graph.attributes[[i]], graph.attributes[[j]])[0, 0])
+            for i, j in mirror.items()}
+
+    def eq_of(i: int) -> str | None:
+        return None if perm[i] is None else proto.equivalence_class(perm[i])
+
+    for eq, ids in sorted(proto.equivalence.items()):
+        if len(ids) < 2 or len(ids) % 2:
+            continue
+        nodes = [pidx[pid] for pid in ids]
+        if not all(padj[n].sum() == 1 for n in nodes):
+            continue
+        parent = padj[nodes[0]]
+        if not all(np.array_equal(padj[n], parent) for n in nodes):
+            continue
+        siblings = [n for n in range(proto.n_parts)
+                    if padj[n].sum() == 1 and np.array_equal(padj[n], parent)]
+        if any(proto.equivalence_class(proto.part_ids[n]) != eq
+               and proto.equivalents(proto.part_ids[n]) for n in siblings):
+            continue  # two repeated classes side by side: a mirror pair may hold one of each
+        # How far the prototype's single sibling leaves are from L's members: a mirror closer
+        # than that to a member is no such single part.
+        apart = {proto.part_ids[n]: float(pcost[n, nodes].min()) for n in siblings
+                 if proto.equivalence_class(proto.part_ids[n]) != eq}
+        for i in sorted(mirror):
+            j = mirror[i]
+            s = perm[j]
+            if (eq_of(i) != eq or s not in apart or pair[i] >= apart[s]
+                    or pair[i] >= cost[i, pidx[s]]):
+                continue
+            unpaired = [k for k in range(graph.n_parts)
+                        if leaf[k] and eq_of(k) == eq and k not in mirror]
+            missing = [pid for pid in ids if pid not in perm]
+            if unpaired:
+                k = min(unpaired, key=lambda u: (cost[u, pidx[s]], u))
+                perm[j], perm[k] = perm[k], s
+            elif missing:
+                perm[j] = missing[0]
+    return perm
 
 
 def _twins_agree(graph: PartGraph, proto: PrototypeGraph,
