@@ -431,7 +431,7 @@ def segment(
     refine_boundaries: bool = True,
     refine_band_width: float = 1.5,
     refine_convex_eta: float = 0.03,
-    merge_body: bool = False,
+    merge_body: bool = True,
     extend_limbs: bool = True,
     limb_flare: float = 1.0,
     limb_hold: bool | None = None,
@@ -659,7 +659,11 @@ def segment(
         wherever creases ring it on both sides of the minimum (shoulders and hips): SHREC'07
         fourlegs 381-384, whose body people draw as one part. Fires on none of the 60 built-in
         objects (their trunks are ellipsoids, one part already); on the SHREC'07 dev set on
-        fourlegs 381-384, human 5 and vase 361 (README, "Session 12").
+        fourlegs 381-384, human 5 and vase 361. On by default since session 12, with
+        ``limb_hold`` following it and the tagging's mirror pairs (README, ``partgrasp.body``):
+        per-class check 20 -> 21 of 25 (cat 384 passes), dev 1−RI 0.1326 -> 0.129; the
+        recognition benchmark's kernel ridge, nested + axial, 98.0 -> 96.0 % on 20 classes
+        (airplane 61, bust 305, whose graphs it does not change) and 97.3 % on 15 either way.
     extend_limbs : bool
         Before the refinement, move each limb's boundary (a leaf part's, one loop) up to where
         the limb flares into its parent (:func:`partgrasp.limbs.extend_limbs`): the filter cuts
@@ -682,9 +686,9 @@ def segment(
         effect without ``extend_limbs`` and ``refine_boundaries``. ``None`` (the default):
         as ``merge_body``, measured with it (session 12; README, ``hold_limbs``): with the
         trunk one part, SHREC'07 cat 384's and horse 385's legs keep their thighs (the per-class
-        check's fourlegs 1/5 -> 2/5). With the defaults it would change the recognition's
-        tagging of SHREC'07 horse 382 and pig 383 (their head tagged a fifth leg;
-        tests/python/test_recognition.py), whose exemplars were built without it.
+        check's fourlegs 1/5 -> 2/5). With ``merge_body=False`` it would change the
+        recognition's tagging of SHREC'07 horse 382 and pig 383 (their head tagged a fifth leg;
+        tests/python/test_recognition.py).
     seed : int
         Seed of every random choice (area-uniform sampling).
     progress : callable, optional

@@ -399,5 +399,5 @@ def test_shrec_cat_legs_keep_their_thighs():
     result = bench.check_model(off, segs, "fourleg", labels=held)
     assert result["passed"] and result["n_passed"] >= 10, result["n_passed"]
     unheld = np.asarray(segment(mesh, merge_body=True, limb_hold=False).face_labels)
-    assert not segment(mesh).params["limb_hold"], "off with the defaults, as merge_body"
+    assert not segment(mesh, merge_body=False).params["limb_hold"], "it follows merge_body"
     assert bench.check_model(off, segs, "fourleg", labels=unheld)["n_passed"] < result["n_passed"]

@@ -475,12 +475,10 @@ def _bench_graspmap():
     return mod
 
 
-_WOLF_384 = pytest.mark.xfail(strict=True, reason="wolf 384's bushy tail (9 % of the area, "
-                              "elongation 3.4, 11.5 cm above the floor) is as leg-like as its "
-                              "legs to the prototype and is tagged a fifth leg")
-
-
-@pytest.mark.parametrize("model", [381, 382, 383, pytest.param(384, marks=_WOLF_384), 385])
+# Wolf 384's bushy tail (9 % of the area, elongation 3.4, 11.5 cm above the floor), as leg-like as
+# its legs to the prototype, was a fifth leg with session 11's segmentation (three body pieces);
+# with the trunk one part (segment's merge_body, session 12) it is tagged "tail".
+@pytest.mark.parametrize("model", [381, 382, 383, 384, 385])
 def test_the_shrec_fourlegs_legs_are_the_parts_that_reach_the_floor(model: int) -> None:
     # As the grasp benchmark perceives a fourleg (upright, 0.35 m long, segment + recognize
     # with the class given). Checked independently of the tags: standing upright, the legs are

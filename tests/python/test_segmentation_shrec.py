@@ -29,19 +29,22 @@ _spec.loader.exec_module(bench)
 CLASS_IDS = {"human": range(1, 6), "cup": range(21, 26), "table": range(141, 146),
              "plier": range(201, 206), "fourleg": range(381, 386)}
 
-# Measured with `python benchmarks/bench_seg_parts.py` (session 10, segment's defaults: the limb
-# step and the minimum-cut boundary refinement): the failing .seg files of each model, and why.
-# "Split" = a human segment has under half of its area in any one of our parts.
+# Measured with `python benchmarks/bench_seg_parts.py` (session 12, segment's defaults: the body
+# step, the limb step and its hold, the minimum-cut boundary refinement): the failing .seg files of
+# each model, and why. "Split" = a human segment has under half of its area in any one of our parts.
 FAILS = {
     25: "11/12 fail: a tumbler without a handle (genus 0); the humans cut off its base band "
         "(5-30% of the area), which is one of our parts with the wall: μ has no critical point "
         "there and the base edge is a convex rim, not a concave crease",
-    381: "12/13 fail: the body is cut across (39-49% in one part) in 7, too few distinct parts "
-         "in 12 (the merge filter leaves the body in three pieces)",
-    382: "12/15 fail: body split (32-50% in one part) in 9, too few distinct parts in 12",
-    383: "12/12 fail: body split (27-50% in one part) in 8, too few distinct parts in 12 (the "
-         "people's legs take in the thighs and the ears are segments of their own)",
-    384: "12/13 fail: body split (30-46% in one part) in 11, too few distinct parts in 11",
+    381: "9/13 fail, all with too few distinct parts: the body is one part, but people's hind "
+         "legs take in the thighs (7-8 % of the area each, most of it in our body), one person "
+         "cut the cow into a front and a rear half, one into twelve pieces",
+    382: "13/15 fail with too few distinct parts: 13 of the 15 people split the head from the "
+         "neck (one part here, the issue's 'head/neck'), and with the horse's tail under 2 % of "
+         "the area the check then asks for both",
+    383: "11/12 fail with too few distinct parts: people's leg segments take in the hams and "
+         "shoulders (10-12 % of the area each, whose majority lies in our body), and the ears "
+         "are segments of their own",
 }
 
 #: One segmentation per model per session (each model is checked once, but keep it cheap if a
