@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -51,3 +52,27 @@ def torus() -> Mesh:
 def cube() -> Mesh:
     tm = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
     return Mesh(tm.vertices, tm.faces)
+
+
+def fourleg_head_and_tail(parts, ctx, p, neck_base, neck_up_deg, head_dir, head_pitch_deg,
+                          tail_base, tail_down_deg):
+    """A neck carrying an ellipsoid head, and a tail, for fourlegs the tests build from
+    ``partgrasp.objects``' primitives (as its own fourleg builder makes them): the solids, tagged
+    "head" (neck and head) and "tail" in ``parts``."""
+    from partgrasp import objects
+
+    up = math.radians(neck_up_deg)
+    n0 = np.asarray(neck_base, dtype=np.float64)
+    n1 = n0 + p["neck_length"] * np.array([math.cos(up), 0.0, math.sin(up)])
+    neck = objects._rod(n0, n1, p["neck_radius"], 0.8 * p["neck_radius"], ctx, rounded=True)
+    hx = 0.5 * p["head_length"]
+    head = objects._ellipsoid(n1 + 0.6 * hx * np.asarray(head_dir, dtype=np.float64),
+                              (hx, p["head_radius"], 1.1 * p["head_radius"]), ctx,
+                              rot_y_deg=head_pitch_deg)
+    solids = parts.add("head", neck, head)
+    down = math.radians(tail_down_deg)
+    t0 = np.asarray(tail_base, dtype=np.float64)
+    t1 = t0 + p["tail_length"] * np.array([-math.cos(down), 0.0, -math.sin(down)])
+    solids += parts.add("tail", objects._rod(t0, t1, p["tail_radius"], 0.5 * p["tail_radius"],
+                                             ctx, rounded=True))
+    return solids

@@ -6,11 +6,11 @@ shoulders and hips, the shape that leaves SHREC'07 cows and pigs with a body in 
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest
 
+from conftest import fourleg_head_and_tail
 from partgrasp import objects
 from partgrasp.body import merge_body
 from partgrasp.segmentation import segment
@@ -126,20 +126,9 @@ def _build_trunk_fourleg(p, ctx):
             x, y = sx * 0.42 * length, sy * 0.55 * r
             solids += parts.add("leg", objects._rod((x, y, 0.0), (x, y, zb),
                                                     0.6 * p["leg_radius"], p["leg_radius"], ctx))
-    up = math.radians(40.0)
-    n0 = np.array([0.5 * length, 0.0, zb + 0.3 * r])
-    n1 = n0 + p["neck_length"] * np.array([math.cos(up), 0.0, math.sin(up)])
-    neck = objects._rod(n0, n1, p["neck_radius"], 0.8 * p["neck_radius"], ctx, rounded=True)
-    hx = 0.5 * p["head_length"]
-    head = objects._ellipsoid(n1 + 0.6 * hx * np.array([1.0, 0.0, -0.3]),
-                              (hx, p["head_radius"], 1.1 * p["head_radius"]), ctx,
-                              rot_y_deg=20.0)
-    solids += parts.add("head", neck, head)
-    down = math.radians(60.0)
-    t0 = np.array([-0.55 * length, 0.0, zb + 0.4 * r])
-    t1 = t0 + p["tail_length"] * np.array([-math.cos(down), 0.0, -math.sin(down)])
-    solids += parts.add("tail", objects._rod(t0, t1, p["tail_radius"], 0.5 * p["tail_radius"],
-                                             ctx, rounded=True))
+    solids += fourleg_head_and_tail(parts, ctx, p, (0.5 * length, 0.0, zb + 0.3 * r), 40.0,
+                                    (1.0, 0.0, -0.3), 20.0,
+                                    (-0.55 * length, 0.0, zb + 0.4 * r), 60.0)
     return objects._union(solids), parts
 
 

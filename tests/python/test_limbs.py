@@ -9,6 +9,7 @@ import manifold3d as m3d
 import numpy as np
 import pytest
 
+from conftest import fourleg_head_and_tail
 from partgrasp import objects
 from partgrasp.limbs import extend_limbs, hold_limbs, isoline_lengths
 from partgrasp.mesh import Mesh, load_mesh
@@ -314,21 +315,10 @@ def _build_ham_fourleg(p, ctx):
         zt = 0.5 * (zk + zb - 0.6 * c) + 0.25 * (zb - zk)
         solids += parts.add("ham", objects._ellipsoid(
             (x, y, zt), (p["ham_radius"], 0.8 * p["ham_radius"], 0.62 * (zb - zk)), ctx))
-    up = math.radians(50.0)
-    n0 = np.array([0.76 * a, 0.0, zb + 0.2 * c])
-    n1 = n0 + p["neck_length"] * np.array([math.cos(up), 0.0, math.sin(up)])
-    neck = objects._rod(n0, n1, p["neck_radius"], 0.8 * p["neck_radius"], ctx, rounded=True)
-    hx = 0.5 * p["head_length"]
     nose = math.radians(30.0)
-    head = objects._ellipsoid(n1 + 0.6 * hx * np.array([math.cos(nose), 0.0, -math.sin(nose)]),
-                              (hx, p["head_radius"], 1.1 * p["head_radius"]), ctx,
-                              rot_y_deg=30.0)
-    solids += parts.add("head", neck, head)
-    down = math.radians(45.0)
-    t0 = np.array([-0.8 * a, 0.0, zb + 0.3 * c])
-    t1 = t0 + p["tail_length"] * np.array([-math.cos(down), 0.0, -math.sin(down)])
-    solids += parts.add("tail", objects._rod(t0, t1, p["tail_radius"], 0.5 * p["tail_radius"],
-                                             ctx, rounded=True))
+    solids += fourleg_head_and_tail(parts, ctx, p, (0.76 * a, 0.0, zb + 0.2 * c), 50.0,
+                                    (math.cos(nose), 0.0, -math.sin(nose)), 30.0,
+                                    (-0.8 * a, 0.0, zb + 0.3 * c), 45.0)
     return objects._union(solids), parts
 
 
