@@ -140,37 +140,18 @@ def merge_body(node_level: np.ndarray, node_mu_min: np.ndarray, node_area: np.nd
     if len(part) == 0 or len(e) == 0:
         return BodyMerge(part, log=log)
     total = float(area.sum()) or 1.0
+    pairs = list(zip(e.tolist(), length.tolist()))
     below: dict[int, list[tuple[int, float]]] = defaultdict(list)
     above: dict[int, list[tuple[int, float]]] = defaultdict(list)
-    for (a, b), ln in zip(e.tolist(), length.tolist()):
+    adjacent: dict[int, set[int]] = defaultdict(set)
+    for (a, b), ln in pairs:
         above[a].append((b, ln))
         below[b].append((a, ln))
-    body = int(part[int(np.argmin(node_mu_min))])
-
-    # Junctions from the body to the parts that start at it: ring length, the share of the
-    # body's ring one band below that flows into the chain (a node's lower ring split among its
-    # upper rings by length: where a point minimum's disc wraps round the trunk and splits in
-    # two at a saddle, each half gets its half), the chain's ring one band above, the longest
-    # sibling branch.
-    junction: dict[int, list[float]] = {}
-    for (a, b), ln in zip(e.tolist(), length.tolist()):
-        if part[a] != body or part[b] == body:
-            continue
-        c = int(part[b])
-        j = junction.setdefault(c, [0.0, 0.0, 0.0, 0.0])
-        j[0] += ln
-        out = sum(x for _, x in above[a])
-        j[1] += sum(x for y, x in below[a] if part[y] == body) * ln / out if out > 0 else 0.0
-        j[2] += sum(x for y, x in above[b] if part[y] == c)
-        j[3] = max([j[3]] + [x for y, x in above[a] if part[y] != c])
-    # A chain that also meets the body from above (a loop through it) is no chain of the belt.
-    meets_from_above = {int(part[a]) for (a, b) in e.tolist()
-                        if part[b] == body and part[a] != body}
-    adjacent: dict[int, set[int]] = defaultdict(set)
-    for a, b in e.tolist():
         if part[a] != part[b]:
             adjacent[int(part[a])].add(int(part[b]))
             adjacent[int(part[b])].add(int(part[a]))
+    body = int(part[int(np.argmin(node_mu_min))])
+
     # A belt: the minimum's part meets exactly two parts, each a chain that carries limbs of its
     # own (at least ``min_limbs`` other neighbours: a fourleg's pair of legs, its head or tail).
     # A human's minimum lies at the pelvis junction (three chains: two legs and the torso), a
@@ -185,6 +166,26 @@ def merge_body(node_level: np.ndarray, node_mu_min: np.ndarray, node_area: np.nd
             log.append(f"no belt: part {c} at the minimum's part {body} carries {limbs} limb(s), "
                        f"fewer than {min_limbs}")
             return BodyMerge(part, log=log)
+
+    # Junctions from the body to the parts that start at it: ring length, the share of the
+    # body's ring one band below that flows into the chain (a node's lower ring split among its
+    # upper rings by length: where a point minimum's disc wraps round the trunk and splits in
+    # two at a saddle, each half gets its half), the chain's ring one band above, the longest
+    # sibling branch.
+    junction: dict[int, list[float]] = {}
+    for (a, b), ln in pairs:
+        if part[a] != body or part[b] == body:
+            continue
+        c = int(part[b])
+        j = junction.setdefault(c, [0.0, 0.0, 0.0, 0.0])
+        j[0] += ln
+        out = sum(x for _, x in above[a])
+        j[1] += sum(x for y, x in below[a] if part[y] == body) * ln / out if out > 0 else 0.0
+        j[2] += sum(x for y, x in above[b] if part[y] == c)
+        j[3] = max([j[3]] + [x for y, x in above[a] if part[y] != c])
+    # A chain that also meets the body from above (a loop through it) is no chain of the belt.
+    meets_from_above = {int(part[a]) for (a, b), _ in pairs
+                        if part[b] == body and part[a] != body}
     next_id = int(part.max()) + 1
     merged: list[int] = []
     heads: list[tuple[int, int]] = []
@@ -204,14 +205,13 @@ def merge_body(node_level: np.ndarray, node_mu_min: np.ndarray, node_area: np.nd
         mine = np.flatnonzero(part == c)
         # The chain's profile: its isoline length at each band boundary inside it.
         profile: dict[int, float] = defaultdict(float)
-        for (a, b), ln in zip(e.tolist(), length.tolist()):
+        for (a, b), ln in pairs:
             if part[a] == c and part[b] == c:
                 profile[int(level[b])] += ln
         cut = None
         if len(profile) >= 3:
             ks = np.array(sorted(profile))
             cut = _neck(ks, np.array([profile[k] for k in ks]), neck_ratio, head_ratio)
-        head = np.zeros(0, dtype=np.int64)
         if cut is not None:
             tip = int(mine[np.argmax(level[mine])])
             upper_nodes = {int(n) for n in mine if level[n] >= cut}
@@ -227,7 +227,6 @@ def merge_body(node_level: np.ndarray, node_mu_min: np.ndarray, node_area: np.nd
             if share < min_part_area:
                 log.append(f"part {c}: neck at level {cut} leaves a head of {share:.3f} of the "
                            f"surface, under min_part_area; not cut")
-                head = np.zeros(0, dtype=np.int64)
             else:
                 part[head] = next_id
                 heads.append((c, next_id))

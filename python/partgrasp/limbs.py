@@ -157,6 +157,26 @@ def isoline_lengths(vertices: np.ndarray, faces: np.ndarray, values: np.ndarray,
     return out[1:]
 
 
+def _face_components(fa: np.ndarray, fb: np.ndarray, m: int, mask: np.ndarray) -> np.ndarray:
+    """Component id per face of the faces in ``mask`` joined across their shared edges (``fa``,
+    ``fb``: the two faces of each mesh edge, :func:`partgrasp.boundaries.edge_faces`)."""
+    keep = mask[fa] & mask[fb]
+    g = sp.coo_matrix((np.ones(int(keep.sum())), (fa[keep], fb[keep])), shape=(m, m))
+    return connected_components(g, directed=False)[1]
+
+
+def _n_pieces(fa: np.ndarray, fb: np.ndarray, m: int, mask: np.ndarray) -> int:
+    """How many edge-connected pieces the faces in ``mask`` form."""
+    return len(np.unique(_face_components(fa, fb, m, mask)[mask]))
+
+
+def _touches_third(tl: np.ndarray, tr: np.ndarray, leaf: int, parent: int) -> bool:
+    """Whether ``leaf`` borders a part other than ``parent`` (``tl``, ``tr``: the labels of the
+    two faces of each mesh edge)."""
+    return bool((((tl == leaf) & (tr != leaf) & (tr != parent))
+                 | ((tr == leaf) & (tl != leaf) & (tl != parent))).any())
+
+
 def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarray,
                  mu: np.ndarray, *, flare: float = 1.0, narrowing: float = 0.9,
                  max_take: float = 0.5, min_part_area: float = 0.01) -> LimbExtension:
@@ -215,14 +235,6 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
             out.setdefault(x, set()).add(y)
         return out
 
-    def face_components(mask: np.ndarray) -> np.ndarray:
-        """Component id per face of the faces in ``mask`` joined across their shared edges."""
-        keep = mask[fa] & mask[fb]
-        g = sp.coo_matrix((np.ones(int(keep.sum())), (fa[keep], fb[keep])), shape=(m, m))
-        return connected_components(g, directed=False)[1]
-
-    def n_components(mask: np.ndarray) -> int:
-        return len(np.unique(face_components(mask)[mask]))
 
     total_area = float(area.sum())
     original_area = np.bincount(original, weights=area)
@@ -300,7 +312,7 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
         # The parent's pieces (the filter's parts need not be connected); a move never adds one,
         # and the count after an accepted move is kept for the parent's next limb.
         if parent not in pieces_of:
-            pieces_of[parent] = n_components(labels == parent)
+            pieces_of[parent] = _n_pieces(fa, fb, m, labels == parent)
         pieces = pieces_of[parent]
 
         def trial_at(k: int) -> tuple[np.ndarray | None, str, int]:
@@ -310,7 +322,7 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
             trial = labels.copy()
             trial[take] = leaf
             # Only faces the limb reaches through its own.
-            comp = face_components(trial == leaf)
+            comp = _face_components(fa, fb, m, trial == leaf)
             attached = np.isin(comp, np.unique(comp[labels == leaf]))
             trial[take & ~attached] = parent
             take &= attached
@@ -318,12 +330,9 @@ def extend_limbs(vertices: np.ndarray, faces: np.ndarray, face_labels: np.ndarra
                 return None, "no face of it inside the ring", pieces
             if float(area[trial == parent].sum()) < keep_area:
                 return None, "would take too much of it", pieces
-            tl, tr = trial[fa], trial[fb]
-            touched = ((tl == leaf) & (tr != leaf) & (tr != parent)) | (
-                (tr == leaf) & (tl != leaf) & (tl != parent))
-            if touched.any():
+            if _touches_third(trial[fa], trial[fb], leaf, parent):
                 return None, "would touch another part", pieces
-            after = n_components(trial == parent)
+            after = _n_pieces(fa, fb, m, trial == parent)
             if after > pieces:
                 return None, "would split it", pieces
             return trial, "", after
@@ -420,13 +429,6 @@ def hold_limbs(faces: np.ndarray, extension: LimbExtension, refined_labels: np.n
     fa, fb, ev = edge_faces(f)
     log: list[str] = []
 
-    def pieces(lab: np.ndarray, part: int) -> int:
-        mask = lab == part
-        keep = mask[fa] & mask[fb]
-        g = sp.coo_matrix((np.ones(int(keep.sum())), (fa[keep], fb[keep])), shape=(m, m))
-        comp = connected_components(g, directed=False)[1]
-        return len(np.unique(comp[mask]))
-
     for leaf, parent, loop_before, loop_after in extension.extended:
         if loop_after < widening * loop_before:
             continue
@@ -436,14 +438,12 @@ def hold_limbs(faces: np.ndarray, extension: LimbExtension, refined_labels: np.n
         trial = labels.copy()
         trial[back] = leaf
         tl, tr = trial[fa], trial[fb]
-        touched = ((tl == leaf) & (tr != leaf) & (tr != parent)) | (
-            (tr == leaf) & (tl != leaf) & (tl != parent))
         why = ""
-        if touched.any():
+        if _touches_third(tl, tr, leaf, parent):
             why = "would touch another part"
-        elif pieces(trial, leaf) > pieces(labels, leaf):
+        elif _n_pieces(fa, fb, m, trial == leaf) > _n_pieces(fa, fb, m, labels == leaf):
             why = "would fall into pieces"
-        elif pieces(trial, parent) > pieces(labels, parent):
+        elif _n_pieces(fa, fb, m, trial == parent) > _n_pieces(fa, fb, m, labels == parent):
             why = "would split its parent"
         elif _pair_loops(tl, tr, ev, leaf, parent)[(min(leaf, parent), max(leaf, parent))] != 1:
             why = "would meet its parent in more than one loop"

@@ -813,16 +813,18 @@ def segment(
         PartEdgeInfo(int(e.a), int(e.b), int(e.junctions), float(e.boundary_length))
         for e in seg.edges
     )
+    # The Reeb graph's node and edge arrays, for the body step and the result.
+    nodes = graph.nodes
+    node_level = frozen([n.level for n in nodes], np.int64)
+    node_mu = frozen([(n.f_min, n.f_max) for n in nodes], np.float64).reshape(-1, 2)
+    node_area = frozen([n.area for n in nodes], np.float64)
+    reeb_edges = frozen([(e.lower, e.upper) for e in graph.edges], np.int64).reshape(-1, 2)
+    edge_length = frozen([e.boundary_length for e in graph.edges], np.float64)
     body_log: list[str] = []
     if merge_body and len(parts) > 2:
         say("body")
-        nodes = graph.nodes
         body = _merge_body(
-            np.array([n.level for n in nodes], dtype=np.int64),
-            np.array([n.f_min for n in nodes], dtype=np.float64),
-            np.array([n.area for n in nodes], dtype=np.float64),
-            np.array([(e.lower, e.upper) for e in graph.edges], dtype=np.int64).reshape(-1, 2),
-            np.array([e.boundary_length for e in graph.edges], dtype=np.float64),
+            node_level, node_mu[:, 0], node_area, reeb_edges, edge_length,
             node_part, narrowing_ratio=float(narrowing_ratio),
             dominance_ratio=float(dominance_ratio), min_part_area=float(min_part_area))
         body_log = body.log
@@ -861,15 +863,14 @@ def segment(
         face_labels, vertex_labels, node_part, parts, edges = _relabelled(
             mesh, mu, face_labels, vertex_labels, node_part, parts, edges)
     clock.lap("refine")
-    nodes = graph.nodes
     reeb = ReebGraphInfo(
         levels=int(graph.levels),
-        node_level=frozen([n.level for n in nodes], np.int64),
-        node_mu=frozen([(n.f_min, n.f_max) for n in nodes], np.float64).reshape(-1, 2),
-        node_area=frozen([n.area for n in nodes], np.float64),
+        node_level=node_level,
+        node_mu=node_mu,
+        node_area=node_area,
         node_centroid=frozen([n.centroid for n in nodes], np.float64).reshape(-1, 3),
-        edges=frozen([(e.lower, e.upper) for e in graph.edges], np.int64).reshape(-1, 2),
-        edge_length=frozen([e.boundary_length for e in graph.edges], np.float64),
+        edges=reeb_edges,
+        edge_length=edge_length,
         vertex_node=frozen(graph.vertex_node, np.int64),
         face_node=frozen(graph.face_node, np.int64),
         node_part=frozen(node_part, np.int64),

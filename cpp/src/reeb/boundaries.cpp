@@ -456,7 +456,9 @@ void add_cut_edge(PairCrease& pc, const DualGraph& g, Index e, VertexRef vertice
 // each edge. Along a straight run of edges it is their length; across a zigzag, which a cut along
 // mesh edges makes wherever it leaves the edges' directions, it is the curve the zigzag follows
 // (a zigzag of edges at ±30° is 1/cos 30° = 15 % longer than its curve).
-double curve_length_of(const PairCrease& pc) {
+}  // namespace
+
+double cut_curve_length(const PairCrease& pc) {
   std::map<Index, std::vector<std::size_t>> at;
   for (std::size_t i = 0; i < pc.ends.size(); ++i) {
     at[pc.ends[i][0]].push_back(i);
@@ -476,6 +478,7 @@ double curve_length_of(const PairCrease& pc) {
   return total;
 }
 
+namespace {
 // refine_boundaries, and with `creases` its scoring form: every pair's minimum cut is then taken
 // from the input labels, none is applied, and each pair's crease and length along its cut are
 // appended (see cut_creases). With `refused` (refining form only): the crease along every cut the
@@ -679,7 +682,7 @@ BoundaryRefinement refine_impl(VertexRef vertices, FaceRef faces,
       for (std::size_t i = 0; i < ia.size(); ++i) {
         if (lab[ia[i]] != lab[ib[i]]) add_cut_edge(pc, g, inner_edge[i], vertices);
       }
-      pc.curve_length = curve_length_of(pc);
+      pc.curve_length = cut_curve_length(pc);
       pc.refused = into == refused;
       into->push_back(pc);
     };
@@ -781,12 +784,10 @@ std::vector<PairCrease> boundary_creases(VertexRef vertices, FaceRef faces,
   }
   std::vector<PairCrease> out;
   for (auto& [key, pc] : per_pair) {
-    pc.curve_length = curve_length_of(pc);
+    pc.curve_length = cut_curve_length(pc);
     out.push_back(std::move(pc));
   }
   return out;
 }
-
-double cut_curve_length(const PairCrease& pc) { return curve_length_of(pc); }
 
 }  // namespace partgrasp::reeb
